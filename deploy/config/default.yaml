@@ -1,0 +1,29 @@
+# tseasl configuration for a Clearpath Warthog (Nav2-style: plugins by id with their `plugin:`
+# type and own parameters). Read by `tseasl plan --config` (and, with its server section and
+# profiles, by the planning server).
+
+robots:
+  warthog:
+    # 1.52 m x 1.38 m body; conservative off-road limits (hard limits are 5 m/s and 4 rad/s).
+    footprint: [[0.76, 0.69], [0.76, -0.69], [-0.76, -0.69], [-0.76, 0.69]]
+    max_speed: 2.0            # m/s
+    max_accel: 1.0            # m/s^2
+    max_decel: 2.0            # m/s^2
+    max_lateral_accel: 1.0    # m/s^2
+    min_turning_radius: 2.0   # m
+    max_yaw_rate: 4.0         # rad/s
+    min_terrain_speed: 0.25   # m/s at the highest traversal cost
+
+search_spaces:
+  lattice:
+    plugin: state_lattice
+    lattice_spacing: 1.0      # m, a whole number of map cells
+    max_primitive_length: 5.0
+    eps_initial: 3.0
+    eps_step: 0.5
+    eps_final: 1.0
+    time_budget_ms: 1000
+    goal_tolerance: 1.0
+    unknown_policy: cost
+    unknown_cost: 0
+    precompute_resolution: 0.2

@@ -1,0 +1,1 @@
+add_subdirectory(state_lattice)

@@ -1,0 +1,1 @@
+tseasl_add_plugin(state_lattice SOURCES src/state_lattice.cpp)

@@ -1,0 +1,205 @@
+// The plain state lattice search space: (x, y, heading) lattice states, a control set of cubic
+// spirals generated from the robot model, edge cost = duration at the speed caps, the 2D time
+// heuristic, ARA*. The paper's "standard state lattice" baseline.
+
+#include "tseasl/core/lattice_search.hpp"
+#include "tseasl/plugin/export.hpp"
+#include "tseasl/plugin/lattice_parameters.hpp"
+
+#include <map>
+#include <mutex>
+#include <sstream>
+
+namespace tseasl::plugins {
+namespace {
+
+using namespace tseasl::plugin;
+
+/// What every context of one configured search space shares, read-only (the motion tables are
+/// built once per map resolution, under a lock, and never change afterwards).
+struct SharedLattice {
+  RobotModel robot;
+  LatticeSettings settings;
+  ControlSet controls;
+
+  std::shared_ptr<const MotionTable> tablesFor(double resolution) const {
+    std::lock_guard lock(mutex);
+    auto& slot = tables[resolution];
+    if (!slot) slot = std::make_shared<const MotionTable>(controls, robot, resolution);
+    return slot;
+  }
+
+ private:
+  mutable std::mutex mutex;
+  mutable std::map<double, std::shared_ptr<const MotionTable>> tables;
+};
+
+std::string describePose(const Pose2& p) {
+  std::ostringstream out;
+  out << "(" << p.x << ", " << p.y << ", " << p.yaw << ")";
+  return out.str();
+}
+
+class StateLatticeContext final : public SearchContext {
+ public:
+  explicit StateLatticeContext(std::shared_ptr<const SharedLattice> shared) : shared_(std::move(shared)) {}
+
+  Status plan(const PlanRequest& request, const StopCondition& stop, PlanResult& result) override {
+    return guard("state_lattice.plan", [&] { return planImpl(request, stop, result); });
+  }
+
+  Status evaluate(const EvaluateRequest& request, PathEvaluation& result) override {
+    return guard("state_lattice.evaluate", [&] {
+      if (!request.map) return invalidArgument("evaluate: no map");
+      if (request.path.empty()) return invalidArgument("evaluate: empty path");
+      const LatticeMapData& data = mapData(request.map);
+      result = evaluatePath(request.path, request.start_speed, data.checker());
+      return Status::success();
+    });
+  }
+
+  void reset() override {
+    data_.reset();
+    map_.reset();
+  }
+
+ private:
+  const LatticeMapData& mapData(const std::shared_ptr<const CostMap>& map) {
+    if (map_ != map || !data_) {
+      auto tables = shared_->tablesFor(map->resolution());
+      data_ = std::make_unique<LatticeMapData>(map, shared_->robot, shared_->settings.unknown, *tables);
+      tables_ = std::move(tables);
+      map_ = map;
+    }
+    return *data_;
+  }
+
+  Status planImpl(const PlanRequest& request, const StopCondition& caller_stop, PlanResult& result) {
+    const auto t0 = SteadyClock::now();
+    auto msSince = [](SteadyClock::time_point t) {
+      return std::chrono::duration<double, std::milli>(SteadyClock::now() - t).count();
+    };
+    result = PlanResult{};
+    if (!request.map) return invalidArgument("plan: no map");
+    if (!isFinite(request.start.pose) || !std::isfinite(request.start.speed)) {
+      return invalidArgument("plan: start is not finite");
+    }
+    if (!isFinite(request.goal)) return invalidArgument("plan: goal is not finite");
+    const CostMap& map = *request.map;
+    if (!map.containsWorld(request.start.pose.x, request.start.pose.y)) {
+      return invalidArgument("plan: start " + describePose(request.start.pose) + " is off the map");
+    }
+    if (!map.containsWorld(request.goal.x, request.goal.y)) {
+      return invalidArgument("plan: goal " + describePose(request.goal) + " is off the map");
+    }
+    const LatticeSettings& settings = shared_->settings;
+    const LatticeMapData& data = mapData(request.map);
+    const CellIndex start_cell = map.worldToCell(request.start.pose.x, request.start.pose.y);
+    const int start_heading = HeadingSet::nearest(request.start.pose.yaw);
+    if (data.checker().inCollision(request.start.pose) ||
+        data.latticePoseBlocked(start_heading, start_cell.i, start_cell.j)) {
+      return invalidArgument("plan: start " + describePose(request.start.pose) + " is in collision");
+    }
+    if (data.checker().inCollision(request.goal)) {
+      return invalidArgument("plan: goal " + describePose(request.goal) + " is in collision");
+    }
+    const LatticeFrame frame =
+        LatticeFrame::anchoredAt(map, data.motions().cellsPerLatticeStep(), start_cell);
+    const auto th0 = SteadyClock::now();
+    heuristic_.reset(data, request.goal.position(), settings.goal_tolerance,
+                     settings.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
+    result.heuristic_ms = msSince(th0);
+    if (!heuristic_.hasSources()) {
+      return invalidArgument("plan: no free cell within goal_tolerance of goal " +
+                             describePose(request.goal));
+    }
+    PlainLatticeGraph graph(frame, data, heuristic_, request.goal, settings.goal_tolerance,
+                            settings.goal_heading_tolerance);
+    const std::uint32_t start = frame.id((start_cell.i - frame.origin_i) / frame.step,
+                                         (start_cell.j - frame.origin_j) / frame.step, start_heading);
+    const double setup_ms = msSince(t0);
+    SearchResult search = ara_.search(graph, start, settings.search, settings.stopFor(caller_stop));
+    result.stop = search.stop;
+    result.no_path = search.exhausted;
+    result.expansions = search.expansions;
+    result.solutions = search.solutions;
+    result.final_eps = search.final_eps;
+    for (auto& s : result.solutions) s.time_ms += setup_ms;
+    if (search.found) {
+      const auto motion_of = motionsAlong(frame, data.motions(), search.path);
+      const Trajectory path = assembleLatticePath(map, frame, data.motions(), search.path, motion_of);
+      PathEvaluation eval = evaluatePath(path, request.start.speed, data.checker());
+      result.found = true;
+      result.trajectory = std::move(eval.trajectory);
+      result.cost = eval.duration;
+      result.first_solution_ms = result.solutions.front().time_ms;
+    }
+    if (request.record_search_sets) {
+      auto toWorld = [&](std::uint32_t s) {
+        const CellIndex c = frame.cell(s);
+        return map.cellCenter(c.i, c.j);
+      };
+      for (const auto s : ara_.closedStates()) result.closed_nodes.push_back(toWorld(s));
+      for (const auto s : ara_.openStates()) result.open_nodes.push_back(toWorld(s));
+    }
+    result.planning_ms = msSince(t0);
+    return Status::success();
+  }
+
+  std::shared_ptr<const SharedLattice> shared_;
+  std::shared_ptr<const CostMap> map_;
+  std::shared_ptr<const MotionTable> tables_;
+  std::unique_ptr<LatticeMapData> data_;
+  TimeHeuristic heuristic_;
+  AraStar ara_;
+};
+
+class StateLattice final : public SearchSpace {
+ public:
+  [[nodiscard]] std::string typeName() const override { return "state_lattice"; }
+
+  [[nodiscard]] std::vector<ParameterDescription> describeParameters() const override {
+    return latticeParameterDescriptions();
+  }
+
+  Status configure(const RobotModel& robot, const ParameterMap& parameters) override {
+    return guard("state_lattice.configure", [&] {
+      if (shared_) return failedPrecondition("state_lattice is already configured");
+      if (auto problem = robot.validate(); !problem.empty()) return invalidArgument("robot: " + problem);
+      const auto descriptions = describeParameters();
+      if (auto st = validateParameters(descriptions, parameters); !st.ok()) return st;
+      const ResolvedParameters values(descriptions, parameters);
+      auto shared = std::make_shared<SharedLattice>();
+      shared->robot = robot;
+      shared->settings = parseLatticeSettings(values, robot.min_turning_radius);
+      shared->controls = ControlSet::generate(shared->settings.controls);
+      if (const double r = shared->settings.precompute_resolution; r > 0.0) {
+        if (cellsPerLatticeStep(shared->settings.controls.lattice_spacing, r) < 1) {
+          return invalidArgument(
+              "lattice_spacing " + std::to_string(shared->settings.controls.lattice_spacing) +
+              " m is not a whole number of cells at precompute_resolution " + std::to_string(r) + " m");
+        }
+        (void)shared->tablesFor(r);
+      }
+      shared_ = std::move(shared);
+      return Status::success();
+    });
+  }
+
+  Status createContext(std::unique_ptr<SearchContext>& context) const override {
+    return guard("state_lattice.createContext", [&] {
+      if (!shared_) return failedPrecondition("state_lattice: configure() was not called");
+      context = std::make_unique<StateLatticeContext>(shared_);
+      return Status::success();
+    });
+  }
+
+ private:
+  std::shared_ptr<const SharedLattice> shared_;
+};
+
+}  // namespace
+}  // namespace tseasl::plugins
+
+TSEASL_EXPORT_SEARCH_SPACE(tseasl::plugins::StateLattice, "state_lattice",
+                           "Plain (x, y, heading) state lattice with time-optimal ARA* search")

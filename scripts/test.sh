@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs, builds and runs every test (ctest). BUILD_DIR and cmake arguments as in build.sh;
+# TSEASL_SANITIZE=ON builds with ASan + UBSan into build-asan.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+args=("$@")
+build_dir=${BUILD_DIR:-build}
+if [ "${TSEASL_SANITIZE:-OFF}" = "ON" ]; then
+  build_dir=${BUILD_DIR:-build-asan}
+  args+=(-DTSEASL_SANITIZE=ON -DTSEASL_BUILD_BENCHMARKS=OFF)
+fi
+BUILD_DIR=$build_dir scripts/build.sh "${args[@]}"
+cd "$build_dir"
+ctest --output-on-failure --parallel "$(nproc)" --timeout 900

@@ -1,0 +1,69 @@
+#pragma once
+// Collision checking against a cost map and evaluation of a given path: speed caps, the
+// forward-backward velocity profile, duration, first colliding sample.
+
+#include "tseasl/core/costmap.hpp"
+#include "tseasl/core/map_ops.hpp"
+#include "tseasl/core/robot_model.hpp"
+#include "tseasl/core/trajectory.hpp"
+
+#include <memory>
+#include <vector>
+
+namespace tseasl {
+
+/// Footprint collision checks on one map: a distance-field test first (surely free beyond the
+/// circumscribed radius, surely in collision inside the inscribed radius), the oriented
+/// footprint's cells otherwise. Poses whose footprint leaves the map collide.
+class CollisionChecker {
+ public:
+  CollisionChecker(std::shared_ptr<const CostMap> map, const RobotModel& robot, UnknownCellPolicy policy);
+
+  [[nodiscard]] bool inCollision(const Pose2& pose) const;
+  [[nodiscard]] const CostMap& map() const { return *map_; }
+  [[nodiscard]] const std::shared_ptr<const CostMap>& mapPtr() const { return map_; }
+  [[nodiscard]] const DistanceField& distanceField() const { return distance_; }
+  [[nodiscard]] const RobotModel& robot() const { return robot_; }
+  [[nodiscard]] const UnknownCellPolicy& policy() const { return policy_; }
+  /// Distance at or above which a cell-centre distance proves the footprint free.
+  [[nodiscard]] double surelyFreeDistance() const { return surely_free_; }
+  /// Distance below which a cell-centre distance proves a collision.
+  [[nodiscard]] double surelyCollidingDistance() const { return surely_colliding_; }
+  /// True when the cell is blocking (lethal, or unknown under a lethal policy).
+  [[nodiscard]] bool blocking(int i, int j) const {
+    return policy_.effective(map_->at(i, j)) == cost::kLethal;
+  }
+
+ private:
+  std::shared_ptr<const CostMap> map_;
+  RobotModel robot_;
+  UnknownCellPolicy policy_;
+  DistanceField distance_;
+  double surely_free_ = 0.0;
+  double surely_colliding_ = 0.0;
+};
+
+/// Forward-backward velocity profile over samples with arc length s and caps: starts at
+/// min(v_start, cap[0]), accelerates at most `accel`, decelerates at most `decel`, ends at
+/// min(v_end, cap.back()). Writes v and t into the trajectory; returns the duration (s), +inf
+/// when a cap of zero makes the path impassable.
+double applyVelocityProfile(Trajectory& traj, const std::vector<double>& caps, double v_start, double v_end,
+                            double accel, double decel);
+
+struct PathEvaluation {
+  Trajectory trajectory;  ///< the input geometry with speeds and times
+  double duration = 0.0;  ///< seconds; +inf if impassable
+  bool collision_free = true;
+  int first_collision = -1;  ///< index of the first colliding sample, -1 if none
+};
+
+/// Speed cap per point: curvature (max speed, lateral acceleration) and terrain under the point.
+[[nodiscard]] std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& checker);
+
+/// Evaluates a geometric path on the checker's map from the robot's current speed to rest at the
+/// end: speed caps, velocity profile, duration, first colliding sample. Samples denser than
+/// `max_sample_step` are kept as they are; sparser paths are resampled first.
+[[nodiscard]] PathEvaluation evaluatePath(const Trajectory& path, double start_speed,
+                                          const CollisionChecker& checker, double max_sample_step = 0.1);
+
+}  // namespace tseasl

@@ -1,0 +1,131 @@
+#pragma once
+// The state lattice: 16 non-uniform headings, a control set generated from the robot model
+// (cubic spirals ending exactly on lattice states, curvature-limited, redundant ones pruned,
+// rotated and mirrored to every heading), and per map resolution the motion table: samples,
+// centre-line cells and swaths of every primitive.
+
+#include "tseasl/core/robot_model.hpp"
+#include "tseasl/core/spiral.hpp"
+#include "tseasl/core/types.hpp"
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace tseasl {
+
+inline constexpr int kNumHeadings = 16;
+
+/// The 16 headings whose directions are those of the grid vectors (1,0), (2,1), (1,1), (1,2),
+/// (0,1), (-1,2), ... so that straight moves end on lattice points.
+struct HeadingSet {
+  /// The grid vector of heading k (0 <= k < 16).
+  static std::array<int, 2> vector(int k);
+  /// Heading k's angle (rad) in (-pi, pi].
+  static double angle(int k);
+  /// The heading closest to yaw.
+  static int nearest(double yaw);
+  /// The heading index whose angle equals yaw within tol, or -1.
+  static int exact(double yaw, double tol = 1e-6);
+};
+
+struct ControlSetOptions {
+  double lattice_spacing = 1.0;     ///< metres between lattice points
+  double max_length = 5.0;          ///< longest primitive (m)
+  double min_turning_radius = 2.0;  ///< curvature limit is its inverse (m)
+  int max_heading_change = 2;       ///< end heading within +- this many bins of the start
+  /// A primitive is dropped when shorter kept ones reproduce its start and end within this
+  /// factor of its length (Pivtoraiko and Kelly).
+  double pruning_factor = 1.05;
+  /// Returns "" if usable, otherwise what is wrong (names the field).
+  [[nodiscard]] std::string validate() const;
+};
+
+/// One motion of the control set, from lattice state (0, 0, start_heading) to
+/// (dx, dy, end_heading) in lattice units.
+struct Primitive {
+  int start_heading = 0;
+  int end_heading = 0;
+  int dx = 0;
+  int dy = 0;
+  double length = 0.0;  ///< arc length (m)
+  double max_abs_curvature = 0.0;
+  // Geometry: the canonical spiral (from heading `canonical_yaw`), then a mirror about y = x
+  // (when `mirror`), then `quarter_turns` rotations by 90 degrees.
+  CubicSpiral spiral;
+  double canonical_yaw = 0.0;
+  bool mirror = false;
+  int quarter_turns = 0;
+
+  struct Sample {
+    Pose2 pose;  ///< relative to the start lattice point
+    double kappa;
+    double s;
+  };
+  /// count + 1 samples evenly spaced in arc length; the last lands exactly on the end state.
+  [[nodiscard]] std::vector<Sample> sample(int count, double lattice_spacing) const;
+};
+
+class ControlSet {
+ public:
+  static ControlSet generate(const ControlSetOptions& options);
+
+  [[nodiscard]] const std::vector<Primitive>& forHeading(int k) const {
+    return by_heading_[static_cast<std::size_t>(k)];
+  }
+  [[nodiscard]] std::size_t size() const;
+  [[nodiscard]] const ControlSetOptions& options() const { return options_; }
+
+ private:
+  ControlSetOptions options_;
+  std::array<std::vector<Primitive>, kNumHeadings> by_heading_;
+};
+
+/// A primitive as a motion on a grid of a given resolution, relative to the start cell.
+struct Motion {
+  struct Sample {
+    std::int16_t di, dj;      ///< cell of the sample relative to the start cell
+    float ds;                 ///< arc length this sample stands for (m)
+    float inv_curvature_cap;  ///< 1 / (speed cap from curvature and max speed)
+    float kappa;
+  };
+  const Primitive* primitive = nullptr;
+  int end_heading = 0;
+  int dx = 0;  ///< end offset in lattice units
+  int dy = 0;
+  int end_di = 0;  ///< end offset in cells
+  int end_dj = 0;
+  double length = 0.0;
+  std::vector<Sample> samples;                         ///< samples 1..n (the start sample is the start cell)
+  std::vector<Primitive::Sample> poses;                ///< samples 0..n, relative to the start cell centre
+  std::vector<CellIndex> swath;                        ///< cells swept, minus the start footprint's
+  int min_di = 0, max_di = 0, min_dj = 0, max_dj = 0;  ///< bounds of swath and start footprint
+};
+
+class MotionTable {
+ public:
+  /// Builds the motions of every primitive on a grid of `resolution`. The lattice spacing must be
+  /// a whole number of cells (Error otherwise).
+  MotionTable(const ControlSet& controls, const RobotModel& robot, double resolution);
+
+  [[nodiscard]] const std::vector<Motion>& forHeading(int k) const {
+    return by_heading_[static_cast<std::size_t>(k)];
+  }
+  [[nodiscard]] const std::vector<CellIndex>& startFootprint(int k) const {
+    return start_footprint_[static_cast<std::size_t>(k)];
+  }
+  [[nodiscard]] int cellsPerLatticeStep() const { return cells_per_step_; }
+  [[nodiscard]] double resolution() const { return resolution_; }
+  [[nodiscard]] std::size_t swathCellCount() const;
+
+ private:
+  double resolution_;
+  int cells_per_step_;
+  std::array<std::vector<Motion>, kNumHeadings> by_heading_;
+  std::array<std::vector<CellIndex>, kNumHeadings> start_footprint_;
+};
+
+/// The number of cells per lattice step, or -1 when spacing is not a whole number of cells.
+[[nodiscard]] int cellsPerLatticeStep(double lattice_spacing, double resolution);
+
+}  // namespace tseasl

@@ -1,0 +1,169 @@
+#pragma once
+// Building blocks for searching a state lattice on a cost map, shared by the lattice search
+// spaces: the lattice anchored on the map, the time-based 2D heuristic, the cost of a motion
+// from a lattice point (duration at the speed caps, collision by distance field and swath), and
+// the assembly of a path of motions into a trajectory.
+
+#include "tseasl/core/costmap.hpp"
+#include "tseasl/core/evaluation.hpp"
+#include "tseasl/core/grid_dijkstra.hpp"
+#include "tseasl/core/lattice.hpp"
+#include "tseasl/core/robot_model.hpp"
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace tseasl {
+
+/// Lattice points every `step` cells, anchored so that a given cell is a lattice point. State id
+/// = ((ly * width + lx) * 16 + heading).
+struct LatticeFrame {
+  int step = 1;
+  int origin_i = 0;  ///< cell of lattice point (0, 0)
+  int origin_j = 0;
+  int width = 0;  ///< lattice points per row
+  int height = 0;
+
+  static LatticeFrame anchoredAt(const CostMap& map, int step, CellIndex anchor);
+  [[nodiscard]] std::size_t numStates() const {
+    return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * kNumHeadings;
+  }
+  [[nodiscard]] std::uint32_t id(int lx, int ly, int k) const {
+    return static_cast<std::uint32_t>((ly * width + lx) * kNumHeadings + k);
+  }
+  [[nodiscard]] int heading(std::uint32_t id) const { return static_cast<int>(id % kNumHeadings); }
+  [[nodiscard]] int lx(std::uint32_t id) const { return static_cast<int>(id / kNumHeadings) % width; }
+  [[nodiscard]] int ly(std::uint32_t id) const { return static_cast<int>(id / kNumHeadings) / width; }
+  [[nodiscard]] CellIndex cell(std::uint32_t id) const {
+    return {origin_i + lx(id) * step, origin_j + ly(id) * step};
+  }
+  [[nodiscard]] bool contains(int lx_, int ly_) const {
+    return lx_ >= 0 && ly_ >= 0 && lx_ < width && ly_ < height;
+  }
+};
+
+/// Per-map data every lattice plan needs: the collision checker (with its distance field), the
+/// speed tables under the unknown-cell policy, and flat cell offsets of the motion table for the
+/// map's width. Built once per map and reused while the map does not change.
+class LatticeMapData {
+ public:
+  LatticeMapData(std::shared_ptr<const CostMap> map, const RobotModel& robot, const UnknownCellPolicy& policy,
+                 const MotionTable& motions);
+
+  [[nodiscard]] const CostMap& map() const { return checker_.map(); }
+  [[nodiscard]] const CollisionChecker& checker() const { return checker_; }
+  [[nodiscard]] const MotionTable& motions() const { return motions_; }
+  [[nodiscard]] float invTerrainSpeed(std::uint8_t cell) const { return inv_speed_[cell]; }
+
+  /// Duration (s) of motion `m` from lattice cell (i, j) at the per-sample speed caps (curvature,
+  /// max speed, terrain), ignoring acceleration; +inf when its swath hits a blocking cell or
+  /// leaves the map.
+  [[nodiscard]] double motionCost(const Motion& m, std::size_t motion_index, int heading, int i, int j) const;
+  /// True when the robot at cell (i, j) with lattice heading k is in collision.
+  [[nodiscard]] bool latticePoseBlocked(int heading, int i, int j) const;
+
+ private:
+  CollisionChecker checker_;
+  const MotionTable& motions_;
+  std::array<float, 256> inv_speed_{};
+  float surely_free_;
+  float surely_colliding_;
+  // Flat offsets (di + dj * width) per heading and motion.
+  std::array<std::vector<std::vector<std::int32_t>>, kNumHeadings> sample_offsets_;
+  std::array<std::vector<std::vector<std::int32_t>>, kNumHeadings> swath_offsets_;
+  std::array<std::vector<std::int32_t>, kNumHeadings> start_offsets_;
+};
+
+/// The 2D time heuristic (ALGORITHMS.md section 2): 8-connected Dijkstra from every cell within
+/// the goal tolerance, a step costing its length over the terrain speed of the cells, cells
+/// where the robot's centre surely collides blocked. `scale` multiplies every value (use
+/// kOctileAdmissibleScale for an admissible heuristic against continuous motions).
+class TimeHeuristic {
+ public:
+  void reset(const LatticeMapData& data, const Vec2& goal, double goal_tolerance, double scale);
+  /// Seconds (scaled) from cell (i, j) to the goal region; +inf if unreachable.
+  [[nodiscard]] double at(int i, int j) { return dijkstra_.value(i, j) * scale_; }
+  [[nodiscard]] bool hasSources() const { return sources_ > 0; }
+  [[nodiscard]] std::uint64_t expansions() const { return dijkstra_.expansions(); }
+  void expandAll() { dijkstra_.expandAll(); }
+
+ private:
+  GridDijkstra dijkstra_;
+  std::vector<float> weights_;
+  double scale_ = 1.0;
+  int sources_ = 0;
+};
+
+/// The plain lattice as a graph for AraStar: states (x, y, heading), successors by the motion
+/// table, edge cost = motionCost, heuristic from a TimeHeuristic, goal region = lattice points
+/// within `tolerance` of the goal (and within `heading_tolerance` of its heading unless that is
+/// pi or more).
+class PlainLatticeGraph {
+ public:
+  PlainLatticeGraph(const LatticeFrame& frame, const LatticeMapData& data, TimeHeuristic& heuristic,
+                    const Pose2& goal, double tolerance, double heading_tolerance)
+      : frame_(frame),
+        data_(data),
+        heuristic_(heuristic),
+        goal_(goal),
+        tolerance_(tolerance),
+        heading_tolerance_(heading_tolerance) {}
+
+  [[nodiscard]] std::size_t numStates() const { return frame_.numStates(); }
+  double heuristic(std::uint32_t s) {
+    const CellIndex c = frame_.cell(s);
+    return heuristic_.at(c.i, c.j);
+  }
+  [[nodiscard]] bool isGoal(std::uint32_t s) const {
+    const CellIndex c = frame_.cell(s);
+    if ((data_.map().cellCenter(c.i, c.j) - goal_.position()).norm() > tolerance_) return false;
+    return heading_tolerance_ >= 3.14159 ||
+           angleDistance(HeadingSet::angle(frame_.heading(s)), goal_.yaw) <= heading_tolerance_;
+  }
+  template <class F>
+  void forEachSuccessor(std::uint32_t s, F&& f) {
+    const int k = frame_.heading(s);
+    const int lx = frame_.lx(s);
+    const int ly = frame_.ly(s);
+    const CellIndex c = frame_.cell(s);
+    const auto& motions = data_.motions().forHeading(k);
+    for (std::size_t m = 0; m < motions.size(); ++m) {
+      const Motion& mo = motions[m];
+      const int nx = lx + mo.dx;
+      const int ny = ly + mo.dy;
+      if (!frame_.contains(nx, ny)) continue;
+      const double cost = data_.motionCost(mo, m, k, c.i, c.j);
+      if (cost < std::numeric_limits<double>::infinity()) f(frame_.id(nx, ny, mo.end_heading), cost);
+    }
+  }
+
+ private:
+  const LatticeFrame& frame_;
+  const LatticeMapData& data_;
+  TimeHeuristic& heuristic_;
+  Pose2 goal_;
+  double tolerance_;
+  double heading_tolerance_;
+};
+
+/// 8-connected grid paths are up to 1.0824 x longer than straight lines (at 22.5 degrees):
+/// dividing by it makes the grid heuristic a lower bound for motions in any direction.
+inline constexpr double kOctileAdmissibleScale = 1.0 / 1.0823922002923940;
+
+/// For each consecutive pair of states on a path, the index of the motion that joins them (in
+/// the motion table of the first state's heading).
+[[nodiscard]] std::vector<std::size_t> motionsAlong(const LatticeFrame& frame, const MotionTable& motions,
+                                                    const std::vector<std::uint32_t>& states);
+
+/// The poses of a path of lattice states joined by motions, in world coordinates, with arc
+/// length and curvature from the primitives. `motion_of[k]` is the motion index from state k to
+/// k + 1 in the motion table of state k's heading.
+[[nodiscard]] Trajectory assembleLatticePath(const CostMap& map, const LatticeFrame& frame,
+                                             const MotionTable& motions,
+                                             const std::vector<std::uint32_t>& states,
+                                             const std::vector<std::size_t>& motion_of);
+
+}  // namespace tseasl

@@ -1,0 +1,169 @@
+#include "tseasl/core/lattice_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tseasl {
+
+LatticeFrame LatticeFrame::anchoredAt(const CostMap& map, int step, CellIndex anchor) {
+  LatticeFrame f;
+  f.step = step;
+  f.origin_i = ((anchor.i % step) + step) % step;
+  f.origin_j = ((anchor.j % step) + step) % step;
+  f.width = std::max(0, (map.width() - f.origin_i + step - 1) / step);
+  f.height = std::max(0, (map.height() - f.origin_j + step - 1) / step);
+  return f;
+}
+
+LatticeMapData::LatticeMapData(std::shared_ptr<const CostMap> map, const RobotModel& robot,
+                               const UnknownCellPolicy& policy, const MotionTable& motions)
+    : checker_(std::move(map), robot, policy),
+      motions_(motions),
+      surely_free_(static_cast<float>(checker_.surelyFreeDistance())),
+      surely_colliding_(static_cast<float>(checker_.surelyCollidingDistance())) {
+  for (int c = 0; c < 256; ++c) {
+    const double v = robot.terrainSpeed(static_cast<std::uint8_t>(c), policy);
+    inv_speed_[static_cast<std::size_t>(c)] =
+        v > 0.0 ? static_cast<float>(1.0 / v) : std::numeric_limits<float>::infinity();
+  }
+  const int w = checker_.map().width();
+  for (int k = 0; k < kNumHeadings; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    for (const auto& m : motions.forHeading(k)) {
+      std::vector<std::int32_t> samples;
+      samples.reserve(m.samples.size());
+      for (const auto& s : m.samples) samples.push_back(s.di + s.dj * w);
+      sample_offsets_[ku].push_back(std::move(samples));
+      std::vector<std::int32_t> swath;
+      swath.reserve(m.swath.size());
+      for (const auto& c : m.swath) swath.push_back(c.i + c.j * w);
+      swath_offsets_[ku].push_back(std::move(swath));
+    }
+    for (const auto& c : motions.startFootprint(k)) start_offsets_[ku].push_back(c.i + c.j * w);
+  }
+}
+
+double LatticeMapData::motionCost(const Motion& m, std::size_t motion_index, int heading, int i,
+                                  int j) const {
+  const CostMap& map = checker_.map();
+  if (i + m.min_di < 0 || j + m.min_dj < 0 || i + m.max_di >= map.width() || j + m.max_dj >= map.height()) {
+    return std::numeric_limits<double>::infinity();
+  }
+  const auto base = static_cast<std::ptrdiff_t>(map.index(i, j));
+  const std::uint8_t* cells = map.cells().data() + base;
+  const float* dist = checker_.distanceField().data().data() + base;
+  const auto& offsets = sample_offsets_[static_cast<std::size_t>(heading)][motion_index];
+  float cost = 0.0F;
+  float min_dist = std::numeric_limits<float>::infinity();
+  for (std::size_t s = 0; s < offsets.size(); ++s) {
+    const std::int32_t off = offsets[s];
+    const float inv = inv_speed_[cells[off]];
+    cost += m.samples[s].ds * std::max(m.samples[s].inv_curvature_cap, inv);
+    min_dist = std::min(min_dist, dist[off]);
+  }
+  if (!std::isfinite(cost) || min_dist < surely_colliding_) return std::numeric_limits<double>::infinity();
+  if (min_dist < surely_free_) {
+    const auto& policy = checker_.policy();
+    for (const std::int32_t off : swath_offsets_[static_cast<std::size_t>(heading)][motion_index]) {
+      if (policy.effective(cells[off]) == cost::kLethal) return std::numeric_limits<double>::infinity();
+    }
+  }
+  return static_cast<double>(cost);
+}
+
+bool LatticeMapData::latticePoseBlocked(int heading, int i, int j) const {
+  const CostMap& map = checker_.map();
+  if (!map.inBounds(i, j)) return true;
+  const float d = checker_.distanceField().at(i, j);
+  if (d < surely_colliding_) return true;
+  const auto& policy = checker_.policy();
+  for (const auto& c : motions_.startFootprint(heading)) {
+    const int ci = i + c.i;
+    const int cj = j + c.j;
+    if (!map.inBounds(ci, cj) || policy.effective(map.at(ci, cj)) == cost::kLethal) return true;
+  }
+  return false;
+}
+
+void TimeHeuristic::reset(const LatticeMapData& data, const Vec2& goal, double goal_tolerance, double scale) {
+  const CostMap& map = data.map();
+  const auto& df = data.checker().distanceField();
+  const auto blocked_below = static_cast<float>(data.checker().surelyCollidingDistance());
+  const auto r = static_cast<float>(map.resolution());
+  weights_.resize(map.cells().size());
+  for (int j = 0; j < map.height(); ++j) {
+    for (int i = 0; i < map.width(); ++i) {
+      const std::size_t idx = map.index(i, j);
+      weights_[idx] = df.at(i, j) < blocked_below ? std::numeric_limits<float>::infinity()
+                                                  : r * data.invTerrainSpeed(map.cells()[idx]);
+    }
+  }
+  // Corner cutting allowed: a continuous motion may pass diagonally between two blocked cells.
+  dijkstra_.reset(map.width(), map.height(), weights_, true);
+  scale_ = scale;
+  sources_ = 0;
+  const int reach = static_cast<int>(std::ceil(goal_tolerance / map.resolution())) + 1;
+  const CellIndex g = map.worldToCell(goal.x(), goal.y());
+  for (int j = g.j - reach; j <= g.j + reach; ++j) {
+    for (int i = g.i - reach; i <= g.i + reach; ++i) {
+      if (!map.inBounds(i, j) || !std::isfinite(weights_[map.index(i, j)])) continue;
+      if ((map.cellCenter(i, j) - goal).norm() <= goal_tolerance) {
+        dijkstra_.addSource(i, j);
+        ++sources_;
+      }
+    }
+  }
+}
+
+std::vector<std::size_t> motionsAlong(const LatticeFrame& frame, const MotionTable& motions,
+                                      const std::vector<std::uint32_t>& states) {
+  std::vector<std::size_t> out;
+  for (std::size_t k = 0; k + 1 < states.size(); ++k) {
+    const auto from = states[k];
+    const auto to = states[k + 1];
+    const auto& list = motions.forHeading(frame.heading(from));
+    for (std::size_t m = 0; m < list.size(); ++m) {
+      if (frame.lx(from) + list[m].dx == frame.lx(to) && frame.ly(from) + list[m].dy == frame.ly(to) &&
+          list[m].end_heading == frame.heading(to)) {
+        out.push_back(m);
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+Trajectory assembleLatticePath(const CostMap& map, const LatticeFrame& frame, const MotionTable& motions,
+                               const std::vector<std::uint32_t>& states,
+                               const std::vector<std::size_t>& motion_of) {
+  Trajectory traj;
+  if (states.empty()) return traj;
+  auto pushPoint = [&traj](const Vec2& at, const Primitive::Sample& p, double s0) {
+    TrajectoryPoint q;
+    q.x = at.x() + p.pose.x;
+    q.y = at.y() + p.pose.y;
+    q.yaw = p.pose.yaw;
+    q.kappa = p.kappa;
+    q.s = s0 + p.s;
+    traj.points.push_back(q);
+  };
+  const CellIndex c0 = frame.cell(states.front());
+  const Vec2 origin0 = map.cellCenter(c0.i, c0.j);
+  TrajectoryPoint first;
+  first.x = origin0.x();
+  first.y = origin0.y();
+  first.yaw = HeadingSet::angle(frame.heading(states.front()));
+  traj.points.push_back(first);
+  double s = 0.0;
+  for (std::size_t k = 0; k + 1 < states.size(); ++k) {
+    const int heading = frame.heading(states[k]);
+    const Motion& m = motions.forHeading(heading)[motion_of[k]];
+    const CellIndex c = frame.cell(states[k]);
+    const Vec2 at = map.cellCenter(c.i, c.j);
+    for (std::size_t p = 1; p < m.poses.size(); ++p) pushPoint(at, m.poses[p], s);
+    s += m.length;
+  }
+  return traj;
+}
+
+}  // namespace tseasl

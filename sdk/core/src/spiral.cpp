@@ -1,0 +1,108 @@
+#include "tseasl/core/spiral.hpp"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+
+namespace tseasl {
+
+namespace {
+struct Coefficients {
+  double a, b, c, d;
+};
+Coefficients coefficients(const CubicSpiral& sp) {
+  const double s = sp.sf;
+  return {sp.k0, -(11.0 * sp.k0 - 18.0 * sp.p1 + 9.0 * sp.p2 - 2.0 * sp.kf) / (2.0 * s),
+          9.0 * (2.0 * sp.k0 - 5.0 * sp.p1 + 4.0 * sp.p2 - sp.kf) / (2.0 * s * s),
+          -9.0 * (sp.k0 - 3.0 * sp.p1 + 3.0 * sp.p2 - sp.kf) / (2.0 * s * s * s)};
+}
+}  // namespace
+
+double CubicSpiral::curvature(double s) const {
+  const auto [a, b, c, d] = coefficients(*this);
+  return a + s * (b + s * (c + s * d));
+}
+
+double CubicSpiral::heading(double s) const {
+  const auto [a, b, c, d] = coefficients(*this);
+  return s * (a + s * (b / 2.0 + s * (c / 3.0 + s * d / 4.0)));
+}
+
+Pose2 CubicSpiral::pose(double s, int steps) const {
+  // Composite Simpson's rule over [0, s] for x = int cos(theta), y = int sin(theta).
+  const int n = steps + (steps % 2);
+  const double h = s / n;
+  double x = 0.0;
+  double y = 0.0;
+  for (int k = 0; k <= n; ++k) {
+    const double w = (k == 0 || k == n) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
+    const double th = heading(k * h);
+    x += w * std::cos(th);
+    y += w * std::sin(th);
+  }
+  return {x * h / 3.0, y * h / 3.0, heading(s)};
+}
+
+std::vector<CubicSpiral::Sample> CubicSpiral::sample(int count) const {
+  std::vector<Sample> out;
+  out.reserve(static_cast<std::size_t>(count) + 1);
+  for (int k = 0; k <= count; ++k) {
+    const double s = sf * k / count;
+    out.push_back({pose(s, 64), curvature(s), s});
+  }
+  return out;
+}
+
+std::optional<CubicSpiral> solveSpiral(double x, double y, double yaw, double k0, double kf) {
+  const double dist = std::hypot(x, y);
+  if (dist < 1e-9) return std::nullopt;
+  const double dth = normalizeAngle(yaw);
+  CubicSpiral sp;
+  sp.k0 = k0;
+  sp.kf = kf;
+  sp.sf = dist * (dth * dth / 5.0 + 1.0) + 2.0 * std::abs(dth) / 5.0;
+  sp.p1 = sp.p2 = dth / sp.sf;
+  auto residual = [&](const CubicSpiral& c) {
+    const Pose2 p = c.pose(c.sf);
+    return Eigen::Vector3d(p.x - x, p.y - y, normalizeAngle(p.yaw - dth));
+  };
+  Eigen::Vector3d r = residual(sp);
+  for (int iter = 0; iter < 60; ++iter) {
+    if (std::abs(r.x()) < 1e-7 && std::abs(r.y()) < 1e-7 && std::abs(r.z()) < 1e-7) {
+      return sp.sf > 0.0 ? std::optional<CubicSpiral>(sp) : std::nullopt;
+    }
+    Eigen::Matrix3d jac;
+    constexpr double kH = 1e-6;
+    for (int col = 0; col < 3; ++col) {
+      CubicSpiral q = sp;
+      double* param = col == 0 ? &q.p1 : (col == 1 ? &q.p2 : &q.sf);
+      *param += kH;
+      jac.col(col) = (residual(q) - r) / kH;
+    }
+    const Eigen::Vector3d step = jac.fullPivLu().solve(-r);
+    if (!step.allFinite()) return std::nullopt;
+    // Damped step: halve until the residual shrinks.
+    double scale = 1.0;
+    bool improved = false;
+    for (int tries = 0; tries < 12; ++tries) {
+      CubicSpiral q = sp;
+      q.p1 += scale * step.x();
+      q.p2 += scale * step.y();
+      q.sf += scale * step.z();
+      if (q.sf > 1e-6) {
+        const Eigen::Vector3d rq = residual(q);
+        if (rq.norm() < r.norm()) {
+          sp = q;
+          r = rq;
+          improved = true;
+          break;
+        }
+      }
+      scale *= 0.5;
+    }
+    if (!improved) return std::nullopt;
+  }
+  return std::nullopt;
+}
+
+}  // namespace tseasl

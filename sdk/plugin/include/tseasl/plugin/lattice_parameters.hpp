@@ -1,0 +1,38 @@
+#pragma once
+// Parameters every lattice search space shares (lattice geometry, ARA*'s schedule, budgets, goal
+// region, unknown cells), described once so that plugins declare and parse them the same way.
+
+#include "tseasl/core/ara_star.hpp"
+#include "tseasl/core/costmap.hpp"
+#include "tseasl/core/lattice.hpp"
+#include "tseasl/plugin/parameters.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+namespace tseasl::plugin {
+
+struct LatticeSettings {
+  ControlSetOptions controls;
+  SearchOptions search;
+  double time_budget_ms = 1000.0;
+  std::uint64_t max_expansions = 0;  ///< 0: no cap
+  double goal_tolerance = 1.0;
+  double goal_heading_tolerance = 3.1416;
+  UnknownCellPolicy unknown;
+  bool admissible_heuristic = true;
+  double precompute_resolution = 0.2;  ///< 0: none
+
+  /// The caller's stop condition tightened by the time budget and the expansion cap.
+  [[nodiscard]] StopCondition stopFor(const StopCondition& caller) const;
+};
+
+/// Descriptions of the shared lattice parameters.
+[[nodiscard]] std::vector<ParameterDescription> latticeParameterDescriptions();
+/// Parses validated values (ResolvedParameters over latticeParameterDescriptions() and any
+/// plugin-specific ones). The robot provides the turning radius. Error when inconsistent.
+[[nodiscard]] LatticeSettings parseLatticeSettings(const ResolvedParameters& values,
+                                                   double min_turning_radius);
+
+}  // namespace tseasl::plugin

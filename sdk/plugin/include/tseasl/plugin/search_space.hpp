@@ -1,0 +1,92 @@
+#pragma once
+// The search-space plugin interface: plans t_now on a cost map and evaluates a given path.
+//
+// Manager / context split: a SearchSpace is loaded and configured once per configuration entry
+// and robot model (precomputing control sets, swaths, lookup tables, shared read-only); every
+// robot session gets its own SearchContext (search scratch memory, caches of the session's map).
+// Nothing mutable is shared between contexts, so contexts of one manager may run concurrently.
+//
+// No exception leaves these methods: failures are Status values (see status.hpp).
+
+#include "tseasl/core/ara_star.hpp"
+#include "tseasl/core/costmap.hpp"
+#include "tseasl/core/evaluation.hpp"
+#include "tseasl/core/robot_model.hpp"
+#include "tseasl/core/stop_condition.hpp"
+#include "tseasl/core/trajectory.hpp"
+#include "tseasl/plugin/parameters.hpp"
+#include "tseasl/plugin/status.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tseasl::plugin {
+
+struct PlanRequest {
+  std::shared_ptr<const CostMap> map;  ///< immutable; contexts may cache by pointer
+  RobotState start;                    ///< map frame
+  Pose2 goal;                          ///< map frame; reached within the plugin's goal tolerance
+  bool record_search_sets = false;     ///< fill PlanResult::open_nodes / closed_nodes
+};
+
+struct PlanResult {
+  bool found = false;
+  Trajectory trajectory;                 ///< timed with the full velocity profile, start speed to rest
+  double cost = 0.0;                     ///< duration of `trajectory` in seconds (the comparison cost)
+  std::vector<SolutionStats> solutions;  ///< ARA*'s anytime solutions, in order
+  double final_eps = 0.0;                ///< bound proven for the best solution (+inf: none)
+  StopReason stop = StopReason::kNone;   ///< why the search ended early, kNone if it completed
+  bool no_path = false;                  ///< the search space was exhausted without a path
+  std::uint64_t expansions = 0;
+  double heuristic_ms = 0.0;       ///< heuristic work done during the plan
+  double first_solution_ms = 0.0;  ///< from the start of plan() to the first solution
+  double planning_ms = 0.0;        ///< the whole plan() call
+  std::vector<Vec2> open_nodes;    ///< world positions, when requested
+  std::vector<Vec2> closed_nodes;
+};
+
+struct EvaluateRequest {
+  std::shared_ptr<const CostMap> map;
+  Trajectory path;           ///< geometry (x, y, yaw, kappa, s); speeds and times are recomputed
+  double start_speed = 0.0;  ///< m/s at the path's first point
+};
+
+class SearchContext {
+ public:
+  virtual ~SearchContext() = default;
+  SearchContext() = default;
+  SearchContext(const SearchContext&) = delete;
+  SearchContext& operator=(const SearchContext&) = delete;
+
+  /// Plans from request.start to request.goal. OK with found = false when there is no path or the
+  /// stop condition fired before the first solution (see no_path and stop); INVALID_ARGUMENT for
+  /// a malformed request (no map, start or goal off the map, in collision, not finite).
+  virtual Status plan(const PlanRequest& request, const StopCondition& stop, PlanResult& result) = 0;
+
+  /// Re-times a given path on a map from the start speed to rest at its end, and finds its first
+  /// colliding sample (section 4 of ALGORITHMS.md), with the same robot model and cost model the
+  /// context plans with, so that costs are comparable.
+  virtual Status evaluate(const EvaluateRequest& request, PathEvaluation& result) = 0;
+
+  /// Forgets cached per-map data; the next plan starts fresh.
+  virtual void reset() = 0;
+};
+
+class SearchSpace {
+ public:
+  virtual ~SearchSpace() = default;
+  SearchSpace() = default;
+  SearchSpace(const SearchSpace&) = delete;
+  SearchSpace& operator=(const SearchSpace&) = delete;
+
+  /// The plugin type name (the `plugin:` value in a configuration).
+  [[nodiscard]] virtual std::string typeName() const = 0;
+  [[nodiscard]] virtual std::vector<ParameterDescription> describeParameters() const = 0;
+  /// Validates and applies parameters for a robot; precomputes shared tables. May be called once.
+  virtual Status configure(const RobotModel& robot, const ParameterMap& parameters) = 0;
+  /// A new context for one session. FAILED_PRECONDITION before configure().
+  virtual Status createContext(std::unique_ptr<SearchContext>& context) const = 0;
+};
+
+}  // namespace tseasl::plugin

@@ -1,0 +1,25 @@
+include(GoogleTest)
+
+# Real data from outside the project (../shared/data beside the checkout), read in place.
+set(TSEASL_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "External maps and scenarios")
+
+add_library(tseasl_test_support INTERFACE)
+target_include_directories(tseasl_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(tseasl_test_support INTERFACE
+  TSEASL_SHARED_DATA_DIR="${TSEASL_SHARED_DATA_DIR}"
+  TSEASL_PLUGIN_DIR="${TSEASL_PLUGIN_OUTPUT_DIR}"
+  TSEASL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins"
+  TSEASL_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+  TSEASL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(tseasl_test_support INTERFACE GTest::gtest GTest::gtest_main)
+
+function(tseasl_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE tseasl_test_support ${ARG_LIBS})
+  target_link_libraries(${name} PRIVATE tseasl_test_compile_options)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+add_subdirectory(unit)
+add_subdirectory(plugins)

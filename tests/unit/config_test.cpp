@@ -1,0 +1,74 @@
+#include "tseasl/host/config.hpp"
+
+#include <gtest/gtest.h>
+
+namespace tseasl::host {
+namespace {
+
+Config parse(const std::string& text, std::vector<std::string>& errors) {
+  return parseConfig(YAML::Load(text), "/base", errors);
+}
+
+bool mentions(const std::vector<std::string>& errors, const std::string& needle) {
+  for (const auto& e : errors) {
+    if (e.find(needle) != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(Config, ParsesPluginsRobotsAndProfiles) {
+  std::vector<std::string> errors;
+  const Config c = parse(R"(
+plugin_dirs: [plugins, /abs]
+robots:
+  warthog: {max_speed: 2.5, footprint: [[0.5, 0.4], [0.5, -0.4], [-0.5, -0.4], [-0.5, 0.4]]}
+search_spaces:
+  lattice: {plugin: state_lattice, lattice_spacing: 1.0, headings: 16, unknown_policy: lethal, eps_schedule: [3, 1]}
+arbiters:
+  baseline: {plugin: passthrough}
+profiles:
+  default: {search_space: lattice, arbiter: baseline, robot: warthog}
+)",
+                         errors);
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  ASSERT_EQ(c.plugin_dirs.size(), 2U);
+  EXPECT_EQ(c.plugin_dirs[0], std::filesystem::path("/base/plugins"));
+  EXPECT_DOUBLE_EQ(c.robots.at("warthog").max_speed, 2.5);
+  EXPECT_DOUBLE_EQ(c.robots.at("warthog").max_accel, RobotModel::warthog().max_accel);
+  const auto& lattice = c.search_spaces.at("lattice");
+  EXPECT_EQ(lattice.type, "state_lattice");
+  EXPECT_EQ(std::get<double>(lattice.parameters.at("lattice_spacing")), 1.0);
+  EXPECT_EQ(std::get<std::int64_t>(lattice.parameters.at("headings")), 16);
+  EXPECT_EQ(std::get<std::string>(lattice.parameters.at("unknown_policy")), "lethal");
+  EXPECT_EQ(std::get<std::vector<double>>(lattice.parameters.at("eps_schedule")).size(), 2U);
+  EXPECT_EQ(c.profiles.at("default").search_space, "lattice");
+}
+
+TEST(Config, NamesEveryProblemWithItsKeyPath) {
+  std::vector<std::string> errors;
+  (void)parse(R"(
+robots:
+  bot: {max_speed: -1, wheels: 4}
+search_spaces:
+  lattice: {lattice_spacing: 1.0}
+profiles:
+  p: {search_space: nope, arbiter: missing, robot: bot}
+extra: 1
+)",
+              errors);
+  EXPECT_TRUE(mentions(errors, "robots.bot.wheels: unknown key"));
+  EXPECT_TRUE(mentions(errors, "robots.bot: max_speed must be a positive number"));
+  EXPECT_TRUE(mentions(errors, "search_spaces.lattice: missing 'plugin'"));
+  EXPECT_TRUE(mentions(errors, "profiles.p.search_space: unknown id 'nope'"));
+  EXPECT_TRUE(mentions(errors, "profiles.p.arbiter: unknown id 'missing'"));
+  EXPECT_TRUE(mentions(errors, "extra: unknown key"));
+}
+
+TEST(Config, MissingAndMalformedFiles) {
+  std::vector<std::string> errors;
+  (void)loadConfigFile("/nonexistent/tseasl.yaml", errors);
+  EXPECT_TRUE(mentions(errors, "no such file"));
+}
+
+}  // namespace
+}  // namespace tseasl::host

@@ -1,0 +1,204 @@
+// Grid Dijkstra, ARA*, and ARA* on the lattice against an exhaustive Dijkstra of the same graph.
+#include "test_support.hpp"
+#include "tseasl/core/ara_star.hpp"
+#include "tseasl/core/grid_dijkstra.hpp"
+#include "tseasl/core/lattice_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+namespace tseasl {
+namespace {
+
+TEST(GridDijkstra, OctileDistancesWithoutCornerCutting) {
+  const int w = 10;
+  const int h = 10;
+  std::vector<float> weights(static_cast<std::size_t>(w * h), 1.0F);
+  GridDijkstra d;
+  d.reset(w, h, weights);
+  d.addSource(0, 0);
+  EXPECT_DOUBLE_EQ(d.value(3, 0), 3.0);
+  EXPECT_NEAR(d.value(4, 2), 2.0 + 2.0 * std::numbers::sqrt2, 1e-5);
+  // Block (1, 0) and (0, 1): without corner cutting (1, 1) is unreachable from (0, 0).
+  weights[1] = GridDijkstra::kInfinity;
+  weights[static_cast<std::size_t>(w)] = GridDijkstra::kInfinity;
+  d.reset(w, h, weights);
+  d.addSource(0, 0);
+  EXPECT_TRUE(std::isinf(d.value(1, 1)));
+  d.reset(w, h, weights, true);
+  d.addSource(0, 0);
+  EXPECT_NEAR(d.value(1, 1), std::numbers::sqrt2, 1e-6);
+}
+
+TEST(GridDijkstra, LazyValuesEqualTheFullExpansion) {
+  std::mt19937 rng(5);
+  const int w = 60;
+  const int h = 40;
+  std::vector<float> weights(static_cast<std::size_t>(w * h));
+  for (auto& x : weights)
+    x = rng() % 7 == 0 ? GridDijkstra::kInfinity : 0.5F + static_cast<float>(rng() % 100) / 50.0F;
+  weights[0] = 1.0F;
+  GridDijkstra full;
+  full.reset(w, h, weights);
+  full.addSource(0, 0);
+  full.expandAll();
+  GridDijkstra lazy;
+  lazy.reset(w, h, weights);
+  lazy.addSource(0, 0);
+  for (int k = 0; k < 300; ++k) {
+    const int i = static_cast<int>(rng() % w);
+    const int j = static_cast<int>(rng() % h);
+    const double a = lazy.value(i, j);
+    const double b = full.value(i, j);
+    if (std::isinf(b)) {
+      EXPECT_TRUE(std::isinf(a));
+    } else {
+      EXPECT_DOUBLE_EQ(a, b);
+    }
+  }
+}
+
+/// A 4-connected grid with unit costs and a Manhattan heuristic, for the generic ARA* tests.
+struct GridGraph {
+  int w, h;
+  std::vector<bool> blocked;
+  int goal;
+  [[nodiscard]] std::size_t numStates() const { return static_cast<std::size_t>(w * h); }
+  double heuristic(std::uint32_t s) const {
+    const int x = static_cast<int>(s) % w;
+    const int y = static_cast<int>(s) / w;
+    return std::abs(x - goal % w) + std::abs(y - goal / w);
+  }
+  [[nodiscard]] bool isGoal(std::uint32_t s) const { return static_cast<int>(s) == goal; }
+  template <class F>
+  void forEachSuccessor(std::uint32_t s, F&& f) const {
+    const int x = static_cast<int>(s) % w;
+    const int y = static_cast<int>(s) / w;
+    const int dx[4] = {1, -1, 0, 0};
+    const int dy[4] = {0, 0, 1, -1};
+    for (int k = 0; k < 4; ++k) {
+      const int nx = x + dx[k];
+      const int ny = y + dy[k];
+      if (nx < 0 || ny < 0 || nx >= w || ny >= h || blocked[static_cast<std::size_t>(ny * w + nx)]) continue;
+      f(static_cast<std::uint32_t>(ny * w + nx), 1.0 + 0.01 * ((nx * 7 + ny * 3) % 5));
+    }
+  }
+};
+
+GridGraph randomGrid(unsigned seed) {
+  std::mt19937 rng(seed);
+  GridGraph g{50, 50, std::vector<bool>(2500, false), 49 * 50 + 49};
+  for (int k = 0; k < 700; ++k) g.blocked[rng() % 2500] = true;
+  g.blocked[0] = false;
+  g.blocked[static_cast<std::size_t>(g.goal)] = false;
+  return g;
+}
+
+TEST(AraStar, AnytimeSolutionsImproveWithinTheirBounds) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    GridGraph g = randomGrid(seed);
+    AraStar ara;
+    const SearchResult optimal = ara.search(g, 0, {1.0, 0.5, 1.0, true}, {});
+    const SearchResult anytime = ara.search(g, 0, {4.0, 0.5, 1.0, true}, {});
+    ASSERT_EQ(optimal.found, anytime.found);
+    if (!optimal.found) {
+      EXPECT_TRUE(optimal.exhausted);
+      continue;
+    }
+    EXPECT_NEAR(anytime.cost, optimal.cost, 1e-9);
+    double last = std::numeric_limits<double>::infinity();
+    for (const auto& s : anytime.solutions) {
+      EXPECT_LT(s.cost, last);
+      EXPECT_LE(s.cost, s.eps * optimal.cost + 1e-9);
+      last = s.cost;
+    }
+    EXPECT_EQ(anytime.final_eps, 1.0);
+    EXPECT_EQ(anytime.stop, StopReason::kNone);
+    // The path is connected and starts and ends where it should.
+    EXPECT_EQ(anytime.path.front(), 0U);
+    EXPECT_EQ(anytime.path.back(), static_cast<std::uint32_t>(g.goal));
+  }
+}
+
+TEST(AraStar, StopsOnCancelDeadlineAndExpansionCapKeepingTheBestSoFar) {
+  GridGraph g = randomGrid(3);
+  AraStar ara;
+  std::atomic<bool> cancel{true};
+  StopCondition cancelled;
+  cancelled.cancel = &cancel;
+  const SearchResult c = ara.search(g, 0, {3.0, 0.5, 1.0, true}, cancelled);
+  EXPECT_EQ(c.stop, StopReason::kCancelled);
+  EXPECT_FALSE(c.found);
+  EXPECT_EQ(c.expansions, 0U);
+  const SearchResult past =
+      ara.search(g, 0, {3.0, 0.5, 1.0, true}, StopCondition::after(std::chrono::nanoseconds(0)));
+  EXPECT_EQ(past.stop, StopReason::kDeadline);
+  // A cap between the first solution and the optimum keeps the first solution.
+  const SearchResult full = ara.search(g, 0, {3.0, 0.5, 1.0, true}, {});
+  ASSERT_TRUE(full.found);
+  ASSERT_GE(full.solutions.size(), 1U);
+  StopCondition cap;
+  cap.max_expansions = full.solutions.front().expansions + 1;
+  const SearchResult capped = ara.search(g, 0, {3.0, 0.5, 1.0, true}, cap);
+  EXPECT_TRUE(capped.found);
+  EXPECT_EQ(capped.stop, StopReason::kExpansionLimit);
+  EXPECT_GE(capped.cost, full.cost - 1e-12);
+}
+
+/// The lattice graph with h = 0: ARA* at eps = 1 is then plain Dijkstra.
+struct ZeroHeuristic {
+  PlainLatticeGraph& g;
+  [[nodiscard]] std::size_t numStates() const { return g.numStates(); }
+  double heuristic(std::uint32_t) const { return 0.0; }
+  [[nodiscard]] bool isGoal(std::uint32_t s) const { return g.isGoal(s); }
+  template <class F>
+  void forEachSuccessor(std::uint32_t s, F&& f) {
+    g.forEachSuccessor(s, std::forward<F>(f));
+  }
+};
+
+TEST(LatticeSearch, AraStarAtEpsOneEqualsExhaustiveDijkstra) {
+  ControlSetOptions o;
+  const ControlSet controls = ControlSet::generate(o);
+  const RobotModel robot = RobotModel::warthog();
+  const MotionTable table(controls, robot, 0.2);
+  int compared = 0;
+  for (unsigned seed = 1; seed <= 8; ++seed) {
+    std::mt19937 rng(seed);
+    CostMap map = test::emptyMap(100, 100, 0.2);
+    for (int k = 0; k < 8; ++k) {
+      const double x = 4.0 + (rng() % 120) / 10.0;
+      const double y = 4.0 + (rng() % 120) / 10.0;
+      test::fillBox(map, x, y, x + 0.6 + (rng() % 10) / 10.0, y + 0.6 + (rng() % 10) / 10.0, cost::kLethal);
+    }
+    test::fillBox(map, 8.0, 0.0, 12.0, 20.0, static_cast<std::uint8_t>(60 + seed * 10));  // a slow band
+    auto shared = std::make_shared<const CostMap>(map);
+    const LatticeMapData data(shared, robot, UnknownCellPolicy{}, table);
+    const Pose2 goal{17.0, 16.0, 0.0};
+    const CellIndex start_cell = map.worldToCell(2.1, 2.1);
+    if (data.latticePoseBlocked(0, start_cell.i, start_cell.j) || data.checker().inCollision(goal)) continue;
+    const LatticeFrame frame = LatticeFrame::anchoredAt(map, 5, start_cell);
+    const std::uint32_t start =
+        frame.id((start_cell.i - frame.origin_i) / 5, (start_cell.j - frame.origin_j) / 5, 0);
+    TimeHeuristic h;
+    h.reset(data, goal.position(), 0.8, kOctileAdmissibleScale);
+    PlainLatticeGraph graph(frame, data, h, goal, 0.8, 4.0);
+    AraStar ara;
+    const SearchResult astar = ara.search(graph, start, {3.0, 0.5, 1.0, true}, {});
+    ZeroHeuristic zero{graph};
+    AraStar dij;
+    const SearchResult dijkstra = dij.search(zero, start, {1.0, 0.5, 1.0, true}, {});
+    ASSERT_EQ(astar.found, dijkstra.found) << "seed " << seed;
+    if (!dijkstra.found) continue;
+    ++compared;
+    EXPECT_NEAR(astar.cost, dijkstra.cost, 1e-6) << "seed " << seed;
+    EXPECT_LT(astar.expansions, dijkstra.expansions);
+  }
+  EXPECT_GE(compared, 5);
+}
+
+}  // namespace
+}  // namespace tseasl
