@@ -1,0 +1,15 @@
+# Google Benchmark suites. Each writes JSON with --benchmark_out=FILE --benchmark_out_format=json;
+# scripts/bench.sh runs them all and keeps the results in bench/results/.
+set(TSEASL_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "External maps and scenarios")
+function(tseasl_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE TSEASL_SHARED_DATA_DIR="${TSEASL_SHARED_DATA_DIR}"
+    TSEASL_PLUGIN_DIR="${TSEASL_PLUGIN_OUTPUT_DIR}")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE tseasl_test_compile_options)
+endfunction()
+
+tseasl_add_benchmark(tseasl_lattice_bench SOURCES lattice_bench.cpp LIBS tseasl_plugin_host)
+add_dependencies(tseasl_lattice_bench tseasl_state_lattice)

@@ -1,0 +1,82 @@
+#pragma once
+// Fixed, seeded benchmark scenarios shared by the bench suites: Nav2's 100by100_10 forest
+// (../shared/data) resampled to 0.2 m, and a query set of start / goal pairs 60-120 m apart whose
+// Warthog footprints are free, drawn from a fixed seed.
+
+#include "tseasl/core/evaluation.hpp"
+#include "tseasl/core/forest.hpp"
+#include "tseasl/core/grid_dijkstra.hpp"
+#include "tseasl/core/map_io.hpp"
+#include "tseasl/core/map_ops.hpp"
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace tseasl::bench {
+
+struct Query {
+  Pose2 start;
+  Pose2 goal;
+};
+
+inline std::shared_ptr<const CostMap> nav2Forest(const std::string& name, double resolution = 0.2) {
+  const CostMap raw = loadRosMap(std::string(TSEASL_SHARED_DATA_DIR) + "/ros_maps/" + name + ".yaml");
+  return std::make_shared<const CostMap>(resampleConservative(raw, resolution));
+}
+
+/// `count` queries 60-120 m apart, start facing the goal, both footprints free, and solvable by a
+/// planner-independent rule: the 3 m straight ahead of the start are free (the lattices move
+/// forward only), and the goal is reachable from the start through cells whose clearance is at
+/// least the footprint's circumscribed radius.
+inline std::vector<Query> querySet(const std::shared_ptr<const CostMap>& map, std::size_t count,
+                                   std::uint64_t seed = 2024) {
+  const CollisionChecker checker(map, RobotModel::warthog(), UnknownCellPolicy{});
+  std::vector<float> open(map->cells().size());
+  const double clearance = RobotModel::warthog().circumscribedRadius();
+  for (int j = 0; j < map->height(); ++j) {
+    for (int i = 0; i < map->width(); ++i) {
+      open[map->index(i, j)] =
+          static_cast<double>(checker.distanceField().at(i, j)) >= clearance ? 1.0F : GridDijkstra::kInfinity;
+    }
+  }
+  GridDijkstra reach;
+  SeededRandom rng(seed);
+  std::vector<Query> out;
+  const double w = map->info().widthMetres();
+  const double h = map->info().heightMetres();
+  while (out.size() < count) {
+    const double sx = rng.uniform(3.0, w - 3.0);
+    const double sy = rng.uniform(3.0, h - 3.0);
+    const double gx = rng.uniform(3.0, w - 3.0);
+    const double gy = rng.uniform(3.0, h - 3.0);
+    const double d = std::hypot(gx - sx, gy - sy);
+    if (d < 60.0 || d > 120.0) continue;
+    const double yaw = std::atan2(gy - sy, gx - sx);
+    const Pose2 s{sx, sy, yaw};
+    const Pose2 g{gx, gy, yaw};
+    if (checker.inCollision(s) || checker.inCollision(g)) continue;
+    bool ahead_free = true;
+    for (double a = 0.1; a <= 3.0 && ahead_free; a += 0.1) {
+      ahead_free = !checker.inCollision({sx + a * std::cos(yaw), sy + a * std::sin(yaw), yaw});
+    }
+    if (!ahead_free) continue;
+    const CellIndex sc = map->worldToCell(sx, sy);
+    const CellIndex gc = map->worldToCell(gx, gy);
+    reach.reset(map->width(), map->height(), open);
+    reach.addSource(gc.i, gc.j);
+    if (!std::isfinite(reach.value(sc.i, sc.j))) continue;
+    out.push_back({s, g});
+  }
+  return out;
+}
+
+inline double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace tseasl::bench
