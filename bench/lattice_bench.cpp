@@ -84,7 +84,7 @@ void BM_SwathCheck(benchmark::State& state) {
     const auto& [i, j, k] = starts[idx++ % starts.size()];
     const auto& motions = table.forHeading(k);
     for (std::size_t m = 0; m < motions.size(); ++m) {
-      const double c = data.motionCost(motions[m], m, k, i, j);
+      const double c = data.motionCost(motions[m], i, j);
       blocked += std::isinf(c) ? 1 : 0;
       benchmark::DoNotOptimize(c);
       ++edges;

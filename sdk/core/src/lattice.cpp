@@ -252,67 +252,76 @@ MotionTable::MotionTable(const ControlSet& controls, const RobotModel& robot, do
     start_footprint_[static_cast<std::size_t>(k)] =
         footprintCells(robot.footprint, {0.0, 0.0, HeadingSet::angle(k)}, resolution);
   }
-  auto cellOf = [resolution](double v) { return static_cast<int>(std::floor(v / resolution + 0.5)); };
   for (int k = 0; k < kNumHeadings; ++k) {
-    const auto& start_cells = start_footprint_[static_cast<std::size_t>(k)];
     for (const auto& prim : controls.forHeading(k)) {
-      Motion m;
+      const int count = std::max(1, static_cast<int>(std::ceil(prim.length / (resolution * 0.5))));
+      Motion m = makeMotion(prim.sample(count, spacing), prim.length, robot, resolution);
       m.primitive = &prim;
       m.end_heading = prim.end_heading;
       m.dx = prim.dx;
       m.dy = prim.dy;
       m.end_di = prim.dx * cells_per_step_;
       m.end_dj = prim.dy * cells_per_step_;
-      m.length = prim.length;
-      const int count = std::max(1, static_cast<int>(std::ceil(prim.length / (resolution * 0.5))));
-      m.poses = prim.sample(count, spacing);
-      const double ds = prim.length / count;
-      // Union of the footprints along the motion in a flat local grid around the motion.
-      const int margin = static_cast<int>(std::ceil(robot.circumscribedRadius() / resolution)) + 2;
-      const int gi0 = std::min(0, m.end_di) - margin;
-      const int gj0 = std::min(0, m.end_dj) - margin;
-      const int gw =
-          std::abs(m.end_di) + 2 * margin + 1 + static_cast<int>(std::ceil(prim.length / resolution));
-      const int gh =
-          std::abs(m.end_dj) + 2 * margin + 1 + static_cast<int>(std::ceil(prim.length / resolution));
-      std::vector<std::uint8_t> covered(static_cast<std::size_t>(gw) * static_cast<std::size_t>(gh), 0);
-      auto slot = [&](int i, int j) -> std::uint8_t& {
-        const int li = std::clamp(i - gi0, 0, gw - 1);
-        const int lj = std::clamp(j - gj0, 0, gh - 1);
-        return covered[static_cast<std::size_t>(lj) * static_cast<std::size_t>(gw) +
-                       static_cast<std::size_t>(li)];
-      };
-      for (std::size_t s = 0; s < m.poses.size(); ++s) {
-        const auto& p = m.poses[s];
-        if (s > 0) {
-          const double cap = robot.curvatureSpeedCap(p.kappa);
-          m.samples.push_back({static_cast<std::int16_t>(cellOf(p.pose.x)),
-                               static_cast<std::int16_t>(cellOf(p.pose.y)), static_cast<float>(ds),
-                               static_cast<float>(1.0 / cap), static_cast<float>(p.kappa)});
-        }
-        for (const auto& c : footprintCells(robot.footprint, p.pose, resolution)) slot(c.i, c.j) = 1;
-      }
-      for (const auto& c : start_cells) slot(c.i, c.j) = 0;
-      m.min_di = m.max_di = m.min_dj = m.max_dj = 0;
-      auto extend = [&m](int i, int j) {
-        m.min_di = std::min(m.min_di, i);
-        m.max_di = std::max(m.max_di, i);
-        m.min_dj = std::min(m.min_dj, j);
-        m.max_dj = std::max(m.max_dj, j);
-      };
-      for (int lj = 0; lj < gh; ++lj) {
-        for (int li = 0; li < gw; ++li) {
-          if (covered[static_cast<std::size_t>(lj) * static_cast<std::size_t>(gw) +
-                      static_cast<std::size_t>(li)] != 0) {
-            m.swath.push_back({li + gi0, lj + gj0});
-            extend(li + gi0, lj + gj0);
-          }
-        }
-      }
-      for (const auto& c : start_cells) extend(c.i, c.j);
       by_heading_[static_cast<std::size_t>(k)].push_back(std::move(m));
     }
   }
+}
+
+Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const RobotModel& robot,
+                  double resolution) {
+  Motion m;
+  m.length = length;
+  m.poses = std::move(poses);
+  auto cellOf = [resolution](double v) { return static_cast<int>(std::floor(v / resolution + 0.5)); };
+  const auto count = static_cast<double>(m.poses.size() - 1);
+  const double ds = length / std::max(1.0, count);
+  // Union of the footprints along the motion, in a flat grid over the motion's bounding box.
+  double lo_x = 0.0, hi_x = 0.0, lo_y = 0.0, hi_y = 0.0;
+  for (const auto& p : m.poses) {
+    lo_x = std::min(lo_x, p.pose.x);
+    hi_x = std::max(hi_x, p.pose.x);
+    lo_y = std::min(lo_y, p.pose.y);
+    hi_y = std::max(hi_y, p.pose.y);
+  }
+  const int margin = static_cast<int>(std::ceil(robot.circumscribedRadius() / resolution)) + 2;
+  const int gi0 = cellOf(lo_x) - margin;
+  const int gj0 = cellOf(lo_y) - margin;
+  const int gw = cellOf(hi_x) - gi0 + margin + 1;
+  const int gh = cellOf(hi_y) - gj0 + margin + 1;
+  std::vector<std::uint8_t> covered(static_cast<std::size_t>(gw) * static_cast<std::size_t>(gh), 0);
+  auto slot = [&](int i, int j) -> std::uint8_t& {
+    return covered[static_cast<std::size_t>(j - gj0) * static_cast<std::size_t>(gw) +
+                   static_cast<std::size_t>(i - gi0)];
+  };
+  for (std::size_t s = 0; s < m.poses.size(); ++s) {
+    const auto& p = m.poses[s];
+    if (s > 0) {
+      const double cap = robot.curvatureSpeedCap(p.kappa);
+      m.samples.push_back({static_cast<std::int16_t>(cellOf(p.pose.x)),
+                           static_cast<std::int16_t>(cellOf(p.pose.y)), static_cast<float>(ds),
+                           static_cast<float>(1.0 / cap), static_cast<float>(p.kappa)});
+    }
+    for (const auto& c : footprintCells(robot.footprint, p.pose, resolution)) slot(c.i, c.j) = 1;
+  }
+  const auto start_cells = footprintCells(robot.footprint, m.poses.front().pose, resolution);
+  for (const auto& c : start_cells) slot(c.i, c.j) = 0;
+  m.min_di = m.max_di = m.min_dj = m.max_dj = 0;
+  auto extend = [&m](int i, int j) {
+    m.min_di = std::min(m.min_di, i);
+    m.max_di = std::max(m.max_di, i);
+    m.min_dj = std::min(m.min_dj, j);
+    m.max_dj = std::max(m.max_dj, j);
+  };
+  for (int j = gj0; j < gj0 + gh; ++j) {
+    for (int i = gi0; i < gi0 + gw; ++i) {
+      if (slot(i, j) != 0) {
+        m.swath.push_back({i, j});
+        extend(i, j);
+      }
+    }
+  }
+  for (const auto& c : start_cells) extend(c.i, c.j);
+  return m;
 }
 
 std::size_t MotionTable::swathCellCount() const {

@@ -26,49 +26,37 @@ LatticeMapData::LatticeMapData(std::shared_ptr<const CostMap> map, const RobotMo
     inv_speed_[static_cast<std::size_t>(c)] =
         v > 0.0 ? static_cast<float>(1.0 / v) : std::numeric_limits<float>::infinity();
   }
-  const int w = checker_.map().width();
-  for (int k = 0; k < kNumHeadings; ++k) {
-    const auto ku = static_cast<std::size_t>(k);
-    for (const auto& m : motions.forHeading(k)) {
-      std::vector<std::int32_t> samples;
-      samples.reserve(m.samples.size());
-      for (const auto& s : m.samples) samples.push_back(s.di + s.dj * w);
-      sample_offsets_[ku].push_back(std::move(samples));
-      std::vector<std::int32_t> swath;
-      swath.reserve(m.swath.size());
-      for (const auto& c : m.swath) swath.push_back(c.i + c.j * w);
-      swath_offsets_[ku].push_back(std::move(swath));
-    }
-    for (const auto& c : motions.startFootprint(k)) start_offsets_[ku].push_back(c.i + c.j * w);
-  }
 }
 
-double LatticeMapData::motionCost(const Motion& m, std::size_t motion_index, int heading, int i,
-                                  int j) const {
+bool LatticeMapData::motionBlocked(const Motion& m, int i, int j) const {
   const CostMap& map = checker_.map();
   if (i + m.min_di < 0 || j + m.min_dj < 0 || i + m.max_di >= map.width() || j + m.max_dj >= map.height()) {
-    return std::numeric_limits<double>::infinity();
+    return true;
   }
+  const auto w = static_cast<std::ptrdiff_t>(map.width());
   const auto base = static_cast<std::ptrdiff_t>(map.index(i, j));
-  const std::uint8_t* cells = map.cells().data() + base;
   const float* dist = checker_.distanceField().data().data() + base;
-  const auto& offsets = sample_offsets_[static_cast<std::size_t>(heading)][motion_index];
-  float cost = 0.0F;
   float min_dist = std::numeric_limits<float>::infinity();
-  for (std::size_t s = 0; s < offsets.size(); ++s) {
-    const std::int32_t off = offsets[s];
-    const float inv = inv_speed_[cells[off]];
-    cost += m.samples[s].ds * std::max(m.samples[s].inv_curvature_cap, inv);
-    min_dist = std::min(min_dist, dist[off]);
+  for (const auto& s : m.samples) min_dist = std::min(min_dist, dist[s.di + s.dj * w]);
+  if (min_dist < surely_colliding_) return true;
+  if (min_dist >= surely_free_) return false;
+  const std::uint8_t* cells = map.cells().data() + base;
+  const auto& policy = checker_.policy();
+  for (const auto& c : m.swath) {
+    if (policy.effective(cells[c.i + c.j * w]) == cost::kLethal) return true;
   }
-  if (!std::isfinite(cost) || min_dist < surely_colliding_) return std::numeric_limits<double>::infinity();
-  if (min_dist < surely_free_) {
-    const auto& policy = checker_.policy();
-    for (const std::int32_t off : swath_offsets_[static_cast<std::size_t>(heading)][motion_index]) {
-      if (policy.effective(cells[off]) == cost::kLethal) return std::numeric_limits<double>::infinity();
-    }
-  }
-  return static_cast<double>(cost);
+  return false;
+}
+
+double LatticeMapData::motionCost(const Motion& m, int i, int j) const {
+  if (motionBlocked(m, i, j)) return std::numeric_limits<double>::infinity();
+  const auto w = static_cast<std::ptrdiff_t>(checker_.map().width());
+  const std::uint8_t* cells =
+      checker_.map().cells().data() + static_cast<std::ptrdiff_t>(checker_.map().index(i, j));
+  float cost = 0.0F;
+  for (const auto& s : m.samples)
+    cost += s.ds * std::max(s.inv_curvature_cap, inv_speed_[cells[s.di + s.dj * w]]);
+  return std::isfinite(cost) ? static_cast<double>(cost) : std::numeric_limits<double>::infinity();
 }
 
 bool LatticeMapData::latticePoseBlocked(int heading, int i, int j) const {

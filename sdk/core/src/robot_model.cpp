@@ -129,10 +129,24 @@ std::vector<CellIndex> footprintCells(const std::vector<Vec2>& footprint, const 
     return mark[static_cast<std::size_t>(j - j0) * static_cast<std::size_t>(w) +
                 static_cast<std::size_t>(i - i0)];
   };
+  // Interior: cells whose centre is inside, row by row (the convex polygon cuts each row of cell
+  // centres in one interval).
   for (int j = j0; j < j0 + h; ++j) {
-    for (int i = i0; i < i0 + w; ++i) {
-      if (pointInPolygon(world, Vec2{i * resolution, j * resolution})) at(i, j) = 1;
+    const double y = j * resolution;
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (std::size_t k = 0; k < world.size(); ++k) {
+      const Vec2 a = world[k];
+      const Vec2 b = world[(k + 1) % world.size()];
+      if ((a.y() - y) * (b.y() - y) > 0.0 || a.y() == b.y()) continue;
+      const double x = a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
     }
+    if (lo > hi) continue;
+    const int ilo = std::max(i0, static_cast<int>(std::ceil(lo / resolution - 1e-9)));
+    const int ihi = std::min(i0 + w - 1, static_cast<int>(std::floor(hi / resolution + 1e-9)));
+    for (int i = ilo; i <= ihi; ++i) at(i, j) = 1;
   }
   // The outline, sampled finer than a cell, so thin footprints and edges are never missed.
   for (std::size_t k = 0; k < world.size(); ++k) {

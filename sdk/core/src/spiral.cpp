@@ -44,11 +44,28 @@ Pose2 CubicSpiral::pose(double s, int steps) const {
 }
 
 std::vector<CubicSpiral::Sample> CubicSpiral::sample(int count) const {
+  // Cumulative: Simpson's rule over each interval (8 sub-steps), added to the previous sample.
   std::vector<Sample> out;
   out.reserve(static_cast<std::size_t>(count) + 1);
-  for (int k = 0; k <= count; ++k) {
-    const double s = sf * k / count;
-    out.push_back({pose(s, 64), curvature(s), s});
+  double x = 0.0;
+  double y = 0.0;
+  out.push_back({{0.0, 0.0, heading(0.0)}, curvature(0.0), 0.0});
+  constexpr int kSub = 8;
+  for (int k = 1; k <= count; ++k) {
+    const double s0 = sf * (k - 1) / count;
+    const double s1 = sf * k / count;
+    const double h = (s1 - s0) / kSub;
+    double sx = 0.0;
+    double sy = 0.0;
+    for (int q = 0; q <= kSub; ++q) {
+      const double w = (q == 0 || q == kSub) ? 1.0 : (q % 2 == 1 ? 4.0 : 2.0);
+      const double th = heading(s0 + q * h);
+      sx += w * std::cos(th);
+      sy += w * std::sin(th);
+    }
+    x += sx * h / 3.0;
+    y += sy * h / 3.0;
+    out.push_back({{x, y, heading(s1)}, curvature(s1), s1});
   }
   return out;
 }

@@ -102,6 +102,12 @@ struct Motion {
   int min_di = 0, max_di = 0, min_dj = 0, max_dj = 0;  ///< bounds of swath and start footprint
 };
 
+/// Builds a Motion from poses relative to the start cell's centre (the first pose is the start):
+/// centre-line samples, swath (cells swept minus those of the first pose's footprint), bounds.
+/// `primitive`, the lattice end offset and the end heading are left for the caller.
+[[nodiscard]] Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const RobotModel& robot,
+                                double resolution);
+
 class MotionTable {
  public:
   /// Builds the motions of every primitive on a grid of `resolution`. The lattice spacing must be

@@ -45,9 +45,8 @@ struct LatticeFrame {
   }
 };
 
-/// Per-map data every lattice plan needs: the collision checker (with its distance field), the
-/// speed tables under the unknown-cell policy, and flat cell offsets of the motion table for the
-/// map's width. Built once per map and reused while the map does not change.
+/// Per-map data every lattice plan needs: the collision checker (with its distance field) and the
+/// speed table under the unknown-cell policy. Built once per map and reused while it is unchanged.
 class LatticeMapData {
  public:
   LatticeMapData(std::shared_ptr<const CostMap> map, const RobotModel& robot, const UnknownCellPolicy& policy,
@@ -58,10 +57,13 @@ class LatticeMapData {
   [[nodiscard]] const MotionTable& motions() const { return motions_; }
   [[nodiscard]] float invTerrainSpeed(std::uint8_t cell) const { return inv_speed_[cell]; }
 
-  /// Duration (s) of motion `m` from lattice cell (i, j) at the per-sample speed caps (curvature,
-  /// max speed, terrain), ignoring acceleration; +inf when its swath hits a blocking cell or
-  /// leaves the map.
-  [[nodiscard]] double motionCost(const Motion& m, std::size_t motion_index, int heading, int i, int j) const;
+  /// True when motion `m` from cell (i, j) leaves the map or its swath touches a blocking cell: a
+  /// distance-field test on the centre-line samples first (surely free or surely colliding),
+  /// the swath's cells only when it cannot decide.
+  [[nodiscard]] bool motionBlocked(const Motion& m, int i, int j) const;
+  /// Duration (s) of motion `m` from cell (i, j) at the per-sample speed caps (curvature, max
+  /// speed, terrain), ignoring acceleration; +inf when motionBlocked.
+  [[nodiscard]] double motionCost(const Motion& m, int i, int j) const;
   /// True when the robot at cell (i, j) with lattice heading k is in collision.
   [[nodiscard]] bool latticePoseBlocked(int heading, int i, int j) const;
 
@@ -71,10 +73,6 @@ class LatticeMapData {
   std::array<float, 256> inv_speed_{};
   float surely_free_;
   float surely_colliding_;
-  // Flat offsets (di + dj * width) per heading and motion.
-  std::array<std::vector<std::vector<std::int32_t>>, kNumHeadings> sample_offsets_;
-  std::array<std::vector<std::vector<std::int32_t>>, kNumHeadings> swath_offsets_;
-  std::array<std::vector<std::int32_t>, kNumHeadings> start_offsets_;
 };
 
 /// The 2D time heuristic (ALGORITHMS.md section 2): 8-connected Dijkstra from every cell within
@@ -130,12 +128,11 @@ class PlainLatticeGraph {
     const int ly = frame_.ly(s);
     const CellIndex c = frame_.cell(s);
     const auto& motions = data_.motions().forHeading(k);
-    for (std::size_t m = 0; m < motions.size(); ++m) {
-      const Motion& mo = motions[m];
+    for (const Motion& mo : motions) {
       const int nx = lx + mo.dx;
       const int ny = ly + mo.dy;
       if (!frame_.contains(nx, ny)) continue;
-      const double cost = data_.motionCost(mo, m, k, c.i, c.j);
+      const double cost = data_.motionCost(mo, c.i, c.j);
       if (cost < std::numeric_limits<double>::infinity()) f(frame_.id(nx, ny, mo.end_heading), cost);
     }
   }
