@@ -54,7 +54,7 @@ BENCHMARK(BM_MotionTableBuild)->Unit(benchmark::kMillisecond);
 void BM_HeuristicFullDijkstra(benchmark::State& state) {
   const ControlSet cs = ControlSet::generate({});
   const MotionTable table(cs, RobotModel::warthog(), 0.2);
-  const LatticeMapData data(forest(), RobotModel::warthog(), UnknownCellPolicy{}, table);
+  const LatticeMapData data(forest(), RobotModel::warthog(), UnknownCellPolicy{});
   TimeHeuristic h;
   std::size_t k = 0;
   for (auto _ : state) {
@@ -70,7 +70,7 @@ BENCHMARK(BM_HeuristicFullDijkstra)->Unit(benchmark::kMillisecond);
 void BM_SwathCheck(benchmark::State& state) {
   const ControlSet cs = ControlSet::generate({});
   const MotionTable table(cs, RobotModel::warthog(), 0.2);
-  const LatticeMapData data(forest(), RobotModel::warthog(), UnknownCellPolicy{}, table);
+  const LatticeMapData data(forest(), RobotModel::warthog(), UnknownCellPolicy{});
   SeededRandom rng(5);
   std::vector<std::array<int, 3>> starts;
   for (int k = 0; k < 4096; ++k) {
@@ -135,7 +135,7 @@ void BM_LatticePlanQuerySet(benchmark::State& state, const std::string& type) {
   // The heuristic's own full Dijkstra per query, for the first-solution ratio.
   const ControlSet cs = ControlSet::generate({});
   const MotionTable table(cs, RobotModel::warthog(), 0.2);
-  const LatticeMapData data(forest(), RobotModel::warthog(), UnknownCellPolicy{}, table);
+  const LatticeMapData data(forest(), RobotModel::warthog(), UnknownCellPolicy{});
   std::vector<double> dijkstra_ms;
   TimeHeuristic h;
   for (const auto& q : queries()) {

@@ -176,16 +176,19 @@ TEST(LatticeSearch, AraStarAtEpsOneEqualsExhaustiveDijkstra) {
     }
     test::fillBox(map, 8.0, 0.0, 12.0, 20.0, static_cast<std::uint8_t>(60 + seed * 10));  // a slow band
     auto shared = std::make_shared<const CostMap>(map);
-    const LatticeMapData data(shared, robot, UnknownCellPolicy{}, table);
+    const LatticeMapData data(shared, robot, UnknownCellPolicy{});
     const Pose2 goal{17.0, 16.0, 0.0};
     const CellIndex start_cell = map.worldToCell(2.1, 2.1);
-    if (data.latticePoseBlocked(0, start_cell.i, start_cell.j) || data.checker().inCollision(goal)) continue;
+    if (data.footprintBlocked(table.startFootprint(0), start_cell.i, start_cell.j) ||
+        data.checker().inCollision(goal)) {
+      continue;
+    }
     const LatticeFrame frame = LatticeFrame::anchoredAt(map, 5, start_cell);
     const std::uint32_t start =
         frame.id((start_cell.i - frame.origin_i) / 5, (start_cell.j - frame.origin_j) / 5, 0);
     TimeHeuristic h;
     h.reset(data, goal.position(), 0.8, kOctileAdmissibleScale);
-    PlainLatticeGraph graph(frame, data, h, goal, 0.8, 4.0);
+    PlainLatticeGraph graph(frame, data, table, h, goal, 0.8, 4.0);
     AraStar ara;
     const SearchResult astar = ara.search(graph, start, {3.0, 0.5, 1.0, true}, {});
     ZeroHeuristic zero{graph};

@@ -5,6 +5,7 @@
 #include "tseasl/core/lattice_search.hpp"
 #include "tseasl/plugin/export.hpp"
 #include "tseasl/plugin/lattice_parameters.hpp"
+#include "tseasl/plugin/lattice_support.hpp"
 
 #include <map>
 #include <mutex>
@@ -34,12 +35,6 @@ struct SharedLattice {
   mutable std::map<double, std::shared_ptr<const MotionTable>> tables;
 };
 
-std::string describePose(const Pose2& p) {
-  std::ostringstream out;
-  out << "(" << p.x << ", " << p.y << ", " << p.yaw << ")";
-  return out.str();
-}
-
 class StateLatticeContext final : public SearchContext {
  public:
   explicit StateLatticeContext(std::shared_ptr<const SharedLattice> shared) : shared_(std::move(shared)) {}
@@ -67,7 +62,7 @@ class StateLatticeContext final : public SearchContext {
   const LatticeMapData& mapData(const std::shared_ptr<const CostMap>& map) {
     if (map_ != map || !data_) {
       auto tables = shared_->tablesFor(map->resolution());
-      data_ = std::make_unique<LatticeMapData>(map, shared_->robot, shared_->settings.unknown, *tables);
+      data_ = std::make_unique<LatticeMapData>(map, shared_->robot, shared_->settings.unknown);
       tables_ = std::move(tables);
       map_ = map;
     }
@@ -80,31 +75,21 @@ class StateLatticeContext final : public SearchContext {
       return std::chrono::duration<double, std::milli>(SteadyClock::now() - t).count();
     };
     result = PlanResult{};
-    if (!request.map) return invalidArgument("plan: no map");
-    if (!isFinite(request.start.pose) || !std::isfinite(request.start.speed)) {
-      return invalidArgument("plan: start is not finite");
-    }
-    if (!isFinite(request.goal)) return invalidArgument("plan: goal is not finite");
+    if (auto st = checkPlanRequest(request, "plan"); !st.ok()) return st;
     const CostMap& map = *request.map;
-    if (!map.containsWorld(request.start.pose.x, request.start.pose.y)) {
-      return invalidArgument("plan: start " + describePose(request.start.pose) + " is off the map");
-    }
-    if (!map.containsWorld(request.goal.x, request.goal.y)) {
-      return invalidArgument("plan: goal " + describePose(request.goal) + " is off the map");
-    }
     const LatticeSettings& settings = shared_->settings;
     const LatticeMapData& data = mapData(request.map);
     const CellIndex start_cell = map.worldToCell(request.start.pose.x, request.start.pose.y);
     const int start_heading = HeadingSet::nearest(request.start.pose.yaw);
     if (data.checker().inCollision(request.start.pose) ||
-        data.latticePoseBlocked(start_heading, start_cell.i, start_cell.j)) {
+        data.footprintBlocked(tables_->startFootprint(start_heading), start_cell.i, start_cell.j)) {
       return invalidArgument("plan: start " + describePose(request.start.pose) + " is in collision");
     }
     if (data.checker().inCollision(request.goal)) {
       return invalidArgument("plan: goal " + describePose(request.goal) + " is in collision");
     }
-    const LatticeFrame frame =
-        LatticeFrame::anchoredAt(map, data.motions().cellsPerLatticeStep(), start_cell);
+    const MotionTable& motions = *tables_;
+    const LatticeFrame frame = LatticeFrame::anchoredAt(map, motions.cellsPerLatticeStep(), start_cell);
     const auto th0 = SteadyClock::now();
     heuristic_.reset(data, request.goal.position(), settings.goal_tolerance,
                      settings.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
@@ -113,7 +98,7 @@ class StateLatticeContext final : public SearchContext {
       return invalidArgument("plan: no free cell within goal_tolerance of goal " +
                              describePose(request.goal));
     }
-    PlainLatticeGraph graph(frame, data, heuristic_, request.goal, settings.goal_tolerance,
+    PlainLatticeGraph graph(frame, data, motions, heuristic_, request.goal, settings.goal_tolerance,
                             settings.goal_heading_tolerance);
     const std::uint32_t start = frame.id((start_cell.i - frame.origin_i) / frame.step,
                                          (start_cell.j - frame.origin_j) / frame.step, start_heading);
@@ -126,8 +111,8 @@ class StateLatticeContext final : public SearchContext {
     result.final_eps = search.final_eps;
     for (auto& s : result.solutions) s.time_ms += setup_ms;
     if (search.found) {
-      const auto motion_of = motionsAlong(frame, data.motions(), search.path);
-      const Trajectory path = assembleLatticePath(map, frame, data.motions(), search.path, motion_of);
+      const auto motion_of = motionsAlong(frame, motions, search.path);
+      const Trajectory path = assembleLatticePath(map, frame, motions, search.path, motion_of);
       PathEvaluation eval = evaluatePath(path, request.start.speed, data.checker());
       result.found = true;
       result.trajectory = std::move(eval.trajectory);

@@ -16,15 +16,15 @@ LatticeFrame LatticeFrame::anchoredAt(const CostMap& map, int step, CellIndex an
 }
 
 LatticeMapData::LatticeMapData(std::shared_ptr<const CostMap> map, const RobotModel& robot,
-                               const UnknownCellPolicy& policy, const MotionTable& motions)
+                               const UnknownCellPolicy& policy)
     : checker_(std::move(map), robot, policy),
-      motions_(motions),
       surely_free_(static_cast<float>(checker_.surelyFreeDistance())),
       surely_colliding_(static_cast<float>(checker_.surelyCollidingDistance())) {
   for (int c = 0; c < 256; ++c) {
     const double v = robot.terrainSpeed(static_cast<std::uint8_t>(c), policy);
     inv_speed_[static_cast<std::size_t>(c)] =
         v > 0.0 ? static_cast<float>(1.0 / v) : std::numeric_limits<float>::infinity();
+    speed_[static_cast<std::size_t>(c)] = static_cast<float>(v);
   }
 }
 
@@ -59,13 +59,12 @@ double LatticeMapData::motionCost(const Motion& m, int i, int j) const {
   return std::isfinite(cost) ? static_cast<double>(cost) : std::numeric_limits<double>::infinity();
 }
 
-bool LatticeMapData::latticePoseBlocked(int heading, int i, int j) const {
+bool LatticeMapData::footprintBlocked(const std::vector<CellIndex>& footprint, int i, int j) const {
   const CostMap& map = checker_.map();
   if (!map.inBounds(i, j)) return true;
-  const float d = checker_.distanceField().at(i, j);
-  if (d < surely_colliding_) return true;
+  if (checker_.distanceField().at(i, j) < surely_colliding_) return true;
   const auto& policy = checker_.policy();
-  for (const auto& c : motions_.startFootprint(heading)) {
+  for (const auto& c : footprint) {
     const int ci = i + c.i;
     const int cj = j + c.j;
     if (!map.inBounds(ci, cj) || policy.effective(map.at(ci, cj)) == cost::kLethal) return true;

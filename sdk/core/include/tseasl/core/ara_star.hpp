@@ -6,6 +6,10 @@
 //   double heuristic(std::uint32_t s);                    cost-to-go estimate (>= 0)
 //   bool isGoal(std::uint32_t s) const;
 //   template <class F> void forEachSuccessor(std::uint32_t s, F&& f);   f(successor, cost)
+// and optionally
+//   void onAccepted(std::uint32_t t);   called inside f when t's g improved through that edge, so
+//                                       a graph can keep per-state data of the best parent (for
+//                                       KEASL: the arrival speed)
 //
 // f = g + eps h. Each iteration improves the path until no open state has a smaller key than the
 // best goal; the solution is recorded, eps is lowered by eps_step down to eps_final, INCONS is
@@ -155,6 +159,7 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
         seen_[t] = search_id_;
         g_[t] = ng;
         parent_[t] = s;
+        if constexpr (requires { graph.onAccepted(t); }) graph.onAccepted(t);
         if (graph.isGoal(t) && ng < best_goal_g) {
           best_goal_g = ng;
           best_goal = t;

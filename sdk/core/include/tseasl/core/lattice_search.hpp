@@ -49,13 +49,13 @@ struct LatticeFrame {
 /// speed table under the unknown-cell policy. Built once per map and reused while it is unchanged.
 class LatticeMapData {
  public:
-  LatticeMapData(std::shared_ptr<const CostMap> map, const RobotModel& robot, const UnknownCellPolicy& policy,
-                 const MotionTable& motions);
+  LatticeMapData(std::shared_ptr<const CostMap> map, const RobotModel& robot,
+                 const UnknownCellPolicy& policy);
 
   [[nodiscard]] const CostMap& map() const { return checker_.map(); }
   [[nodiscard]] const CollisionChecker& checker() const { return checker_; }
-  [[nodiscard]] const MotionTable& motions() const { return motions_; }
   [[nodiscard]] float invTerrainSpeed(std::uint8_t cell) const { return inv_speed_[cell]; }
+  [[nodiscard]] float terrainSpeed(std::uint8_t cell) const { return speed_[cell]; }
 
   /// True when motion `m` from cell (i, j) leaves the map or its swath touches a blocking cell: a
   /// distance-field test on the centre-line samples first (surely free or surely colliding),
@@ -64,13 +64,14 @@ class LatticeMapData {
   /// Duration (s) of motion `m` from cell (i, j) at the per-sample speed caps (curvature, max
   /// speed, terrain), ignoring acceleration; +inf when motionBlocked.
   [[nodiscard]] double motionCost(const Motion& m, int i, int j) const;
-  /// True when the robot at cell (i, j) with lattice heading k is in collision.
-  [[nodiscard]] bool latticePoseBlocked(int heading, int i, int j) const;
+  /// True when a footprint (cells relative to (i, j), e.g. MotionTable::startFootprint) placed at
+  /// cell (i, j) leaves the map or touches a blocking cell.
+  [[nodiscard]] bool footprintBlocked(const std::vector<CellIndex>& footprint, int i, int j) const;
 
  private:
   CollisionChecker checker_;
-  const MotionTable& motions_;
   std::array<float, 256> inv_speed_{};
+  std::array<float, 256> speed_{};
   float surely_free_;
   float surely_colliding_;
 };
@@ -101,10 +102,11 @@ class TimeHeuristic {
 /// pi or more).
 class PlainLatticeGraph {
  public:
-  PlainLatticeGraph(const LatticeFrame& frame, const LatticeMapData& data, TimeHeuristic& heuristic,
-                    const Pose2& goal, double tolerance, double heading_tolerance)
+  PlainLatticeGraph(const LatticeFrame& frame, const LatticeMapData& data, const MotionTable& motions,
+                    TimeHeuristic& heuristic, const Pose2& goal, double tolerance, double heading_tolerance)
       : frame_(frame),
         data_(data),
+        motions_(motions),
         heuristic_(heuristic),
         goal_(goal),
         tolerance_(tolerance),
@@ -127,7 +129,7 @@ class PlainLatticeGraph {
     const int lx = frame_.lx(s);
     const int ly = frame_.ly(s);
     const CellIndex c = frame_.cell(s);
-    const auto& motions = data_.motions().forHeading(k);
+    const auto& motions = motions_.forHeading(k);
     for (const Motion& mo : motions) {
       const int nx = lx + mo.dx;
       const int ny = ly + mo.dy;
@@ -140,6 +142,7 @@ class PlainLatticeGraph {
  private:
   const LatticeFrame& frame_;
   const LatticeMapData& data_;
+  const MotionTable& motions_;
   TimeHeuristic& heuristic_;
   Pose2 goal_;
   double tolerance_;
