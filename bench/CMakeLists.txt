@@ -13,3 +13,8 @@ endfunction()
 
 tseasl_add_benchmark(tseasl_lattice_bench SOURCES lattice_bench.cpp LIBS tseasl_plugin_host)
 add_dependencies(tseasl_lattice_bench tseasl_state_lattice)
+
+tseasl_add_benchmark(tseasl_keasl_bench SOURCES keasl_bench.cpp ${CMAKE_SOURCE_DIR}/plugins/keasl/src/edge_library.cpp
+  LIBS tseasl_plugin_host)
+target_include_directories(tseasl_keasl_bench PRIVATE ${CMAKE_SOURCE_DIR}/plugins/keasl/src)
+add_dependencies(tseasl_keasl_bench tseasl_state_lattice tseasl_keasl)

@@ -26,6 +26,23 @@ inline std::shared_ptr<const CostMap> nav2Forest(const std::string& name, double
   return std::make_shared<const CostMap>(resampleConservative(raw, resolution));
 }
 
+/// The same forest with a seeded brush layer (Perlin noise, traversal costs up to `max_cost`) on
+/// its free cells, for the terrain-aware comparisons.
+inline std::shared_ptr<const CostMap> withBrush(const CostMap& forest, int max_cost,
+                                                std::uint64_t seed = 11) {
+  CostMap out = forest;
+  const PerlinNoise noise(seed);
+  for (int j = 0; j < out.height(); ++j) {
+    for (int i = 0; i < out.width(); ++i) {
+      if (out.at(i, j) != cost::kFree) continue;
+      const Vec2 c = out.cellCenter(i, j);
+      const double b = std::clamp((noise.fractal(c.x() / 8.0, c.y() / 8.0, 3) - 0.05) / 0.5, 0.0, 1.0);
+      out.set(i, j, static_cast<std::uint8_t>(std::lround(b * max_cost)));
+    }
+  }
+  return std::make_shared<const CostMap>(std::move(out));
+}
+
 /// `count` queries 60-120 m apart, start facing the goal, both footprints free, and solvable by a
 /// planner-independent rule: the 3 m straight ahead of the start are free (the lattices move
 /// forward only), and the goal is reachable from the start through cells whose clearance is at

@@ -1,1 +1,2 @@
 add_subdirectory(state_lattice)
+add_subdirectory(keasl)

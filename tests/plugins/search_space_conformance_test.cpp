@@ -243,7 +243,7 @@ TEST_P(SearchSpaceConformance, ContextsOfOneManagerRunConcurrentlyWithoutInterfe
   EXPECT_EQ(alone, together);
 }
 
-INSTANTIATE_TEST_SUITE_P(Plugins, SearchSpaceConformance, ::testing::Values("state_lattice"));
+INSTANTIATE_TEST_SUITE_P(Plugins, SearchSpaceConformance, ::testing::Values("state_lattice", "keasl"));
 
 }  // namespace
 }  // namespace tseasl

@@ -19,7 +19,9 @@ class AdaptationSet {
   AdaptationSet(const std::vector<int>& lateral_cells, const std::vector<int>& longitudinal_cells);
   [[nodiscard]] int size() const { return static_cast<int>(lateral_.size()); }
   /// Cell offset of adaptation a at heading k.
-  [[nodiscard]] CellIndex offset(int heading, int a) const { return offsets_[static_cast<std::size_t>(heading)][static_cast<std::size_t>(a)]; }
+  [[nodiscard]] CellIndex offset(int heading, int a) const {
+    return offsets_[static_cast<std::size_t>(heading)][static_cast<std::size_t>(a)];
+  }
   /// The index of the zero offset.
   [[nodiscard]] int zero() const { return zero_; }
 
@@ -33,16 +35,18 @@ class AdaptationSet {
 struct AdaptedEdge {
   bool feasible = false;
   float static_cost = 0.0F;  ///< sum of ds / curvature speed cap: the edge's duration on free ground
-  Motion motion;              ///< relative to the start lattice point's cell (not the adapted pose)
+  Motion motion;             ///< relative to the start lattice point's cell (not the adapted pose)
 };
 
 class EdgeLibrary {
  public:
-  EdgeLibrary(const ControlSet& controls, const AdaptationSet& adaptations, const RobotModel& robot, double resolution);
+  EdgeLibrary(const ControlSet& controls, const AdaptationSet& adaptations, const RobotModel& robot,
+              double resolution);
 
   [[nodiscard]] const AdaptedEdge& edge(int heading, std::size_t primitive, int a, int b) const {
     const auto n = static_cast<std::size_t>(adaptations_.size());
-    return by_heading_[static_cast<std::size_t>(heading)][(primitive * n + static_cast<std::size_t>(a)) * n + static_cast<std::size_t>(b)];
+    return by_heading_[static_cast<std::size_t>(heading)]
+                      [(primitive * n + static_cast<std::size_t>(a)) * n + static_cast<std::size_t>(b)];
   }
   [[nodiscard]] const ControlSet& controls() const { return controls_; }
   [[nodiscard]] const AdaptationSet& adaptations() const { return adaptations_; }
@@ -52,7 +56,9 @@ class EdgeLibrary {
   [[nodiscard]] std::size_t feasibleCount() const;
   [[nodiscard]] std::size_t swathCellCount() const;
   /// The start footprint cells at heading k (for start-state checks).
-  [[nodiscard]] const std::vector<CellIndex>& startFootprint(int k) const { return start_footprint_[static_cast<std::size_t>(k)]; }
+  [[nodiscard]] const std::vector<CellIndex>& startFootprint(int k) const {
+    return start_footprint_[static_cast<std::size_t>(k)];
+  }
 
  private:
   const ControlSet& controls_;
@@ -66,7 +72,7 @@ class EdgeLibrary {
 /// Solves a curvature-limited spiral from `start` to `end` (both relative to one origin) and
 /// samples it every <= resolution / 2. Empty when it does not converge, loops (longer than 1.5 x
 /// the distance) or exceeds the curvature limit.
-[[nodiscard]] std::vector<Primitive::Sample> connect(const Pose2& start, const Pose2& end, double max_curvature,
-                                                     double resolution, double* length);
+[[nodiscard]] std::vector<Primitive::Sample> connect(const Pose2& start, const Pose2& end,
+                                                     double max_curvature, double resolution, double* length);
 
 }  // namespace tseasl::keasl

@@ -3,19 +3,8 @@
 namespace tseasl {
 
 void AraStar::prepare(std::size_t n) {
-  if (g_.size() != n) {
-    g_.assign(n, 0.0);
-    parent_.assign(n, 0);
-    seen_.assign(n, 0);
-    closed_.assign(n, 0);
-    incons_mark_.assign(n, 0);
-    search_id_ = 0;
-    iteration_ = 0;
-  }
-  if (search_id_ >= 0x7ffffff0U || iteration_ >= 0xfffffff0U) {
-    std::fill(seen_.begin(), seen_.end(), 0);
-    std::fill(closed_.begin(), closed_.end(), 0);
-    std::fill(incons_mark_.begin(), incons_mark_.end(), 0);
+  if (nodes_.size() != n || search_id_ >= 0x7ffffff0U || iteration_ >= 0xfffffff0U) {
+    nodes_.assign(n, Node{0.0, 0, 0, 0, 0});
     search_id_ = 0;
     iteration_ = 0;
   }

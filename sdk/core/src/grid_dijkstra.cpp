@@ -12,8 +12,13 @@ void GridDijkstra::reset(int width, int height, const std::vector<float>& weight
   corner_cutting_ = allow_corner_cutting;
   width_ = width;
   height_ = height;
-  weights_ = &weights;
-  const auto n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  const auto pw = static_cast<std::size_t>(width + 2);
+  const auto n = pw * static_cast<std::size_t>(height + 2);
+  weights_.assign(n, kInfinity);
+  for (int j = 0; j < height; ++j) {
+    const auto* src = weights.data() + static_cast<std::ptrdiff_t>(j) * width;
+    std::copy(src, src + width, weights_.begin() + static_cast<std::ptrdiff_t>(padded(0, j)));
+  }
   g_.assign(n, std::numeric_limits<double>::infinity());
   settled_.assign(n, 0);
   heap_.clear();
@@ -22,8 +27,8 @@ void GridDijkstra::reset(int width, int height, const std::vector<float>& weight
 
 void GridDijkstra::addSource(int i, int j) {
   if (i < 0 || j < 0 || i >= width_ || j >= height_) return;
-  const auto c = static_cast<std::uint32_t>(j * width_ + i);
-  if (!std::isfinite((*weights_)[c])) return;
+  const std::uint32_t c = padded(i, j);
+  if (!std::isfinite(weights_[c])) return;
   g_[c] = 0.0;
   heap_.push_back({0.0, c});
   std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
@@ -32,7 +37,7 @@ void GridDijkstra::addSource(int i, int j) {
 double GridDijkstra::value(int i, int j) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   if (i < 0 || j < 0 || i >= width_ || j >= height_) return kInf;
-  const auto c = static_cast<std::uint32_t>(j * width_ + i);
+  const std::uint32_t c = padded(i, j);
   if (settled_[c] == 0) expandUntil(c);
   return settled_[c] != 0 ? g_[c] : kInf;
 }
@@ -55,36 +60,33 @@ void GridDijkstra::expandUntil(std::uint32_t target) {
 }
 
 void GridDijkstra::relax(std::uint32_t from, double g) {
-  const auto& w = *weights_;
-  const int i = static_cast<int>(from % static_cast<std::uint32_t>(width_));
-  const int j = static_cast<int>(from / static_cast<std::uint32_t>(width_));
-  const double wf = w[from];
-  bool open[3][3] = {};
-  for (int dj = -1; dj <= 1; ++dj) {
-    for (int di = -1; di <= 1; ++di) {
-      const int ni = i + di;
-      const int nj = j + dj;
-      open[dj + 1][di + 1] = ni >= 0 && nj >= 0 && ni < width_ && nj < height_ &&
-                             std::isfinite(w[static_cast<std::size_t>(nj * width_ + ni)]);
-    }
-  }
+  const float* w = weights_.data();
+  const auto pw = static_cast<std::ptrdiff_t>(width_ + 2);
+  const auto c = static_cast<std::ptrdiff_t>(from);
+  const double wf = w[c];
   constexpr double kDiag = std::numbers::sqrt2;
-  for (int dj = -1; dj <= 1; ++dj) {
-    for (int di = -1; di <= 1; ++di) {
-      if ((di == 0 && dj == 0) || !open[dj + 1][di + 1]) continue;
-      const bool diagonal = di != 0 && dj != 0;
-      if (diagonal && !corner_cutting_ && (!open[1][di + 1] || !open[dj + 1][1])) continue;
-      const auto n = static_cast<std::uint32_t>((j + dj) * width_ + (i + di));
-      if (settled_[n] != 0) continue;
-      const double step = (diagonal ? kDiag : 1.0) * 0.5 * (wf + static_cast<double>(w[n]));
-      const double ng = g + step;
-      if (ng < g_[n]) {
-        g_[n] = ng;
-        heap_.push_back({ng, n});
-        std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
-      }
+  auto visit = [&](std::ptrdiff_t n, double length) {
+    if (settled_[static_cast<std::size_t>(n)] != 0 || !std::isfinite(w[n])) return;
+    const double ng = g + length * 0.5 * (wf + static_cast<double>(w[n]));
+    if (ng < g_[static_cast<std::size_t>(n)]) {
+      g_[static_cast<std::size_t>(n)] = ng;
+      heap_.push_back({ng, static_cast<std::uint32_t>(n)});
+      std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
     }
-  }
+  };
+  const bool east = std::isfinite(w[c + 1]);
+  const bool west = std::isfinite(w[c - 1]);
+  const bool north = std::isfinite(w[c + pw]);
+  const bool south = std::isfinite(w[c - pw]);
+  visit(c + 1, 1.0);
+  visit(c - 1, 1.0);
+  visit(c + pw, 1.0);
+  visit(c - pw, 1.0);
+  // A diagonal step needs both orthogonal neighbours open, unless corner cutting is allowed.
+  if (corner_cutting_ || (east && north)) visit(c + 1 + pw, kDiag);
+  if (corner_cutting_ || (west && north)) visit(c - 1 + pw, kDiag);
+  if (corner_cutting_ || (east && south)) visit(c + 1 - pw, kDiag);
+  if (corner_cutting_ || (west && south)) visit(c - 1 - pw, kDiag);
 }
 
 }  // namespace tseasl

@@ -41,6 +41,14 @@ std::vector<ParameterDescription> latticeParameterDescriptions() {
       {"eps_initial", T::kDouble, 3.0, "ARA*'s first heuristic inflation", 1.0, 100.0, {}},
       {"eps_step", T::kDouble, 0.5, "how much ARA* lowers eps after each solution", 0.01, 100.0, {}},
       {"eps_final", T::kDouble, 1.0, "ARA* stops after the solution at this eps", 1.0, 100.0, {}},
+      {"reopen_at_final",
+       T::kBool,
+       true,
+       "in ARA*'s last (eps = 1) iteration, reopen improved closed states: optimal on graphs with fixed edge "
+       "costs",
+       {},
+       {},
+       {}},
       {"time_budget_ms",
        T::kDouble,
        1000.0,
@@ -106,6 +114,7 @@ LatticeSettings parseLatticeSettings(const ResolvedParameters& v, double min_tur
   s.search.eps_initial = v.getDouble("eps_initial");
   s.search.eps_step = v.getDouble("eps_step");
   s.search.eps_final = v.getDouble("eps_final");
+  s.search.reopen_at_final = v.getBool("reopen_at_final");
   if (s.search.eps_final > s.search.eps_initial) {
     throw Error("eps_final (" + std::to_string(s.search.eps_final) + ") must not exceed eps_initial (" +
                 std::to_string(s.search.eps_initial) + ")");

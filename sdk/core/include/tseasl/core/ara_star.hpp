@@ -7,9 +7,11 @@
 //   bool isGoal(std::uint32_t s) const;
 //   template <class F> void forEachSuccessor(std::uint32_t s, F&& f);   f(successor, cost)
 // and optionally
-//   void onAccepted(std::uint32_t t);   called inside f when t's g improved through that edge, so
-//                                       a graph can keep per-state data of the best parent (for
-//                                       KEASL: the arrival speed)
+//   void onAccepted(std::uint32_t t);     called inside f when t's g improved through that edge, so
+//                                         a graph can keep per-state data of the best parent (for
+//                                         KEASL: the arrival speed)
+//   void onExpand(std::uint32_t s, double g);  called before s's successors are generated
+//   void beginIteration();                called when an ImprovePath iteration starts
 //
 // f = g + eps h. Each iteration improves the path until no open state has a smaller key than the
 // best goal; the solution is recorded, eps is lowered by eps_step down to eps_final, INCONS is
@@ -77,13 +79,13 @@ class AraStar {
     bool operator>(const Entry& o) const { return key > o.key; }
   };
   void prepare(std::size_t n);
-  [[nodiscard]] bool known(std::uint32_t s) const { return seen_[s] == search_id_; }
-  [[nodiscard]] bool closedNow(std::uint32_t s) const { return closed_[s] == iteration_; }
+  [[nodiscard]] bool known(std::uint32_t s) const { return nodes_[s].seen == search_id_; }
+  [[nodiscard]] bool closedNow(std::uint32_t s) const { return nodes_[s].closed == iteration_; }
   void push(double key, double g, std::uint32_t s) {
     heap_.push_back({key, g, s});
     std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
   }
-  [[nodiscard]] bool stale(const Entry& e) const { return e.g != g_[e.state] || closedNow(e.state); }
+  [[nodiscard]] bool stale(const Entry& e) const { return e.g != nodes_[e.state].g || closedNow(e.state); }
   void popStale() {
     while (!heap_.empty() && stale(heap_.front())) {
       std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
@@ -91,11 +93,15 @@ class AraStar {
     }
   }
 
-  std::vector<double> g_;
-  std::vector<std::uint32_t> parent_;
-  std::vector<std::uint32_t> seen_;    // == search_id_ when g_ and parent_ are valid
-  std::vector<std::uint32_t> closed_;  // == iteration_ when closed in this iteration
-  std::vector<std::uint32_t> incons_mark_;
+  // One record per state, so that touching a state costs one cache line.
+  struct Node {
+    double g;
+    std::uint32_t parent;
+    std::uint32_t seen;         // == search_id_ when g and parent are valid
+    std::uint32_t closed;       // == iteration_ when closed in this iteration
+    std::uint32_t incons_mark;  // INCONS membership / rebuild dedupe marker
+  };
+  std::vector<Node> nodes_;
   std::vector<std::uint32_t> incons_;
   std::vector<std::uint32_t> expanded_;  // every state expanded in this search (with repeats)
   std::vector<Entry> heap_;
@@ -113,9 +119,9 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
   prepare(graph.numStates());
   const std::uint32_t kNoParent = std::numeric_limits<std::uint32_t>::max();
 
-  seen_[start] = search_id_;
-  g_[start] = 0.0;
-  parent_[start] = kNoParent;
+  nodes_[start].seen = search_id_;
+  nodes_[start].g = 0.0;
+  nodes_[start].parent = kNoParent;
   double best_goal_g = std::numeric_limits<double>::infinity();
   std::uint32_t best_goal = kNoParent;
   if (graph.isGoal(start)) {
@@ -129,7 +135,7 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
 
   auto extract = [&] {
     std::vector<std::uint32_t> path;
-    for (std::uint32_t s = best_goal; s != kNoParent; s = parent_[s]) path.push_back(s);
+    for (std::uint32_t s = best_goal; s != kNoParent; s = nodes_[s].parent) path.push_back(s);
     std::reverse(path.begin(), path.end());
     return path;
   };
@@ -139,6 +145,7 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
     const bool final_iteration = eps <= options.eps_final + 1e-12;
     const bool reopen = final_iteration && options.reopen_at_final;
     // ImprovePath.
+    if constexpr (requires { graph.beginIteration(); }) graph.beginIteration();
     StopReason reason = StopReason::kNone;
     while (true) {
       popStale();
@@ -149,28 +156,30 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
       const Entry e = heap_.back();
       heap_.pop_back();
       const std::uint32_t s = e.state;
-      closed_[s] = iteration_;
+      nodes_[s].closed = iteration_;
       expanded_.push_back(s);
       ++expansions;
-      const double gs = g_[s];
+      const double gs = nodes_[s].g;
+      if constexpr (requires { graph.onExpand(s, gs); }) graph.onExpand(s, gs);
       graph.forEachSuccessor(s, [&](std::uint32_t t, double c) {
         const double ng = gs + c;
-        if (known(t) && !(ng < g_[t])) return;
-        seen_[t] = search_id_;
-        g_[t] = ng;
-        parent_[t] = s;
+        Node& nt = nodes_[t];
+        if (nt.seen == search_id_ && !(ng < nt.g)) return;
+        nt.seen = search_id_;
+        nt.g = ng;
+        nt.parent = s;
         if constexpr (requires { graph.onAccepted(t); }) graph.onAccepted(t);
         if (graph.isGoal(t) && ng < best_goal_g) {
           best_goal_g = ng;
           best_goal = t;
         }
         if (closedNow(t) && !reopen) {
-          if (incons_mark_[t] != search_id_) {
-            incons_mark_[t] = search_id_;
+          if (nodes_[t].incons_mark != search_id_) {
+            nodes_[t].incons_mark = search_id_;
             incons_.push_back(t);
           }
         } else {
-          if (closedNow(t)) closed_[t] = 0;  // reopened
+          if (closedNow(t)) nodes_[t].closed = 0;  // reopened
           push(key(ng, t), ng, t);
         }
       });
@@ -206,19 +215,19 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
     old.swap(heap_);
     ++iteration_;
     for (const auto& e : old) {
-      if (e.g == g_[e.state] && incons_mark_[e.state] != search_id_ + 0x80000000U) {
-        incons_mark_[e.state] = search_id_ + 0x80000000U;  // dedupe marker for this rebuild
+      if (e.g == nodes_[e.state].g && nodes_[e.state].incons_mark != search_id_ + 0x80000000U) {
+        nodes_[e.state].incons_mark = search_id_ + 0x80000000U;  // dedupe marker for this rebuild
         heap_.push_back({key(e.g, e.state), e.g, e.state});
       }
     }
     for (const std::uint32_t s : incons_) {
-      if (incons_mark_[s] != search_id_ + 0x80000000U) {
-        incons_mark_[s] = search_id_ + 0x80000000U;
-        heap_.push_back({key(g_[s], s), g_[s], s});
+      if (nodes_[s].incons_mark != search_id_ + 0x80000000U) {
+        nodes_[s].incons_mark = search_id_ + 0x80000000U;
+        heap_.push_back({key(nodes_[s].g, s), nodes_[s].g, s});
       }
     }
     // Reset marks so INCONS collection works again in the next iteration.
-    for (const auto& e : heap_) incons_mark_[e.state] = 0;
+    for (const auto& e : heap_) nodes_[e.state].incons_mark = 0;
     incons_.clear();
     std::make_heap(heap_.begin(), heap_.end(), std::greater<>());
   }

@@ -44,9 +44,14 @@ class GridDijkstra {
   void expandUntil(std::uint32_t target);
   void relax(std::uint32_t from, double g);
 
+  // The grid is stored with a one-cell border of blocked cells, so relax() needs no bounds
+  // checks: padded index = (j + 1) * (width + 2) + (i + 1).
+  [[nodiscard]] std::uint32_t padded(int i, int j) const {
+    return static_cast<std::uint32_t>((j + 1) * (width_ + 2) + (i + 1));
+  }
   int width_ = 0;
   int height_ = 0;
-  const std::vector<float>* weights_ = nullptr;
+  std::vector<float> weights_;
   std::vector<double> g_;
   std::vector<std::uint8_t> settled_;
   std::vector<Entry> heap_;

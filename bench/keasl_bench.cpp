@@ -1,0 +1,194 @@
+// KEASL beside the plain state lattice on the lattice query set (100by100_10 and 100by100_15 at
+// 0.2 m, Warthog), both re-timed by the same full velocity profile; and the edge library's size
+// and build time.
+//
+//   tseasl_keasl_bench --benchmark_out=keasl.json --benchmark_out_format=json
+
+#include "bench_scenarios.hpp"
+#include "edge_library.hpp"
+#include "tseasl/host/plugin_loader.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <iostream>
+#include <thread>
+
+namespace tseasl::bench {
+namespace {
+
+constexpr std::size_t kQueriesPerMap = 12;
+
+struct Planner {
+  std::unique_ptr<host::PluginLoader> loader;
+  std::shared_ptr<plugin::SearchSpace> space;
+  std::shared_ptr<plugin::SearchContext> context;
+  double configure_ms = 0.0;
+};
+
+Planner loadPlanner(const std::string& type, const plugin::ParameterMap& params = {}) {
+  Planner p;
+  p.loader = std::make_unique<host::PluginLoader>(std::vector<std::filesystem::path>{TSEASL_PLUGIN_DIR});
+  p.space = p.loader->createSearchSpace(type);
+  const auto t0 = SteadyClock::now();
+  if (auto st = p.space->configure(RobotModel::warthog(), params); !st.ok())
+    throw std::runtime_error(st.toString());
+  p.configure_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
+  p.context = host::makeContext(p.space);
+  return p;
+}
+
+struct Scenario {
+  std::string map_name;
+  std::shared_ptr<const CostMap> map;
+  std::vector<Query> queries;
+};
+const std::vector<Scenario>& scenarios() {
+  static const std::vector<Scenario> s = [] {
+    std::vector<Scenario> out;
+    for (const char* name : {"100by100_10", "100by100_15"}) {
+      auto map = nav2Forest(name);
+      out.push_back({name, map, querySet(map, kQueriesPerMap)});
+    }
+    // The same maps and queries with a brush layer of traversal cost (terrain-aware variant).
+    for (std::size_t k = 0; k < 2; ++k) {
+      out.push_back({out[k].map_name + "+brush", withBrush(*out[k].map, 180), out[k].queries});
+    }
+    return out;
+  }();
+  return s;
+}
+
+plugin::PlanResult planOnce(Planner& p, const std::shared_ptr<const CostMap>& base, const Query& q) {
+  auto map = std::make_shared<const CostMap>(*base);  // a new map per cycle, as the server does
+  plugin::PlanResult r;
+  if (auto st = p.context->plan({map, {q.start, 0.0}, q.goal, false}, {}, r); !st.ok()) {
+    throw std::runtime_error(st.toString());
+  }
+  return r;
+}
+
+void BM_KeaslVersusLattice(benchmark::State& state, const plugin::ParameterMap& keasl_params, bool brush) {
+  Planner lattice = loadPlanner("state_lattice");
+  Planner keasl = loadPlanner("keasl", keasl_params);
+  std::vector<double> gain;  // 1 - keasl / lattice duration
+  std::vector<double> k_first, k_final, l_first, l_final;
+  std::size_t both = 0, keasl_lower = 0, lattice_only = 0, keasl_only = 0;
+  for (auto _ : state) {
+    gain.clear();
+    k_first.clear();
+    k_final.clear();
+    l_first.clear();
+    l_final.clear();
+    both = keasl_lower = lattice_only = keasl_only = 0;
+    for (const auto& sc : scenarios()) {
+      if ((sc.map_name.find("+brush") != std::string::npos) != brush) continue;
+      for (const auto& q : sc.queries) {
+        const auto l = planOnce(lattice, sc.map, q);
+        const auto k = planOnce(keasl, sc.map, q);
+        if (l.found) {
+          l_first.push_back(l.first_solution_ms);
+          l_final.push_back(l.planning_ms);
+        }
+        if (k.found) {
+          k_first.push_back(k.first_solution_ms);
+          k_final.push_back(k.planning_ms);
+        }
+        if (l.found && k.found) {
+          ++both;
+          gain.push_back(1.0 - k.cost / l.cost);
+          keasl_lower += k.cost < l.cost ? 1 : 0;
+        } else if (l.found) {
+          ++lattice_only;
+        } else if (k.found) {
+          ++keasl_only;
+        }
+      }
+    }
+  }
+  double mean_gain = 0.0;
+  for (const double g : gain) mean_gain += g;
+  mean_gain /= static_cast<double>(std::max<std::size_t>(1, gain.size()));
+  state.counters["queries_both_found"] = static_cast<double>(both);
+  state.counters["lattice_only_found"] = static_cast<double>(lattice_only);
+  state.counters["keasl_only_found"] = static_cast<double>(keasl_only);
+  state.counters["keasl_lower_share"] =
+      static_cast<double>(keasl_lower) / static_cast<double>(std::max<std::size_t>(1, both));
+  state.counters["mean_duration_reduction"] = mean_gain;
+  state.counters["keasl_median_first_ms"] = median(k_first);
+  state.counters["keasl_median_final_ms"] = median(k_final);
+  state.counters["lattice_median_first_ms"] = median(l_first);
+  state.counters["lattice_median_final_ms"] = median(l_final);
+  state.counters["final_time_ratio"] = median(k_final) / std::max(1e-9, median(l_final));
+}
+// The default configuration, and other adaptation sets for comparison (lateral x longitudinal
+// offsets in map cells).
+using Params = plugin::ParameterMap;
+BENCHMARK_CAPTURE(BM_KeaslVersusLattice, default, Params{}, false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(2);
+BENCHMARK_CAPTURE(BM_KeaslVersusLattice, default_with_brush, Params{}, true)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_KeaslVersusLattice, no_reopen, Params{{"reopen_at_final", false}}, false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_KeaslVersusLattice, lat5_step1,
+                  Params{{"lateral_offsets", std::vector<double>{-2, -1, 0, 1, 2}}}, false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_KeaslVersusLattice, lat3_lon3,
+                  Params{{"lateral_offsets", std::vector<double>{-2, 0, 2}},
+                         {"longitudinal_offsets", std::vector<double>{-2, 0, 2}}},
+                  false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_KeaslVersusLattice, lat3_step1,
+                  Params{{"lateral_offsets", std::vector<double>{-1, 0, 1}}}, false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_KeaslVersusLattice, lat5_step2,
+                  Params{{"lateral_offsets", std::vector<double>{-4, -2, 0, 2, 4}}}, false)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+/// The edge library alone, with the default adaptations, at 0.2 m.
+void BM_EdgeLibraryBuild(benchmark::State& state) {
+  const ControlSet controls = ControlSet::generate({});
+  const keasl::AdaptationSet adaptations({-2, 0, 2}, {0});
+  std::size_t edges = 0, feasible = 0, swath = 0;
+  for (auto _ : state) {
+    const keasl::EdgeLibrary lib(controls, adaptations, RobotModel::warthog(), 0.2);
+    edges = lib.edgeCount();
+    feasible = lib.feasibleCount();
+    swath = lib.swathCellCount();
+  }
+  state.counters["edges"] = static_cast<double>(edges);
+  state.counters["feasible_edges"] = static_cast<double>(feasible);
+  state.counters["swath_cells"] = static_cast<double>(swath);
+  state.counters["approx_MB"] =
+      static_cast<double>(swath * sizeof(CellIndex) + feasible * 40 * sizeof(Motion::Sample)) / 1e6;
+}
+BENCHMARK(BM_EdgeLibraryBuild)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_KeaslConfigure(benchmark::State& state) {
+  double ms = 0.0;
+  for (auto _ : state) {
+    Planner p = loadPlanner("keasl");
+    ms = p.configure_ms;
+  }
+  state.counters["configure_ms"] = ms;
+}
+BENCHMARK(BM_KeaslConfigure)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace tseasl::bench
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  benchmark::AddCustomContext(
+      "maps", "100by100_10 and 100by100_15 at 0.2 m (500 x 500), Warthog footprint and limits");
+  benchmark::AddCustomContext("hardware_concurrency", std::to_string(std::thread::hardware_concurrency()));
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,620 @@
+// KEASL: the kinodynamic efficiently adaptive state lattice. Nodes are lattice states (x, y,
+// heading) that adapt among a discrete set of whole-cell offsets, joined by edges from a library
+// precomputed for every (heading, primitive, start adaptation, end adaptation); nodes carry their
+// arrival speed and edges last as long as a forward pass under the acceleration limit and the
+// speed caps takes. Cost = duration in seconds. See README.md for the design and its choices.
+
+#include "edge_library.hpp"
+#include "tseasl/core/lattice_search.hpp"
+#include "tseasl/plugin/export.hpp"
+#include "tseasl/plugin/lattice_parameters.hpp"
+#include "tseasl/plugin/lattice_support.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+
+namespace tseasl::keasl {
+namespace {
+
+using namespace tseasl::plugin;
+
+struct KeaslSettings {
+  LatticeSettings lattice;
+  std::vector<int> lateral_cells;
+  std::vector<int> longitudinal_cells;
+};
+
+/// Read-only state shared by every context of one configured KEASL.
+struct SharedKeasl {
+  RobotModel robot;
+  KeaslSettings settings;
+  ControlSet controls;
+  AdaptationSet adaptations;
+
+  std::shared_ptr<const EdgeLibrary> libraryFor(double resolution) const {
+    std::lock_guard lock(mutex);
+    auto& slot = libraries[resolution];
+    if (!slot) slot = std::make_shared<const EdgeLibrary>(controls, adaptations, robot, resolution);
+    return slot;
+  }
+
+ private:
+  mutable std::mutex mutex;
+  mutable std::map<double, std::shared_ptr<const EdgeLibrary>> libraries;
+};
+
+/// Duration of a motion from speed v_in: a forward pass under max_accel and the per-sample caps
+/// (max speed, lateral acceleration, terrain), then a backward pass inside the edge under
+/// max_decel so every cap within the edge can be met. Returns +inf for an impassable cap.
+struct Timing {
+  double duration;
+  float v_end;
+};
+Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t width,
+                  const LatticeMapData& data, float v_in, float accel, float decel, std::vector<float>& v) {
+  const std::size_t n = m.samples.size();
+  v.resize(n + 1);
+  v[0] = v_in;
+  bool braked = false;  // a cap below the speed reached: the backward pass has work to do
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& s = m.samples[i];
+    const float cap = std::min(1.0F / s.inv_curvature_cap, data.terrainSpeed(cells[s.di + s.dj * width]));
+    if (v[i] >= cap) {  // cruising at or above the cap: no square root needed
+      braked = braked || v[i] > cap;
+      v[i + 1] = cap;
+    } else {
+      v[i + 1] = std::min(cap, std::sqrt(v[i] * v[i] + 2.0F * accel * s.ds));
+    }
+  }
+  if (braked) {
+    for (std::size_t i = n; i-- > 0;) {
+      v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2.0F * decel * m.samples[i].ds));
+    }
+  }
+  double t = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float sum = v[i] + v[i + 1];
+    if (!(sum > 0.0F)) return {std::numeric_limits<double>::infinity(), 0.0F};
+    t += 2.0 * static_cast<double>(m.samples[i].ds) / static_cast<double>(sum);
+  }
+  return {t, v[n]};
+}
+
+/// Per-search scratch of the KEASL graph: the arrival speed of each state (set by the best
+/// parent ARA* accepted), valid where stamp == the search id.
+struct NodeScratch {
+  std::vector<float> speed;
+  std::vector<std::uint32_t> stamp;
+  std::uint32_t search = 0;
+  // Per lattice state: the lowest g at which one of its states was expanded in the current
+  // ARA* iteration (valid where expanded_stamp == iteration).
+  std::vector<double> expanded_g;
+  std::vector<std::uint32_t> expanded_stamp;
+  std::uint32_t iteration = 0;
+
+  void prepare(std::size_t n, std::size_t lattice_states) {
+    if (stamp.size() != n || search == 0xffffffffU || iteration > 0xfffffff0U) {
+      speed.assign(n, 0.0F);
+      stamp.assign(n, 0);
+      search = 0;
+      expanded_g.assign(lattice_states, 0.0);
+      expanded_stamp.assign(lattice_states, 0);
+      iteration = 0;
+    }
+    ++search;
+  }
+  void set(std::uint32_t s, float v) {
+    speed[s] = v;
+    stamp[s] = search;
+  }
+  [[nodiscard]] float get(std::uint32_t s) const { return stamp[s] == search ? speed[s] : 0.0F; }
+};
+
+/// An edge from the robot's exact pose to an adapted lattice state, solved online (first
+/// expansion only).
+struct StartEdge {
+  std::uint32_t target = 0;
+  double duration = 0.0;
+  float v_end = 0.0F;
+  std::vector<Primitive::Sample> poses;  ///< world coordinates
+};
+
+/// KEASL's search graph. A state is a lattice state with one of its adaptations, id =
+/// lattice id * |O| + adaptation (plus one virtual state for the robot's exact pose). From each
+/// state every primitive leads to the end adaptation that minimises the edge's free-ground
+/// duration plus the heuristic at the adapted pose among the clear ones; from unadapted states
+/// also to the unadapted end. Geometry never changes once a state exists, so anytime paths stay
+/// continuous; and the unadapted states form the plain lattice, which KEASL therefore contains.
+class KeaslGraph {
+ public:
+  KeaslGraph(const LatticeFrame& frame, const LatticeMapData& data, const EdgeLibrary& library,
+             TimeHeuristic& h, NodeScratch& nodes, const std::vector<StartEdge>& start_edges,
+             const Pose2& goal, const LatticeSettings& settings, const RobotModel& robot)
+      : frame_(frame),
+        data_(data),
+        library_(library),
+        heuristic_(h),
+        nodes_(nodes),
+        start_edges_(start_edges),
+        n_adapt_(static_cast<std::uint32_t>(library.adaptations().size())),
+        goal_(goal),
+        tolerance_(settings.goal_tolerance),
+        heading_tolerance_(settings.goal_heading_tolerance),
+        accel_(static_cast<float>(robot.max_accel)),
+        decel_(static_cast<float>(robot.max_decel)) {}
+
+  [[nodiscard]] static std::size_t stateCount(const LatticeFrame& frame, const EdgeLibrary& library) {
+    return frame.numStates() * static_cast<std::size_t>(library.adaptations().size()) + 1;
+  }
+  [[nodiscard]] std::size_t numStates() const { return stateCount(frame_, library_); }
+  [[nodiscard]] std::uint32_t virtualStart() const { return static_cast<std::uint32_t>(numStates() - 1); }
+  [[nodiscard]] std::uint32_t id(std::uint32_t lattice, int a) const {
+    return lattice * n_adapt_ + static_cast<std::uint32_t>(a);
+  }
+  [[nodiscard]] std::uint32_t lattice(std::uint32_t s) const { return s / n_adapt_; }
+  [[nodiscard]] int adaptation(std::uint32_t s) const { return static_cast<int>(s % n_adapt_); }
+
+  [[nodiscard]] CellIndex adaptedCell(std::uint32_t s) const {
+    const std::uint32_t l = lattice(s);
+    const CellIndex c = frame_.cell(l);
+    const CellIndex o = library_.adaptations().offset(frame_.heading(l), adaptation(s));
+    return {c.i + o.i, c.j + o.j};
+  }
+  double heuristic(std::uint32_t s) {
+    if (s == virtualStart()) return 0.0;
+    const CellIndex c = adaptedCell(s);
+    return heuristic_.at(c.i, c.j);
+  }
+  [[nodiscard]] bool isGoal(std::uint32_t s) const {
+    if (s == virtualStart()) return false;
+    const CellIndex c = adaptedCell(s);
+    if (!data_.map().inBounds(c.i, c.j)) return false;
+    if ((data_.map().cellCenter(c.i, c.j) - goal_.position()).norm() > tolerance_) return false;
+    return heading_tolerance_ >= 3.14159 ||
+           angleDistance(HeadingSet::angle(frame_.heading(lattice(s))), goal_.yaw) <= heading_tolerance_;
+  }
+  void onAccepted(std::uint32_t t) { nodes_.set(t, pending_speed_); }
+  void beginIteration() { ++nodes_.iteration; }
+  /// Dominance pruning: an adapted state whose lattice state was already expanded in this
+  /// iteration (through another adaptation) at no higher g is not expanded again, so the search
+  /// does close to one expansion per lattice state; unadapted states are always expanded, which
+  /// keeps the plain lattice a subgraph.
+  void onExpand(std::uint32_t s, double g) {
+    skip_ = false;
+    if (s == virtualStart()) return;
+    const std::uint32_t l = lattice(s);
+    const bool seen = nodes_.expanded_stamp[l] == nodes_.iteration;
+    if (seen && adaptation(s) != library_.adaptations().zero() && nodes_.expanded_g[l] <= g) {
+      skip_ = true;
+      return;
+    }
+    if (!seen || g < nodes_.expanded_g[l]) {
+      nodes_.expanded_g[l] = g;
+      nodes_.expanded_stamp[l] = nodes_.iteration;
+    }
+  }
+
+  template <class F>
+  void forEachSuccessor(std::uint32_t s, F&& f) {
+    if (s == virtualStart()) {
+      for (const auto& e : start_edges_) {
+        pending_speed_ = e.v_end;
+        f(e.target, e.duration);
+      }
+      return;
+    }
+    if (skip_) return;
+    const std::uint32_t l = lattice(s);
+    const int k = frame_.heading(l);
+    const int lx = frame_.lx(l);
+    const int ly = frame_.ly(l);
+    const int a = adaptation(s);
+    const float v_in = nodes_.get(s);
+    const CellIndex c = frame_.cell(l);
+    const CostMap& map = data_.map();
+    const std::uint8_t* cells = map.cells().data() + static_cast<std::ptrdiff_t>(map.index(c.i, c.j));
+    const auto w = static_cast<std::ptrdiff_t>(map.width());
+    const auto& prims = library_.controls().forHeading(k);
+    const int zero = library_.adaptations().zero();
+    for (std::size_t p = 0; p < prims.size(); ++p) {
+      const int nx = lx + prims[p].dx;
+      const int ny = ly + prims[p].dy;
+      if (!frame_.contains(nx, ny)) continue;
+      const std::uint32_t tl = frame_.id(nx, ny, prims[p].end_heading);
+      const CellIndex tc = frame_.cell(tl);
+      candidates_.clear();
+      for (int b = 0; b < static_cast<int>(n_adapt_); ++b) {
+        const AdaptedEdge& e = library_.edge(k, p, a, b);
+        if (!e.feasible) continue;
+        const CellIndex o = library_.adaptations().offset(prims[p].end_heading, b);
+        const double h = heuristic_.at(tc.i + o.i, tc.j + o.j);
+        if (std::isfinite(h)) candidates_.push_back({static_cast<double>(e.static_cost) + h, b});
+      }
+      std::sort(candidates_.begin(), candidates_.end());
+      // Unadapted states also lead to the unadapted end, so the plain lattice stays a subgraph.
+      const bool keep_plain = a == zero;
+      bool best_done = false;
+      for (const auto& [score, b] : candidates_) {
+        if (best_done && b != zero) continue;
+        const Motion& m = library_.edge(k, p, a, b).motion;
+        if (data_.motionBlocked(m, c.i, c.j)) continue;
+        const Timing timing = timeMotion(m, cells, w, data_, v_in, accel_, decel_, speeds_);
+        if (std::isfinite(timing.duration)) {
+          pending_speed_ = timing.v_end;
+          f(id(tl, b), timing.duration);
+        }
+        if (b == zero || !keep_plain) break;
+        best_done = true;
+      }
+    }
+  }
+
+ private:
+  const LatticeFrame& frame_;
+  const LatticeMapData& data_;
+  const EdgeLibrary& library_;
+  TimeHeuristic& heuristic_;
+  NodeScratch& nodes_;
+  const std::vector<StartEdge>& start_edges_;
+  std::uint32_t n_adapt_;
+  Pose2 goal_;
+  double tolerance_;
+  double heading_tolerance_;
+  float accel_;
+  float decel_;
+  float pending_speed_ = 0.0F;
+  bool skip_ = false;
+  std::vector<std::pair<double, int>> candidates_;
+  std::vector<float> speeds_;
+};
+
+class KeaslContext final : public SearchContext {
+ public:
+  explicit KeaslContext(std::shared_ptr<const SharedKeasl> shared) : shared_(std::move(shared)) {}
+
+  Status plan(const PlanRequest& request, const StopCondition& stop, PlanResult& result) override {
+    return guard("keasl.plan", [&] { return planImpl(request, stop, result); });
+  }
+
+  Status evaluate(const EvaluateRequest& request, PathEvaluation& result) override {
+    return guard("keasl.evaluate", [&] {
+      if (!request.map) return invalidArgument("evaluate: no map");
+      if (request.path.empty()) return invalidArgument("evaluate: empty path");
+      result = evaluatePath(request.path, request.start_speed, mapData(request.map).checker());
+      return Status::success();
+    });
+  }
+
+  void reset() override {
+    data_.reset();
+    map_.reset();
+  }
+
+ private:
+  const LatticeMapData& mapData(const std::shared_ptr<const CostMap>& map) {
+    if (map_ != map || !data_) {
+      auto library = shared_->libraryFor(map->resolution());
+      data_ = std::make_unique<LatticeMapData>(map, shared_->robot, shared_->settings.lattice.unknown);
+      library_ = std::move(library);
+      map_ = map;
+    }
+    return *data_;
+  }
+
+  /// Online edges from the robot's exact pose to the successors of the lattice start state, each
+  /// to the adaptation that minimises free-ground duration + heuristic among the clear ones.
+  void buildStartEdges(const LatticeFrame& frame, const LatticeMapData& data, const RobotState& start,
+                       int start_heading, CellIndex start_cell) {
+    start_edges_.clear();
+    const CostMap& map = data.map();
+    const EdgeLibrary& lib = *library_;
+    const Vec2 origin = map.cellCenter(start_cell.i, start_cell.j);
+    const Pose2 from{start.pose.x - origin.x(), start.pose.y - origin.y(), start.pose.yaw};
+    const double spacing = lib.controls().options().lattice_spacing;
+    const double r = map.resolution();
+    const RobotModel& robot = shared_->robot;
+    const int lx = (start_cell.i - frame.origin_i) / frame.step;
+    const int ly = (start_cell.j - frame.origin_j) / frame.step;
+    std::vector<float> speeds;
+    for (const auto& prim : lib.controls().forHeading(start_heading)) {
+      const int nx = lx + prim.dx;
+      const int ny = ly + prim.dy;
+      if (!frame.contains(nx, ny)) continue;
+      const CellIndex tc = frame.cell(frame.id(nx, ny, prim.end_heading));
+      std::vector<std::pair<double, int>> order;
+      for (int b = 0; b < lib.adaptations().size(); ++b) {
+        const CellIndex o = lib.adaptations().offset(prim.end_heading, b);
+        const double h = heuristic_.at(tc.i + o.i, tc.j + o.j);
+        if (std::isfinite(h)) order.push_back({h, b});
+      }
+      std::sort(order.begin(), order.end());
+      const int zero = lib.adaptations().zero();
+      bool best_done = false;
+      for (const auto& [h, b] : order) {
+        if (best_done && b != zero) continue;
+        const CellIndex o = lib.adaptations().offset(prim.end_heading, b);
+        const Pose2 to{prim.dx * spacing + o.i * r, prim.dy * spacing + o.j * r,
+                       HeadingSet::angle(prim.end_heading)};
+        double length = 0.0;
+        auto poses = connect(from, to, robot.maxCurvature(), r, &length);
+        if (poses.empty()) continue;
+        bool clear = true;
+        for (auto& p : poses) {
+          p.pose.x += origin.x();
+          p.pose.y += origin.y();
+          clear = clear && !data.checker().inCollision(p.pose);
+        }
+        if (!clear) continue;
+        // Time it with the same forward / backward pass as library edges.
+        Motion m;
+        for (std::size_t i = 1; i < poses.size(); ++i) {
+          const CellIndex cc = map.worldToCell(poses[i].pose.x, poses[i].pose.y);
+          m.samples.push_back({static_cast<std::int16_t>(cc.i - start_cell.i),
+                               static_cast<std::int16_t>(cc.j - start_cell.j),
+                               static_cast<float>(length / static_cast<double>(poses.size() - 1)),
+                               static_cast<float>(1.0 / robot.curvatureSpeedCap(poses[i].kappa)),
+                               static_cast<float>(poses[i].kappa)});
+        }
+        const std::uint8_t* cells =
+            map.cells().data() + static_cast<std::ptrdiff_t>(map.index(start_cell.i, start_cell.j));
+        const Timing timing =
+            timeMotion(m, cells, map.width(), data, static_cast<float>(start.speed),
+                       static_cast<float>(robot.max_accel), static_cast<float>(robot.max_decel), speeds);
+        if (!std::isfinite(timing.duration)) continue;
+        start_edges_.push_back(
+            {frame.id(nx, ny, prim.end_heading) * static_cast<std::uint32_t>(lib.adaptations().size()) +
+                 static_cast<std::uint32_t>(b),
+             timing.duration, timing.v_end, std::move(poses)});
+        if (b == zero) break;
+        best_done = true;
+      }
+    }
+  }
+
+  Status planImpl(const PlanRequest& request, const StopCondition& caller_stop, PlanResult& result) {
+    const auto t0 = SteadyClock::now();
+    auto msSince = [](SteadyClock::time_point t) {
+      return std::chrono::duration<double, std::milli>(SteadyClock::now() - t).count();
+    };
+    result = PlanResult{};
+    if (auto st = checkPlanRequest(request, "plan"); !st.ok()) return st;
+    const CostMap& map = *request.map;
+    const LatticeSettings& settings = shared_->settings.lattice;
+    const LatticeMapData& data = mapData(request.map);
+    const EdgeLibrary& lib = *library_;
+    if (data.checker().inCollision(request.start.pose)) {
+      return invalidArgument("plan: start " + describePose(request.start.pose) + " is in collision");
+    }
+    if (data.checker().inCollision(request.goal)) {
+      return invalidArgument("plan: goal " + describePose(request.goal) + " is in collision");
+    }
+    const CellIndex start_cell = map.worldToCell(request.start.pose.x, request.start.pose.y);
+    const int start_heading = HeadingSet::nearest(request.start.pose.yaw);
+    const LatticeFrame frame = LatticeFrame::anchoredAt(map, lib.cellsPerLatticeStep(), start_cell);
+    const auto th0 = SteadyClock::now();
+    heuristic_.reset(data, request.goal.position(), settings.goal_tolerance,
+                     settings.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
+    result.heuristic_ms = msSince(th0);
+    if (!heuristic_.hasSources()) {
+      return invalidArgument("plan: no free cell within goal_tolerance of goal " +
+                             describePose(request.goal));
+    }
+    nodes_.prepare(KeaslGraph::stateCount(frame, lib), frame.numStates());
+    buildStartEdges(frame, data, request.start, start_heading, start_cell);
+    const std::uint32_t lattice_start = frame.id((start_cell.i - frame.origin_i) / frame.step,
+                                                 (start_cell.j - frame.origin_j) / frame.step, start_heading);
+    // Without any online start edge (a pose the spirals cannot leave), start from the lattice state.
+    const bool exact_start = !start_edges_.empty() || data.footprintBlocked(lib.startFootprint(start_heading),
+                                                                            start_cell.i, start_cell.j);
+    KeaslGraph graph(frame, data, lib, heuristic_, nodes_, start_edges_, request.goal, settings,
+                     shared_->robot);
+    const std::uint32_t virtual_start = graph.virtualStart();
+    std::uint32_t start = virtual_start;
+    if (!exact_start) {
+      start = graph.id(lattice_start, lib.adaptations().zero());
+      nodes_.set(start, static_cast<float>(request.start.speed));
+    }
+    const double setup_ms = msSince(t0);
+    SearchResult search = ara_.search(graph, start, settings.search, settings.stopFor(caller_stop));
+    result.stop = search.stop;
+    result.no_path = search.exhausted;
+    result.expansions = search.expansions;
+    result.solutions = search.solutions;
+    result.final_eps = search.final_eps;
+    for (auto& s : result.solutions) s.time_ms += setup_ms;
+    if (search.found) {
+      const Trajectory path = assemble(graph, frame, map, search.path);
+      PathEvaluation eval = evaluatePath(path, request.start.speed, data.checker());
+      result.found = true;
+      result.trajectory = std::move(eval.trajectory);
+      result.cost = eval.duration;
+      result.first_solution_ms = result.solutions.front().time_ms;
+    }
+    if (request.record_search_sets) {
+      for (const auto s : ara_.closedStates()) {
+        if (s != virtual_start) result.closed_nodes.push_back(worldOf(graph, map, s));
+      }
+      for (const auto s : ara_.openStates()) {
+        if (s != virtual_start) result.open_nodes.push_back(worldOf(graph, map, s));
+      }
+    }
+    result.planning_ms = msSince(t0);
+    return Status::success();
+  }
+
+  [[nodiscard]] static Vec2 worldOf(const KeaslGraph& graph, const CostMap& map, std::uint32_t s) {
+    const CellIndex c = graph.adaptedCell(s);
+    return map.cellCenter(c.i, c.j);
+  }
+
+  /// The adapted path's poses in world coordinates, with arc length and curvature.
+  Trajectory assemble(const KeaslGraph& graph, const LatticeFrame& frame, const CostMap& map,
+                      const std::vector<std::uint32_t>& states) const {
+    const EdgeLibrary& lib = *library_;
+    Trajectory traj;
+    double s0 = 0.0;
+    auto append = [&](const std::vector<Primitive::Sample>& poses, const Vec2& at) {
+      for (std::size_t p = traj.points.empty() ? 0 : 1; p < poses.size(); ++p) {
+        TrajectoryPoint q;
+        q.x = at.x() + poses[p].pose.x;
+        q.y = at.y() + poses[p].pose.y;
+        q.yaw = poses[p].pose.yaw;
+        q.kappa = poses[p].kappa;
+        q.s = s0 + poses[p].s;
+        traj.points.push_back(q);
+      }
+      s0 = traj.points.back().s;
+    };
+    for (std::size_t k = 0; k + 1 < states.size(); ++k) {
+      const std::uint32_t from = states[k];
+      const std::uint32_t to = states[k + 1];
+      if (from == graph.virtualStart()) {
+        for (const auto& e : start_edges_) {
+          if (e.target == to) {
+            append(e.poses, Vec2::Zero());
+            break;
+          }
+        }
+        continue;
+      }
+      const std::uint32_t lf = graph.lattice(from);
+      const std::uint32_t lt = graph.lattice(to);
+      const int heading = frame.heading(lf);
+      const auto& prims = lib.controls().forHeading(heading);
+      for (std::size_t p = 0; p < prims.size(); ++p) {
+        if (frame.lx(lf) + prims[p].dx != frame.lx(lt) || frame.ly(lf) + prims[p].dy != frame.ly(lt) ||
+            prims[p].end_heading != frame.heading(lt)) {
+          continue;
+        }
+        const auto& e = lib.edge(heading, p, graph.adaptation(from), graph.adaptation(to));
+        const CellIndex c = frame.cell(lf);
+        append(e.motion.poses, map.cellCenter(c.i, c.j));
+        break;
+      }
+    }
+    if (traj.points.empty() && !states.empty() && states.front() != graph.virtualStart()) {
+      TrajectoryPoint q;
+      const Vec2 c = worldOf(graph, map, states.front());
+      q.x = c.x();
+      q.y = c.y();
+      q.yaw = HeadingSet::angle(frame.heading(graph.lattice(states.front())));
+      traj.points.push_back(q);
+    }
+    return traj;
+  }
+
+  std::shared_ptr<const SharedKeasl> shared_;
+  std::shared_ptr<const CostMap> map_;
+  std::shared_ptr<const EdgeLibrary> library_;
+  std::unique_ptr<LatticeMapData> data_;
+  TimeHeuristic heuristic_;
+  NodeScratch nodes_;
+  std::vector<StartEdge> start_edges_;
+  AraStar ara_;
+};
+
+std::vector<ParameterDescription> keaslParameters() {
+  auto params = latticeParameterDescriptions();
+  using T = ParameterType;
+  params.push_back({"lateral_offsets",
+                    T::kDoubleList,
+                    std::vector<double>{-2.0, 0.0, 2.0},
+                    "node adaptations sideways in the heading frame, in whole map cells (must include 0)",
+                    -10.0,
+                    10.0,
+                    {}});
+  params.push_back({"longitudinal_offsets",
+                    T::kDoubleList,
+                    std::vector<double>{0.0},
+                    "node adaptations along the heading, in whole map cells (must include 0)",
+                    -10.0,
+                    10.0,
+                    {}});
+  params.push_back({"min_terrain_speed",
+                    T::kDouble,
+                    0.0,
+                    "speed (m/s) at the highest traversal cost, the terrain-speed mapping falling linearly "
+                    "from max_speed; 0 keeps the robot's",
+                    0.0,
+                    50.0,
+                    {}});
+  return params;
+}
+
+std::vector<int> wholeCells(const std::vector<double>& values, const std::string& name) {
+  std::vector<int> out;
+  bool zero = false;
+  for (const double v : values) {
+    if (std::abs(v - std::round(v)) > 1e-9)
+      throw Error(name + " must hold whole numbers of cells, got " + std::to_string(v));
+    out.push_back(static_cast<int>(std::lround(v)));
+    zero = zero || out.back() == 0;
+  }
+  if (!zero) throw Error(name + " must include 0 (the unadapted node)");
+  std::sort(out.begin(), out.end());
+  if (std::adjacent_find(out.begin(), out.end()) != out.end()) throw Error(name + " has a repeated offset");
+  return out;
+}
+
+class Keasl final : public SearchSpace {
+ public:
+  [[nodiscard]] std::string typeName() const override { return "keasl"; }
+  [[nodiscard]] std::vector<ParameterDescription> describeParameters() const override {
+    return keaslParameters();
+  }
+
+  Status configure(const RobotModel& robot, const ParameterMap& parameters) override {
+    return guard("keasl.configure", [&] {
+      if (shared_) return failedPrecondition("keasl is already configured");
+      if (auto problem = robot.validate(); !problem.empty()) return invalidArgument("robot: " + problem);
+      const auto descriptions = describeParameters();
+      if (auto st = validateParameters(descriptions, parameters); !st.ok()) return st;
+      const ResolvedParameters values(descriptions, parameters);
+      auto shared = std::make_shared<SharedKeasl>();
+      shared->robot = robot;
+      if (const double v = values.getDouble("min_terrain_speed"); v > 0.0)
+        shared->robot.min_terrain_speed = v;
+      if (auto problem = shared->robot.validate(); !problem.empty()) return invalidArgument(problem);
+      shared->settings.lattice = parseLatticeSettings(values, robot.min_turning_radius);
+      shared->settings.lateral_cells = wholeCells(values.getDoubleList("lateral_offsets"), "lateral_offsets");
+      shared->settings.longitudinal_cells =
+          wholeCells(values.getDoubleList("longitudinal_offsets"), "longitudinal_offsets");
+      if (shared->settings.lateral_cells.size() * shared->settings.longitudinal_cells.size() > 64) {
+        return invalidArgument("lateral_offsets x longitudinal_offsets must have at most 64 adaptations");
+      }
+      shared->controls = ControlSet::generate(shared->settings.lattice.controls);
+      shared->adaptations =
+          AdaptationSet(shared->settings.lateral_cells, shared->settings.longitudinal_cells);
+      if (const double r = shared->settings.lattice.precompute_resolution; r > 0.0) {
+        if (cellsPerLatticeStep(shared->settings.lattice.controls.lattice_spacing, r) < 1) {
+          return invalidArgument(
+              "lattice_spacing " + std::to_string(shared->settings.lattice.controls.lattice_spacing) +
+              " m is not a whole number of cells at precompute_resolution " + std::to_string(r) + " m");
+        }
+        (void)shared->libraryFor(r);
+      }
+      shared_ = std::move(shared);
+      return Status::success();
+    });
+  }
+
+  Status createContext(std::unique_ptr<SearchContext>& context) const override {
+    return guard("keasl.createContext", [&] {
+      if (!shared_) return failedPrecondition("keasl: configure() was not called");
+      context = std::make_unique<KeaslContext>(shared_);
+      return Status::success();
+    });
+  }
+
+ private:
+  std::shared_ptr<const SharedKeasl> shared_;
+};
+
+}  // namespace
+}  // namespace tseasl::keasl
+
+TSEASL_EXPORT_SEARCH_SPACE(
+    tseasl::keasl::Keasl, "keasl",
+    "Kinodynamic efficiently adaptive state lattice: adapted nodes, precomputed edges, duration cost")

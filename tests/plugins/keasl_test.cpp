@@ -1,0 +1,140 @@
+// KEASL's own properties, loaded from its .so: exact start, terrain awareness, and adaptation
+// finding a route the plain lattice at the same spacing cannot take.
+#include "test_support.hpp"
+#include "tseasl/core/forest.hpp"
+#include "tseasl/host/plugin_loader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace tseasl {
+namespace {
+
+using plugin::PlanRequest;
+using plugin::PlanResult;
+
+class Keasl : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    loader_ = std::make_unique<host::PluginLoader>(std::vector<std::filesystem::path>{test::pluginDir()});
+  }
+  std::shared_ptr<plugin::SearchContext> context(const std::string& type,
+                                                 const plugin::ParameterMap& params = {}) {
+    auto space = loader_->createSearchSpace(type);
+    const auto st = space->configure(RobotModel::warthog(), params);
+    EXPECT_TRUE(st.ok()) << st.toString();
+    return host::makeContext(space);
+  }
+  PlanResult plan(plugin::SearchContext& ctx, const CostMap& map, const RobotState& start,
+                  const Pose2& goal) {
+    PlanResult r;
+    const auto st = ctx.plan({std::make_shared<const CostMap>(map), start, goal, false}, {}, r);
+    EXPECT_TRUE(st.ok()) << st.toString();
+    return r;
+  }
+  std::unique_ptr<host::PluginLoader> loader_;
+};
+
+TEST_F(Keasl, TrajectoryStartsExactlyAtTheRobotsPose) {
+  auto ctx = context("keasl");
+  ForestOptions o;
+  o.width_m = 50;
+  o.height_m = 50;
+  o.seed = 21;
+  o.keep_clear = {{6, 6, 4}, {44, 42, 3}};
+  const CostMap map = generateForest(o);
+  for (const Pose2& start : {Pose2{6.13, 5.87, 0.31}, Pose2{5.55, 6.42, -0.2}, Pose2{6.0, 6.0, 1.0}}) {
+    const PlanResult r = plan(*ctx, map, {start, 0.7}, {44, 42, 0});
+    ASSERT_TRUE(r.found);
+    EXPECT_NEAR(r.trajectory.front().x, start.x, 1e-9);
+    EXPECT_NEAR(r.trajectory.front().y, start.y, 1e-9);
+    EXPECT_NEAR(normalizeAngle(r.trajectory.front().yaw - start.yaw), 0.0, 1e-9);
+    EXPECT_NEAR(r.trajectory.front().v, 0.7, 1e-9);
+    for (const auto& p : r.trajectory.points) EXPECT_LE(std::abs(p.kappa), 0.5 + 1e-9);
+  }
+}
+
+TEST_F(Keasl, SlowTerrainAcrossTheRouteMakesItSlowerAndNeverFaster) {
+  auto ctx = context("keasl");
+  CostMap free_map = test::emptyMap(200, 100, 0.2);  // 40 m x 20 m
+  double previous = 0.0;
+  for (const int band : {0, 40, 80, 120, 160, 200, 252}) {
+    CostMap map = free_map;
+    test::fillBox(map, 18.0, 0.0, 24.0, 20.0, static_cast<std::uint8_t>(band));  // across the whole map
+    const PlanResult r = plan(*ctx, map, {{3, 10, 0}, 0.0}, {37, 10, 0});
+    ASSERT_TRUE(r.found) << band;
+    EXPECT_GE(r.cost, previous - 1e-9) << "band cost " << band;
+    previous = r.cost;
+    const double band_speed =
+        RobotModel::warthog().terrainSpeed(static_cast<std::uint8_t>(band), UnknownCellPolicy{});
+    for (const auto& p : r.trajectory.points) {
+      if (p.x > 18.3 && p.x < 23.7) {
+        EXPECT_LE(p.v, band_speed + 1e-9);
+      }
+    }
+  }
+}
+
+TEST_F(Keasl, GoesAroundAPatchOfSlowTerrainWhenThatIsFaster) {
+  auto ctx = context("keasl");
+  CostMap map = test::emptyMap(200, 150, 0.2);  // 40 m x 30 m
+  const PlanResult open = plan(*ctx, map, {{3, 15, 0}, 0.0}, {37, 15, 0});
+  test::fillBox(map, 14.0, 11.0, 26.0, 19.0, 230);  // a brush patch on the straight line
+  const PlanResult patched = plan(*ctx, map, {{3, 15, 0}, 0.0}, {37, 15, 0});
+  ASSERT_TRUE(open.found && patched.found);
+  EXPECT_GT(patched.cost, open.cost);
+  bool detoured = false;
+  for (const auto& p : patched.trajectory.points) detoured = detoured || std::abs(p.y - 15.0) > 4.0;
+  EXPECT_TRUE(detoured);
+  // Through the patch at its crawl speed would take far longer than the detour.
+  EXPECT_LT(patched.cost,
+            open.cost + 12.0 / RobotModel::warthog().terrainSpeed(230, UnknownCellPolicy{}) / 2.0);
+}
+
+TEST_F(Keasl, AdaptationFindsAPassageBetweenLatticeRows) {
+  // A 4 m thick wall with one narrow corridor centred 0.4 m off the lattice rows (the lattice is
+  // anchored on the start cell) and a far wide gap. No lattice row fits the corridor, so the plain
+  // lattice must take the far gap; KEASL's nodes adapt sideways into the corridor.
+  CostMap map = test::emptyMap(200, 150, 0.2);  // 40 m x 30 m
+  const double row = 10.1;                      // start cell centre y: lattice rows at 10.1 + n
+  test::fillBox(map, 18.0, 0.0, 22.0, 30.0, cost::kLethal);
+  test::fillBox(map, 18.0, row + 0.4 - 0.8, 22.0, row + 0.4 + 0.8, cost::kFree);  // the 1.6 m corridor
+  test::fillBox(map, 18.0, 25.0, 22.0, 30.0, cost::kFree);                        // the far gap
+  const RobotState start{{5.1, row, 0.0}, 0.0};
+  const Pose2 goal{35.1, row, 0.0};
+  auto lattice = context("state_lattice");
+  auto keasl = context("keasl");
+  const PlanResult l = plan(*lattice, map, start, goal);
+  const PlanResult k = plan(*keasl, map, start, goal);
+  ASSERT_TRUE(l.found);
+  ASSERT_TRUE(k.found);
+  EXPECT_LT(k.cost, l.cost * 0.8);
+  double max_dev = 0.0;
+  for (const auto& p : k.trajectory.points) {
+    max_dev = std::max(max_dev, std::abs(p.y - row));
+    // In the corridor, within its +-0.21 m of play around row + 0.4: where no lattice row fits.
+    if (p.x > 18.5 && p.x < 21.5) {
+      EXPECT_NEAR(p.y, row + 0.4, 0.25);
+    }
+  }
+  EXPECT_LT(max_dev, 2.0);  // KEASL stays near the straight line
+  bool through_far_gap = false;
+  for (const auto& p : l.trajectory.points) through_far_gap = through_far_gap || p.y > 24.0;
+  EXPECT_TRUE(through_far_gap);
+}
+
+TEST_F(Keasl, RejectsBadAdaptationSets) {
+  auto expectRejected = [&](const plugin::ParameterMap& params, const std::string& needle) {
+    auto space = loader_->createSearchSpace("keasl");
+    const auto st = space->configure(RobotModel::warthog(), params);
+    EXPECT_EQ(st.code, plugin::StatusCode::kInvalidArgument);
+    EXPECT_NE(st.message.find(needle), std::string::npos) << st.message;
+  };
+  expectRejected({{"lateral_offsets", std::vector<double>{-1.5, 0, 1}}}, "whole numbers");
+  expectRejected({{"lateral_offsets", std::vector<double>{-1, 1}}}, "must include 0");
+  expectRejected({{"longitudinal_offsets", std::vector<double>{0, 0}}}, "repeated");
+}
+
+}  // namespace
+}  // namespace tseasl
