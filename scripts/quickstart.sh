@@ -11,5 +11,5 @@ bin=${BUILD_DIR:-build}/bin
 "$bin/tseasl" gen-forest --seed 7 --width 100 --height 100 --resolution 0.2 \
   --keep-clear 5,5,4 --keep-clear 92,90,4 --out "$out/forest.yaml"
 "$bin/tseasl" plan --map "$out/forest.yaml" --start 5,5,0.0 --goal 92,90,0.0 \
-  --search-space state_lattice --show-search --png "$out/plan.png"
+  --search-space keasl --show-search --png "$out/plan.png"
 echo "quickstart: the picture is $out/plan.png"

@@ -15,6 +15,18 @@ robots:
     min_terrain_speed: 0.25   # m/s at the highest traversal cost
 
 search_spaces:
+  keasl:
+    plugin: keasl
+    lattice_spacing: 1.0
+    lateral_offsets: [-2, 0, 2]   # map cells
+    longitudinal_offsets: [0]
+    eps_initial: 3.0
+    eps_step: 0.5
+    eps_final: 1.0
+    time_budget_ms: 1000
+    goal_tolerance: 1.0
+    unknown_policy: cost
+    precompute_resolution: 0.2
   lattice:
     plugin: state_lattice
     lattice_spacing: 1.0      # m, a whole number of map cells

@@ -124,6 +124,33 @@ TEST_F(Keasl, AdaptationFindsAPassageBetweenLatticeRows) {
   EXPECT_TRUE(through_far_gap);
 }
 
+TEST_F(Keasl, NeverSlowerThanThePlainLatticeOnForests) {
+  // The plain lattice is a subgraph of KEASL's, so KEASL's trajectories are at least as fast
+  // (within the small differences of their cost models) and usually faster.
+  auto lattice = context("state_lattice");
+  auto keasl = context("keasl");
+  int faster = 0;
+  int compared = 0;
+  for (std::uint64_t seed = 31; seed < 37; ++seed) {
+    ForestOptions o;
+    o.width_m = 60;
+    o.height_m = 60;
+    o.seed = seed;
+    o.tree_cover = 0.08;
+    o.keep_clear = {{5, 5, 3}, {54, 52, 3}};
+    const CostMap map = generateForest(o);
+    const PlanResult l = plan(*lattice, map, {{5, 5, 0.6}, 0.0}, {54, 52, 0});
+    const PlanResult k = plan(*keasl, map, {{5, 5, 0.6}, 0.0}, {54, 52, 0});
+    if (!l.found) continue;  // a forest without a passage: nothing to compare
+    ++compared;
+    ASSERT_TRUE(k.found) << "seed " << seed << ": the lattice found a path, KEASL did not";
+    EXPECT_LE(k.cost, l.cost * 1.005) << "seed " << seed;
+    faster += k.cost < l.cost ? 1 : 0;
+  }
+  EXPECT_GE(compared, 4);
+  EXPECT_GE(faster, compared - 1);
+}
+
 TEST_F(Keasl, RejectsBadAdaptationSets) {
   auto expectRejected = [&](const plugin::ParameterMap& params, const std::string& needle) {
     auto space = loader_->createSearchSpace("keasl");

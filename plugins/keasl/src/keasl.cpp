@@ -45,41 +45,53 @@ struct SharedKeasl {
   mutable std::map<double, std::shared_ptr<const EdgeLibrary>> libraries;
 };
 
-/// Duration of a motion from speed v_in: a forward pass under max_accel and the per-sample caps
-/// (max speed, lateral acceleration, terrain), then a backward pass inside the edge under
-/// max_decel so every cap within the edge can be met. Returns +inf for an impassable cap.
+/// Duration of a motion from speed v_in: a forward pass under max_accel and the speed caps (max
+/// speed, lateral acceleration, terrain), then a backward pass inside the edge under max_decel so
+/// every cap within the edge can be met. The search times edges on pairs of samples (about one
+/// map cell) with the lower cap of the two, which halves the work of this hot loop and only ever
+/// overestimates; the output trajectory is re-timed exactly at full resolution. +inf for an
+/// impassable cap.
 struct Timing {
   double duration;
   float v_end;
 };
 Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t width,
-                  const LatticeMapData& data, float v_in, float accel, float decel, std::vector<float>& v) {
+                  const LatticeMapData& data, float v_in, float accel, float decel, std::vector<float>& v,
+                  std::vector<float>& ds) {
   const std::size_t n = m.samples.size();
-  v.resize(n + 1);
+  const std::size_t steps = (n + 1) / 2;
+  v.resize(steps + 1);
+  ds.resize(steps);
   v[0] = v_in;
   bool braked = false;  // a cap below the speed reached: the backward pass has work to do
-  for (std::size_t i = 0; i < n; ++i) {
-    const auto& s = m.samples[i];
-    const float cap = std::min(1.0F / s.inv_curvature_cap, data.terrainSpeed(cells[s.di + s.dj * width]));
-    if (v[i] >= cap) {  // cruising at or above the cap: no square root needed
-      braked = braked || v[i] > cap;
-      v[i + 1] = cap;
-    } else {
-      v[i + 1] = std::min(cap, std::sqrt(v[i] * v[i] + 2.0F * accel * s.ds));
+  float t = 0.0F;
+  for (std::size_t k = 0; k < steps; ++k) {
+    const auto& a = m.samples[2 * k];
+    float cap = std::min(a.curvature_cap, data.terrainSpeed(cells[a.di + a.dj * width]));
+    float step = a.ds;
+    if (2 * k + 1 < n) {
+      const auto& b = m.samples[2 * k + 1];
+      cap = std::min(cap, std::min(b.curvature_cap, data.terrainSpeed(cells[b.di + b.dj * width])));
+      step += b.ds;
     }
+    ds[k] = step;
+    if (v[k] >= cap) {  // cruising at or above the cap: no square root needed
+      braked = braked || v[k] > cap;
+      v[k + 1] = cap;
+    } else {
+      v[k + 1] = std::min(cap, std::sqrt(v[k] * v[k] + 2.0F * accel * step));
+    }
+    t += 2.0F * step / (v[k] + v[k + 1]);
   }
   if (braked) {
-    for (std::size_t i = n; i-- > 0;) {
-      v[i] = std::min(v[i], std::sqrt(v[i + 1] * v[i + 1] + 2.0F * decel * m.samples[i].ds));
-    }
+    for (std::size_t k = steps; k-- > 0;)
+      v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0F * decel * ds[k]));
+    t = 0.0F;
+    for (std::size_t k = 0; k < steps; ++k) t += 2.0F * ds[k] / (v[k] + v[k + 1]);
   }
-  double t = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const float sum = v[i] + v[i + 1];
-    if (!(sum > 0.0F)) return {std::numeric_limits<double>::infinity(), 0.0F};
-    t += 2.0 * static_cast<double>(m.samples[i].ds) / static_cast<double>(sum);
-  }
-  return {t, v[n]};
+  // A zero cap (lethal terrain) makes a sum of speeds zero and t infinite.
+  if (!std::isfinite(t)) return {std::numeric_limits<double>::infinity(), 0.0F};
+  return {static_cast<double>(t), v[steps]};
 }
 
 /// Per-search scratch of the KEASL graph: the arrival speed of each state (set by the best
@@ -240,7 +252,7 @@ class KeaslGraph {
         if (best_done && b != zero) continue;
         const Motion& m = library_.edge(k, p, a, b).motion;
         if (data_.motionBlocked(m, c.i, c.j)) continue;
-        const Timing timing = timeMotion(m, cells, w, data_, v_in, accel_, decel_, speeds_);
+        const Timing timing = timeMotion(m, cells, w, data_, v_in, accel_, decel_, speeds_, steps_);
         if (std::isfinite(timing.duration)) {
           pending_speed_ = timing.v_end;
           f(id(tl, b), timing.duration);
@@ -268,6 +280,7 @@ class KeaslGraph {
   bool skip_ = false;
   std::vector<std::pair<double, int>> candidates_;
   std::vector<float> speeds_;
+  std::vector<float> steps_;
 };
 
 class KeaslContext final : public SearchContext {
@@ -318,6 +331,7 @@ class KeaslContext final : public SearchContext {
     const int lx = (start_cell.i - frame.origin_i) / frame.step;
     const int ly = (start_cell.j - frame.origin_j) / frame.step;
     std::vector<float> speeds;
+    std::vector<float> steps;
     for (const auto& prim : lib.controls().forHeading(start_heading)) {
       const int nx = lx + prim.dx;
       const int ny = ly + prim.dy;
@@ -355,13 +369,13 @@ class KeaslContext final : public SearchContext {
                                static_cast<std::int16_t>(cc.j - start_cell.j),
                                static_cast<float>(length / static_cast<double>(poses.size() - 1)),
                                static_cast<float>(1.0 / robot.curvatureSpeedCap(poses[i].kappa)),
-                               static_cast<float>(poses[i].kappa)});
+                               static_cast<float>(robot.curvatureSpeedCap(poses[i].kappa))});
         }
         const std::uint8_t* cells =
             map.cells().data() + static_cast<std::ptrdiff_t>(map.index(start_cell.i, start_cell.j));
-        const Timing timing =
-            timeMotion(m, cells, map.width(), data, static_cast<float>(start.speed),
-                       static_cast<float>(robot.max_accel), static_cast<float>(robot.max_decel), speeds);
+        const Timing timing = timeMotion(m, cells, map.width(), data, static_cast<float>(start.speed),
+                                         static_cast<float>(robot.max_accel),
+                                         static_cast<float>(robot.max_decel), speeds, steps);
         if (!std::isfinite(timing.duration)) continue;
         start_edges_.push_back(
             {frame.id(nx, ny, prim.end_heading) * static_cast<std::uint32_t>(lib.adaptations().size()) +

@@ -299,7 +299,7 @@ Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const Rob
       const double cap = robot.curvatureSpeedCap(p.kappa);
       m.samples.push_back({static_cast<std::int16_t>(cellOf(p.pose.x)),
                            static_cast<std::int16_t>(cellOf(p.pose.y)), static_cast<float>(ds),
-                           static_cast<float>(1.0 / cap), static_cast<float>(p.kappa)});
+                           static_cast<float>(1.0 / cap), static_cast<float>(cap)});
     }
     for (const auto& c : footprintCells(robot.footprint, p.pose, resolution)) slot(c.i, c.j) = 1;
   }

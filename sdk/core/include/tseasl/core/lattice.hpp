@@ -86,8 +86,8 @@ struct Motion {
   struct Sample {
     std::int16_t di, dj;      ///< cell of the sample relative to the start cell
     float ds;                 ///< arc length this sample stands for (m)
-    float inv_curvature_cap;  ///< 1 / (speed cap from curvature and max speed)
-    float kappa;
+    float inv_curvature_cap;  ///< 1 / curvature_cap
+    float curvature_cap;      ///< speed cap from curvature and max speed (m/s)
   };
   const Primitive* primitive = nullptr;
   int end_heading = 0;
