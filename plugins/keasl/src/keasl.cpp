@@ -12,8 +12,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
-#include <mutex>
 
 namespace tseasl::keasl {
 namespace {
@@ -32,17 +30,9 @@ struct SharedKeasl {
   KeaslSettings settings;
   ControlSet controls;
   AdaptationSet adaptations;
-
-  std::shared_ptr<const EdgeLibrary> libraryFor(double resolution) const {
-    std::lock_guard lock(mutex);
-    auto& slot = libraries[resolution];
-    if (!slot) slot = std::make_shared<const EdgeLibrary>(controls, adaptations, robot, resolution);
-    return slot;
-  }
-
- private:
-  mutable std::mutex mutex;
-  mutable std::map<double, std::shared_ptr<const EdgeLibrary>> libraries;
+  PerResolution<EdgeLibrary> libraries{[this](double resolution) {
+    return std::make_shared<const EdgeLibrary>(controls, adaptations, robot, resolution);
+  }};
 };
 
 /// Duration of a motion from speed v_in: a forward pass under max_accel and the speed caps (max
@@ -293,8 +283,7 @@ class KeaslContext final : public SearchContext {
 
   Status evaluate(const EvaluateRequest& request, PathEvaluation& result) override {
     return guard("keasl.evaluate", [&] {
-      if (!request.map) return invalidArgument("evaluate: no map");
-      if (request.path.empty()) return invalidArgument("evaluate: empty path");
+      if (auto st = checkEvaluateRequest(request, "evaluate"); !st.ok()) return st;
       result = evaluatePath(request.path, request.start_speed, mapData(request.map).checker());
       return Status::success();
     });
@@ -308,7 +297,7 @@ class KeaslContext final : public SearchContext {
  private:
   const LatticeMapData& mapData(const std::shared_ptr<const CostMap>& map) {
     if (map_ != map || !data_) {
-      auto library = shared_->libraryFor(map->resolution());
+      auto library = shared_->libraries.get(map->resolution());
       data_ = std::make_unique<LatticeMapData>(map, shared_->robot, shared_->settings.lattice.unknown);
       library_ = std::move(library);
       map_ = map;
@@ -398,12 +387,7 @@ class KeaslContext final : public SearchContext {
     const LatticeSettings& settings = shared_->settings.lattice;
     const LatticeMapData& data = mapData(request.map);
     const EdgeLibrary& lib = *library_;
-    if (data.checker().inCollision(request.start.pose)) {
-      return invalidArgument("plan: start " + describePose(request.start.pose) + " is in collision");
-    }
-    if (data.checker().inCollision(request.goal)) {
-      return invalidArgument("plan: goal " + describePose(request.goal) + " is in collision");
-    }
+    if (auto st = checkStartAndGoalFree(data.checker(), request, "plan"); !st.ok()) return st;
     const CellIndex start_cell = map.worldToCell(request.start.pose.x, request.start.pose.y);
     const int start_heading = HeadingSet::nearest(request.start.pose.yaw);
     const LatticeFrame frame = LatticeFrame::anchoredAt(map, lib.cellsPerLatticeStep(), start_cell);
@@ -411,10 +395,7 @@ class KeaslContext final : public SearchContext {
     heuristic_.reset(data, request.goal.position(), settings.goal_tolerance,
                      settings.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
     result.heuristic_ms = msSince(th0);
-    if (!heuristic_.hasSources()) {
-      return invalidArgument("plan: no free cell within goal_tolerance of goal " +
-                             describePose(request.goal));
-    }
+    if (auto st = checkGoalRegion(heuristic_.hasSources(), request.goal, "plan"); !st.ok()) return st;
     nodes_.prepare(KeaslGraph::stateCount(frame, lib), frame.numStates());
     buildStartEdges(frame, data, request.start, start_heading, start_cell);
     const std::uint32_t lattice_start = frame.id((start_cell.i - frame.origin_i) / frame.step,
@@ -432,19 +413,13 @@ class KeaslContext final : public SearchContext {
     }
     const double setup_ms = msSince(t0);
     SearchResult search = ara_.search(graph, start, settings.search, settings.stopFor(caller_stop));
-    result.stop = search.stop;
-    result.no_path = search.exhausted;
-    result.expansions = search.expansions;
-    result.solutions = search.solutions;
-    result.final_eps = search.final_eps;
-    for (auto& s : result.solutions) s.time_ms += setup_ms;
+    recordSearch(search, setup_ms, result);
     if (search.found) {
       const Trajectory path = assemble(graph, frame, map, search.path);
       PathEvaluation eval = evaluatePath(path, request.start.speed, data.checker());
       result.found = true;
       result.trajectory = std::move(eval.trajectory);
       result.cost = eval.duration;
-      result.first_solution_ms = result.solutions.front().time_ms;
     }
     if (request.record_search_sets) {
       for (const auto s : ara_.closedStates()) {
@@ -582,10 +557,10 @@ class Keasl final : public SearchSpace {
   Status configure(const RobotModel& robot, const ParameterMap& parameters) override {
     return guard("keasl.configure", [&] {
       if (shared_) return failedPrecondition("keasl is already configured");
-      if (auto problem = robot.validate(); !problem.empty()) return invalidArgument("robot: " + problem);
-      const auto descriptions = describeParameters();
-      if (auto st = validateParameters(descriptions, parameters); !st.ok()) return st;
-      const ResolvedParameters values(descriptions, parameters);
+      std::optional<ResolvedParameters> resolved;
+      if (auto st = validateConfiguration(robot, describeParameters(), parameters, resolved); !st.ok())
+        return st;
+      const ResolvedParameters& values = *resolved;
       auto shared = std::make_shared<SharedKeasl>();
       shared->robot = robot;
       if (const double v = values.getDouble("min_terrain_speed"); v > 0.0)
@@ -601,14 +576,9 @@ class Keasl final : public SearchSpace {
       shared->controls = ControlSet::generate(shared->settings.lattice.controls);
       shared->adaptations =
           AdaptationSet(shared->settings.lateral_cells, shared->settings.longitudinal_cells);
-      if (const double r = shared->settings.lattice.precompute_resolution; r > 0.0) {
-        if (cellsPerLatticeStep(shared->settings.lattice.controls.lattice_spacing, r) < 1) {
-          return invalidArgument(
-              "lattice_spacing " + std::to_string(shared->settings.lattice.controls.lattice_spacing) +
-              " m is not a whole number of cells at precompute_resolution " + std::to_string(r) + " m");
-        }
-        (void)shared->libraryFor(r);
-      }
+      if (auto st = checkPrecomputeResolution(shared->settings.lattice); !st.ok()) return st;
+      if (const double r = shared->settings.lattice.precompute_resolution; r > 0.0)
+        (void)shared->libraries.get(r);
       shared_ = std::move(shared);
       return Status::success();
     });

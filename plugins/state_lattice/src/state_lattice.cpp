@@ -7,8 +7,6 @@
 #include "tseasl/plugin/lattice_parameters.hpp"
 #include "tseasl/plugin/lattice_support.hpp"
 
-#include <map>
-#include <mutex>
 #include <sstream>
 
 namespace tseasl::plugins {
@@ -22,17 +20,8 @@ struct SharedLattice {
   RobotModel robot;
   LatticeSettings settings;
   ControlSet controls;
-
-  std::shared_ptr<const MotionTable> tablesFor(double resolution) const {
-    std::lock_guard lock(mutex);
-    auto& slot = tables[resolution];
-    if (!slot) slot = std::make_shared<const MotionTable>(controls, robot, resolution);
-    return slot;
-  }
-
- private:
-  mutable std::mutex mutex;
-  mutable std::map<double, std::shared_ptr<const MotionTable>> tables;
+  PerResolution<MotionTable> tables{
+      [this](double resolution) { return std::make_shared<const MotionTable>(controls, robot, resolution); }};
 };
 
 class StateLatticeContext final : public SearchContext {
@@ -45,8 +34,7 @@ class StateLatticeContext final : public SearchContext {
 
   Status evaluate(const EvaluateRequest& request, PathEvaluation& result) override {
     return guard("state_lattice.evaluate", [&] {
-      if (!request.map) return invalidArgument("evaluate: no map");
-      if (request.path.empty()) return invalidArgument("evaluate: empty path");
+      if (auto st = checkEvaluateRequest(request, "evaluate"); !st.ok()) return st;
       const LatticeMapData& data = mapData(request.map);
       result = evaluatePath(request.path, request.start_speed, data.checker());
       return Status::success();
@@ -61,7 +49,7 @@ class StateLatticeContext final : public SearchContext {
  private:
   const LatticeMapData& mapData(const std::shared_ptr<const CostMap>& map) {
     if (map_ != map || !data_) {
-      auto tables = shared_->tablesFor(map->resolution());
+      auto tables = shared_->tables.get(map->resolution());
       data_ = std::make_unique<LatticeMapData>(map, shared_->robot, shared_->settings.unknown);
       tables_ = std::move(tables);
       map_ = map;
@@ -81,12 +69,9 @@ class StateLatticeContext final : public SearchContext {
     const LatticeMapData& data = mapData(request.map);
     const CellIndex start_cell = map.worldToCell(request.start.pose.x, request.start.pose.y);
     const int start_heading = HeadingSet::nearest(request.start.pose.yaw);
-    if (data.checker().inCollision(request.start.pose) ||
-        data.footprintBlocked(tables_->startFootprint(start_heading), start_cell.i, start_cell.j)) {
+    if (auto st = checkStartAndGoalFree(data.checker(), request, "plan"); !st.ok()) return st;
+    if (data.footprintBlocked(tables_->startFootprint(start_heading), start_cell.i, start_cell.j)) {
       return invalidArgument("plan: start " + describePose(request.start.pose) + " is in collision");
-    }
-    if (data.checker().inCollision(request.goal)) {
-      return invalidArgument("plan: goal " + describePose(request.goal) + " is in collision");
     }
     const MotionTable& motions = *tables_;
     const LatticeFrame frame = LatticeFrame::anchoredAt(map, motions.cellsPerLatticeStep(), start_cell);
@@ -94,22 +79,14 @@ class StateLatticeContext final : public SearchContext {
     heuristic_.reset(data, request.goal.position(), settings.goal_tolerance,
                      settings.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
     result.heuristic_ms = msSince(th0);
-    if (!heuristic_.hasSources()) {
-      return invalidArgument("plan: no free cell within goal_tolerance of goal " +
-                             describePose(request.goal));
-    }
+    if (auto st = checkGoalRegion(heuristic_.hasSources(), request.goal, "plan"); !st.ok()) return st;
     PlainLatticeGraph graph(frame, data, motions, heuristic_, request.goal, settings.goal_tolerance,
                             settings.goal_heading_tolerance);
     const std::uint32_t start = frame.id((start_cell.i - frame.origin_i) / frame.step,
                                          (start_cell.j - frame.origin_j) / frame.step, start_heading);
     const double setup_ms = msSince(t0);
     SearchResult search = ara_.search(graph, start, settings.search, settings.stopFor(caller_stop));
-    result.stop = search.stop;
-    result.no_path = search.exhausted;
-    result.expansions = search.expansions;
-    result.solutions = search.solutions;
-    result.final_eps = search.final_eps;
-    for (auto& s : result.solutions) s.time_ms += setup_ms;
+    recordSearch(search, setup_ms, result);
     if (search.found) {
       const auto motion_of = motionsAlong(frame, motions, search.path);
       const Trajectory path = assembleLatticePath(map, frame, motions, search.path, motion_of);
@@ -117,7 +94,6 @@ class StateLatticeContext final : public SearchContext {
       result.found = true;
       result.trajectory = std::move(eval.trajectory);
       result.cost = eval.duration;
-      result.first_solution_ms = result.solutions.front().time_ms;
     }
     if (request.record_search_sets) {
       auto toWorld = [&](std::uint32_t s) {
@@ -150,22 +126,15 @@ class StateLattice final : public SearchSpace {
   Status configure(const RobotModel& robot, const ParameterMap& parameters) override {
     return guard("state_lattice.configure", [&] {
       if (shared_) return failedPrecondition("state_lattice is already configured");
-      if (auto problem = robot.validate(); !problem.empty()) return invalidArgument("robot: " + problem);
-      const auto descriptions = describeParameters();
-      if (auto st = validateParameters(descriptions, parameters); !st.ok()) return st;
-      const ResolvedParameters values(descriptions, parameters);
+      std::optional<ResolvedParameters> values;
+      if (auto st = validateConfiguration(robot, describeParameters(), parameters, values); !st.ok())
+        return st;
       auto shared = std::make_shared<SharedLattice>();
       shared->robot = robot;
-      shared->settings = parseLatticeSettings(values, robot.min_turning_radius);
+      shared->settings = parseLatticeSettings(*values, robot.min_turning_radius);
       shared->controls = ControlSet::generate(shared->settings.controls);
-      if (const double r = shared->settings.precompute_resolution; r > 0.0) {
-        if (cellsPerLatticeStep(shared->settings.controls.lattice_spacing, r) < 1) {
-          return invalidArgument(
-              "lattice_spacing " + std::to_string(shared->settings.controls.lattice_spacing) +
-              " m is not a whole number of cells at precompute_resolution " + std::to_string(r) + " m");
-        }
-        (void)shared->tablesFor(r);
-      }
+      if (auto st = checkPrecomputeResolution(shared->settings); !st.ok()) return st;
+      if (const double r = shared->settings.precompute_resolution; r > 0.0) (void)shared->tables.get(r);
       shared_ = std::move(shared);
       return Status::success();
     });

@@ -118,18 +118,9 @@ CostMap loadRosMap(const fs::path& yaml_path) {
       alpha = ch[1];
       break;
     }
-    case 3: {
-      // map_server averages the colour channels.
-      std::vector<cv::Mat> ch;
-      cv::split(raw, ch);
-      cv::Mat sum;
-      cv::add(ch[0], 0, sum, cv::noArray(), CV_32S);
-      cv::add(sum, ch[1], sum, cv::noArray(), CV_32S);
-      cv::add(sum, ch[2], sum, cv::noArray(), CV_32S);
-      sum.convertTo(gray, CV_8U, 1.0 / 3.0);
-      break;
-    }
+    case 3:
     case 4: {
+      // map_server averages the colour channels; a fourth channel is alpha.
       std::vector<cv::Mat> ch;
       cv::split(raw, ch);
       cv::Mat sum;
@@ -137,7 +128,7 @@ CostMap loadRosMap(const fs::path& yaml_path) {
       cv::add(sum, ch[1], sum, cv::noArray(), CV_32S);
       cv::add(sum, ch[2], sum, cv::noArray(), CV_32S);
       sum.convertTo(gray, CV_8U, 1.0 / 3.0);
-      alpha = ch[3];
+      if (raw.channels() == 4) alpha = ch[3];
       break;
     }
     default: fail(meta.image, "unsupported channel count");

@@ -25,4 +25,55 @@ Status checkPlanRequest(const PlanRequest& request, const std::string& operation
   return Status::success();
 }
 
+Status validateConfiguration(const RobotModel& robot, const std::vector<ParameterDescription>& descriptions,
+                             const ParameterMap& parameters, std::optional<ResolvedParameters>& resolved) {
+  if (auto problem = robot.validate(); !problem.empty()) return invalidArgument("robot: " + problem);
+  if (auto st = validateParameters(descriptions, parameters); !st.ok()) return st;
+  resolved.emplace(descriptions, parameters);
+  return Status::success();
+}
+
+Status checkStartAndGoalFree(const CollisionChecker& checker, const PlanRequest& request,
+                             const std::string& operation) {
+  if (checker.inCollision(request.start.pose)) {
+    return invalidArgument(operation + ": start " + describePose(request.start.pose) + " is in collision");
+  }
+  if (checker.inCollision(request.goal)) {
+    return invalidArgument(operation + ": goal " + describePose(request.goal) + " is in collision");
+  }
+  return Status::success();
+}
+
+Status checkGoalRegion(bool has_free_cell, const Pose2& goal, const std::string& operation) {
+  if (has_free_cell) return Status::success();
+  return invalidArgument(operation + ": no free cell within goal_tolerance of goal " + describePose(goal));
+}
+
+Status checkEvaluateRequest(const EvaluateRequest& request, const std::string& operation) {
+  if (!request.map) return invalidArgument(operation + ": no map");
+  if (request.path.empty()) return invalidArgument(operation + ": empty path");
+  return Status::success();
+}
+
+Status checkPrecomputeResolution(const LatticeSettings& settings) {
+  const double r = settings.precompute_resolution;
+  if (r > 0.0 && cellsPerLatticeStep(settings.controls.lattice_spacing, r) < 1) {
+    std::ostringstream out;
+    out << "lattice_spacing " << settings.controls.lattice_spacing
+        << " m is not a whole number of cells at precompute_resolution " << r << " m";
+    return invalidArgument(out.str());
+  }
+  return Status::success();
+}
+
+void recordSearch(const SearchResult& search, double setup_ms, PlanResult& result) {
+  result.stop = search.stop;
+  result.no_path = search.exhausted;
+  result.expansions = search.expansions;
+  result.solutions = search.solutions;
+  result.final_eps = search.final_eps;
+  for (auto& s : result.solutions) s.time_ms += setup_ms;
+  if (!result.solutions.empty()) result.first_solution_ms = result.solutions.front().time_ms;
+}
+
 }  // namespace tseasl::plugin
