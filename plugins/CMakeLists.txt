@@ -1,2 +1,6 @@
 add_subdirectory(state_lattice)
 add_subdirectory(keasl)
+add_subdirectory(passthrough)
+add_subdirectory(tseasl_alpha)
+add_subdirectory(distance_threshold)
+add_subdirectory(adaptive_alpha)

@@ -39,3 +39,25 @@ search_spaces:
     unknown_policy: cost
     unknown_cost: 0
     precompute_resolution: 0.2
+
+arbiters:
+  tseasl:
+    plugin: tseasl_alpha
+    alpha: 0.95
+  tseasl_dt:
+    plugin: distance_threshold
+    alpha: 0.95
+    distance_threshold: 2.0   # m
+  tseasl_adaptive:
+    plugin: adaptive_alpha
+    alpha_open: 0.999
+    alpha_clutter: 0.95
+  baseline:
+    plugin: passthrough
+
+profiles:
+  default:                   {search_space: keasl,   arbiter: tseasl,          robot: warthog}
+  keasl_baseline:            {search_space: keasl,   arbiter: baseline,        robot: warthog}
+  lattice_baseline:          {search_space: lattice, arbiter: baseline,        robot: warthog}
+  tseasl_distance_threshold: {search_space: keasl,   arbiter: tseasl_dt,       robot: warthog}
+  tseasl_adaptive:           {search_space: keasl,   arbiter: tseasl_adaptive, robot: warthog}

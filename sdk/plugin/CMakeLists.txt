@@ -1,6 +1,6 @@
 # tseasl::plugin: the plugin interfaces, parameters and status values, the export macro and the
 # ABI version (what a plugin links against).
-add_library(tseasl_plugin SHARED src/status.cpp src/parameters.cpp src/lattice_parameters.cpp src/lattice_support.cpp)
+add_library(tseasl_plugin SHARED src/status.cpp src/parameters.cpp src/lattice_parameters.cpp src/lattice_support.cpp src/arbitration.cpp)
 add_library(tseasl::plugin ALIAS tseasl_plugin)
 set_target_properties(tseasl_plugin PROPERTIES EXPORT_NAME plugin
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

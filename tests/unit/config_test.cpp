@@ -64,6 +64,19 @@ extra: 1
   EXPECT_TRUE(mentions(errors, "extra: unknown key"));
 }
 
+TEST(Config, TheShippedDefaultConfigurationIsValid) {
+  std::vector<std::string> errors;
+  const Config c =
+      loadConfigFile(std::filesystem::path(TSEASL_SOURCE_DIR) / "deploy/config/default.yaml", errors);
+  EXPECT_TRUE(errors.empty()) << errors.front();
+  for (const char* p :
+       {"default", "keasl_baseline", "lattice_baseline", "tseasl_distance_threshold", "tseasl_adaptive"}) {
+    EXPECT_TRUE(c.profiles.contains(p)) << p;
+  }
+  EXPECT_EQ(c.search_spaces.at(c.profiles.at("default").search_space).type, "keasl");
+  EXPECT_EQ(c.arbiters.at(c.profiles.at("default").arbiter).type, "tseasl_alpha");
+}
+
 TEST(Config, MissingAndMalformedFiles) {
   std::vector<std::string> errors;
   (void)loadConfigFile("/nonexistent/tseasl.yaml", errors);

@@ -1,0 +1,1 @@
+tseasl_add_plugin(distance_threshold SOURCES src/distance_threshold.cpp)

@@ -1,0 +1,1 @@
+tseasl_add_plugin(passthrough SOURCES src/passthrough.cpp)

@@ -1,0 +1,1 @@
+tseasl_add_plugin(tseasl_alpha SOURCES src/tseasl_alpha.cpp)
