@@ -18,3 +18,6 @@ tseasl_add_benchmark(tseasl_keasl_bench SOURCES keasl_bench.cpp ${CMAKE_SOURCE_D
   LIBS tseasl_plugin_host)
 target_include_directories(tseasl_keasl_bench PRIVATE ${CMAKE_SOURCE_DIR}/plugins/keasl/src)
 add_dependencies(tseasl_keasl_bench tseasl_state_lattice tseasl_keasl)
+
+tseasl_add_benchmark(tseasl_arbitration_bench SOURCES arbitration_bench.cpp LIBS tseasl_plugin_host)
+add_dependencies(tseasl_arbitration_bench tseasl_keasl)

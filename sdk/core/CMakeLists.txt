@@ -16,6 +16,7 @@ add_library(tseasl_core SHARED
   src/robot_model.cpp
   src/spiral.cpp
   src/trajectory.cpp
+  src/trajectory_repair.cpp
 )
 add_library(tseasl::core ALIAS tseasl_core)
 set_target_properties(tseasl_core PROPERTIES OUTPUT_NAME tseasl_core EXPORT_NAME core

@@ -13,7 +13,7 @@ tseasl_test_plugin(tseasl_throwing throwing.cpp)
 tseasl_test_plugin(tseasl_not_a_plugin not_a_plugin.cpp)
 
 tseasl_add_test(tseasl_plugin_tests SOURCES loader_test.cpp search_space_conformance_test.cpp keasl_test.cpp
-  arbiter_test.cpp
+  arbiter_test.cpp repair_test.cpp
   LIBS tseasl_plugin_host)
 add_dependencies(tseasl_plugin_tests tseasl_state_lattice tseasl_keasl tseasl_passthrough tseasl_tseasl_alpha
   tseasl_distance_threshold tseasl_adaptive_alpha tseasl_wrong_abi tseasl_no_factory tseasl_throwing

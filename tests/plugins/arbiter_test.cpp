@@ -48,6 +48,18 @@ class ScriptedSearch final : public plugin::SearchContext {
     out.collision_free = !prev_collides;
     return {};
   }
+  plugin::Status repair(const plugin::RepairRequest& req, const StopCondition&,
+                        plugin::PlanResult& r) override {
+    r = {};
+    if (!repairable) return {};
+    r.found = true;
+    r.trajectory = req.reference;
+    for (auto& p : r.trajectory.points) p.y += 0.5;  // a small lateral shift
+    r.cost = repaired_cost;
+    return {};
+  }
+  bool repairable = false;
+  double repaired_cost = 0.0;
   void reset() override {}
 };
 
@@ -86,11 +98,20 @@ TEST(ArbitrationRule, ThePapersThreeRoutes) {
     EXPECT_NEAR(r.selected.front().y, 6.0, 1e-9);
     EXPECT_DOUBLE_EQ(r.decision.cost_prev_updated, 48.70);
   }
-  // Blue: t_prev' in collision; without a repair offered t_now is published.
+  // Blue: t_prev' (42.01 s) in collision; its repair t_prev'' is kept against t_now 40.82 s, which
+  // is not 5 % cheaper; when the repair fails, t_now is published.
   search.prev_collides = true;
-  search.plan_cost = 40.82;
+  search.prev_cost = 42.01;
+  search.repairable = true;
+  search.repaired_cost = 42.0;
+  search.plan_cost = 40.8236;
   ASSERT_TRUE(cycle.run(inputAt(map, 3.0), search, {}, o, r).ok());
   EXPECT_TRUE(r.decision.prev_collided);
+  EXPECT_EQ(r.decision.route, Route::kPreviousRepaired);
+  EXPECT_DOUBLE_EQ(r.decision.cost_prev_repaired, 42.0);
+  EXPECT_NEAR(r.selected.front().y, 6.5, 1e-9);
+  search.repairable = false;
+  ASSERT_TRUE(cycle.run(inputAt(map, 4.0), search, {}, o, r).ok());
   EXPECT_EQ(r.decision.route, Route::kNewAfterFailedRepair);
   EXPECT_NEAR(r.selected.front().y, 4.0, 1e-9);
 }

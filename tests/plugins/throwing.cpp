@@ -13,6 +13,9 @@ class ThrowingContext final : public SearchContext {
   Status evaluate(const EvaluateRequest&, tseasl::PathEvaluation&) override {
     return guard("throwing.evaluate", []() -> Status { throw 42; });
   }
+  Status repair(const RepairRequest&, const tseasl::StopCondition&, PlanResult&) override {
+    return guard("throwing.repair", []() -> Status { throw std::logic_error("boom in repair"); });
+  }
   void reset() override {}
 };
 class Throwing final : public SearchSpace {

@@ -160,6 +160,23 @@ TEST(Mhd, APieceOfThePreviousTrajectoryScoresExactlyZero) {
   EXPECT_EQ(directedMhd(prev, prev), 0.0);
 }
 
+TEST(Mhd, GridIndexedDistancesEqualBruteForce) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-20.0, 20.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    std::vector<Pose2> pa, pb;
+    for (int k = 0; k < 60; ++k)
+      pa.push_back({k * 0.7 + u(rng) * 0.05, std::sin(k * 0.2 + trial) * 5.0, 0.0});
+    for (int k = 0; k < 40; ++k) pb.push_back({u(rng), u(rng), 0.0});  // a wild polyline
+    const Trajectory a = Trajectory::fromPoses(pa);
+    const Trajectory b = Trajectory::fromPoses(pb);
+    const Trajectory samples = a.resampled(0.1);
+    double brute = 0.0;
+    for (const auto& p : samples.points) brute += distanceToPolyline(b, p.position());
+    EXPECT_NEAR(directedMhd(a, b), brute / static_cast<double>(samples.size()), 1e-9);
+  }
+}
+
 TEST(Mhd, KnownGeometricCases) {
   const Trajectory a = Trajectory::fromPoses({{0, 0, 0}, {10, 0, 0}});
   const Trajectory b = Trajectory::fromPoses({{0, 1.5, 0}, {10, 1.5, 0}});

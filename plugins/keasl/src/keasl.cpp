@@ -289,6 +289,13 @@ class KeaslContext final : public SearchContext {
     });
   }
 
+  Status repair(const RepairRequest& request, const StopCondition& stop, PlanResult& result) override {
+    return guard("keasl.repair", [&] {
+      if (!request.map) return invalidArgument("repair: no map");
+      return repairOnLattice(request, mapData(request.map).checker(), stop, result);
+    });
+  }
+
   void reset() override {
     data_.reset();
     map_.reset();

@@ -3,12 +3,16 @@
 #include "tseasl/plugin/cycle_arbiter.hpp"
 #include "tseasl/plugin/export.hpp"
 
+#include <algorithm>
+
 namespace {
 struct PassthroughTraits {
   static constexpr const char* kTypeName = "passthrough";
   static std::vector<tseasl::plugin::ParameterDescription> descriptions() {
+    // Only the MHD's sampling: nothing is compared or repaired.
     auto d = tseasl::plugin::alphaParameterDescriptions();
-    d.erase(d.begin());  // no alpha: nothing is compared
+    d.erase(std::remove_if(d.begin(), d.end(), [](const auto& p) { return p.name != "mhd_sample_step"; }),
+            d.end());
     return d;
   }
   static void adjust(tseasl::plugin::ArbitrationOptions& o) { o.always_publish_new = true; }

@@ -102,66 +102,28 @@ bool pointInPolygon(const std::vector<Vec2>& polygon, const Vec2& p) {
 
 std::vector<CellIndex> footprintCells(const std::vector<Vec2>& footprint, const Pose2& pose,
                                       double resolution) {
-  const double c = std::cos(pose.yaw);
-  const double s = std::sin(pose.yaw);
-  std::vector<Vec2> world;
-  world.reserve(footprint.size());
-  double min_x = std::numeric_limits<double>::infinity();
-  double min_y = min_x;
-  double max_x = -min_x;
-  double max_y = -min_x;
-  for (const auto& p : footprint) {
-    const Vec2 w{pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y()};
-    world.push_back(w);
-    min_x = std::min(min_x, w.x());
-    min_y = std::min(min_y, w.y());
-    max_x = std::max(max_x, w.x());
-    max_y = std::max(max_y, w.y());
-  }
-  auto toCell = [resolution](double v) { return static_cast<int>(std::floor(v / resolution + 0.5)); };
-  // A flat grid over the bounding box (one cell of margin for the outline's rounding).
-  const int i0 = toCell(min_x) - 1;
-  const int j0 = toCell(min_y) - 1;
-  const int w = toCell(max_x) - i0 + 2;
-  const int h = toCell(max_y) - j0 + 2;
-  std::vector<std::uint8_t> mark(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
-  auto at = [&](int i, int j) -> std::uint8_t& {
-    return mark[static_cast<std::size_t>(j - j0) * static_cast<std::size_t>(w) +
-                static_cast<std::size_t>(i - i0)];
-  };
-  // Interior: cells whose centre is inside, row by row (the convex polygon cuts each row of cell
-  // centres in one interval).
-  for (int j = j0; j < j0 + h; ++j) {
-    const double y = j * resolution;
-    double lo = std::numeric_limits<double>::infinity();
-    double hi = -lo;
-    for (std::size_t k = 0; k < world.size(); ++k) {
-      const Vec2 a = world[k];
-      const Vec2 b = world[(k + 1) % world.size()];
-      if ((a.y() - y) * (b.y() - y) > 0.0 || a.y() == b.y()) continue;
-      const double x = a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-      lo = std::min(lo, x);
-      hi = std::max(hi, x);
-    }
-    if (lo > hi) continue;
-    const int ilo = std::max(i0, static_cast<int>(std::ceil(lo / resolution - 1e-9)));
-    const int ihi = std::min(i0 + w - 1, static_cast<int>(std::floor(hi / resolution + 1e-9)));
-    for (int i = ilo; i <= ihi; ++i) at(i, j) = 1;
-  }
-  // The outline, sampled finer than a cell, so thin footprints and edges are never missed.
-  for (std::size_t k = 0; k < world.size(); ++k) {
-    const Vec2 a = world[k];
-    const Vec2 b = world[(k + 1) % world.size()];
-    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (resolution * 0.25))));
-    for (int t = 0; t <= steps; ++t) {
-      const Vec2 p = a + (b - a) * (static_cast<double>(t) / steps);
-      at(toCell(p.x()), toCell(p.y())) = 1;
-    }
-  }
+  // Collect into a small grid over the footprint's bounding box: sorted and without repeats.
+  const double reach = [&] {
+    double r = 0.0;
+    for (const auto& p : footprint) r = std::max(r, p.norm());
+    return r;
+  }();
+  const int i0 = static_cast<int>(std::floor((pose.x - reach) / resolution + 0.5)) - 1;
+  const int j0 = static_cast<int>(std::floor((pose.y - reach) / resolution + 0.5)) - 1;
+  const int w = static_cast<int>(std::ceil(2.0 * reach / resolution)) + 4;
+  std::vector<std::uint8_t> mark(static_cast<std::size_t>(w) * static_cast<std::size_t>(w), 0);
+  visitFootprintCells(footprint, pose, resolution, [&](int i, int j) {
+    mark[static_cast<std::size_t>(j - j0) * static_cast<std::size_t>(w) + static_cast<std::size_t>(i - i0)] =
+        1;
+    return false;
+  });
   std::vector<CellIndex> out;
-  for (int j = j0; j < j0 + h; ++j) {
-    for (int i = i0; i < i0 + w; ++i) {
-      if (at(i, j) != 0) out.push_back({i, j});
+  for (int j = 0; j < w; ++j) {
+    for (int i = 0; i < w; ++i) {
+      if (mark[static_cast<std::size_t>(j) * static_cast<std::size_t>(w) + static_cast<std::size_t>(i)] !=
+          0) {
+        out.push_back({i + i0, j + j0});
+      }
     }
   }
   return out;

@@ -98,18 +98,44 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
                 (options.adaptive.alpha_open - options.adaptive.alpha_clutter) *
                     clutterAround(*input.map, input.state.pose.position(), &trimmed, options.adaptive);
     }
-    // 3. The decision.
+    // 3. The decision (t_prev'' = the repair of t_prev', when it collides or when asked to).
+    auto repair = [&]() -> std::optional<PlanResult> {
+      const auto tr = SteadyClock::now();
+      PlanResult repaired;
+      const Status st =
+          search.repair({input.map, trimmed, input.state.speed, options.repair}, stop, repaired);
+      d.repair_ms += msSince(tr);
+      if (!st.ok() || !repaired.found) return std::nullopt;  // UNIMPLEMENTED falls back to t_now
+      d.cost_prev_repaired = repaired.cost;
+      return repaired;
+    };
     if (options.distance_threshold >= 0.0 && proj.distance > options.distance_threshold && have_now) {
       d.route = Route::kNewBeyondDistance;
     } else if (updated.collision_free) {
-      if (have_now && d.cost_now < d.alpha * d.cost_prev_updated) {
+      Route keep = Route::kPreviousKept;
+      double keep_cost = d.cost_prev_updated;
+      candidate = std::move(updated.trajectory);
+      if (options.repair_when_free) {
+        if (auto repaired = repair(); repaired && repaired->cost < keep_cost) {
+          keep = Route::kPreviousRepaired;
+          keep_cost = repaired->cost;
+          candidate = std::move(repaired->trajectory);
+        }
+      }
+      if (have_now && d.cost_now < d.alpha * keep_cost) {
+        d.route = Route::kNewCheaper;
+        candidate.reset();
+      } else {
+        d.route = keep;
+      }
+    } else if (auto repaired = repair()) {
+      if (have_now && d.cost_now < d.alpha * repaired->cost) {
         d.route = Route::kNewCheaper;
       } else {
-        d.route = Route::kPreviousKept;
-        candidate = std::move(updated.trajectory);
+        d.route = Route::kPreviousRepaired;
+        candidate = std::move(repaired->trajectory);
       }
     } else {
-      // t_prev' collides and cannot be repaired (no search space offers the repair yet).
       d.route = have_now ? Route::kNewAfterFailedRepair : Route::kNoPath;
     }
   }
@@ -215,6 +241,12 @@ ArbitrationOptions parseArbitrationOptions(const ResolvedParameters& v) {
   o.alpha = get("alpha", o.alpha);
   o.mhd_sample_step = get("mhd_sample_step", o.mhd_sample_step);
   o.distance_threshold = get("distance_threshold", -1.0);
+  o.repair.station_spacing = get("repair_station_spacing", o.repair.station_spacing);
+  o.repair.lateral_range = get("repair_lateral_range", o.repair.lateral_range);
+  o.repair.lateral_step = get("repair_lateral_step", o.repair.lateral_step);
+  o.repair.deviation_weight = get("repair_deviation_weight", o.repair.deviation_weight);
+  if (const auto it = values.find("repair_when_free"); it != values.end())
+    o.repair_when_free = std::get<bool>(it->second);
   if (values.contains("alpha_open")) {
     o.adaptive.enabled = true;
     o.adaptive.alpha_open = get("alpha_open", o.adaptive.alpha_open);

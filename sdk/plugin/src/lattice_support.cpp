@@ -66,6 +66,31 @@ Status checkPrecomputeResolution(const LatticeSettings& settings) {
   return Status::success();
 }
 
+Status repairOnLattice(const RepairRequest& request, const CollisionChecker& checker,
+                       const StopCondition& stop, PlanResult& result) {
+  const auto t0 = SteadyClock::now();
+  result = PlanResult{};
+  if (!request.map) return invalidArgument("repair: no map");
+  if (request.reference.size() < 2) return invalidArgument("repair: the reference needs at least two points");
+  if (auto problem = request.options.validate(); !problem.empty())
+    return invalidArgument("repair: " + problem);
+  for (const auto& p : request.reference.points) {
+    if (!request.map->containsWorld(p.x, p.y)) return invalidArgument("repair: the reference leaves the map");
+  }
+  const RepairOutcome outcome = repairAlongReference(request.reference, checker, request.options, stop);
+  recordSearch(outcome.search, 0.0, result);
+  if (outcome.found) {
+    // The standard evaluation is the gate: a repair that touches an obstacle between its own
+    // samples is no repair (the arbiter then publishes t_now).
+    PathEvaluation eval = evaluatePath(outcome.path, request.start_speed, checker);
+    result.found = eval.collision_free;
+    result.trajectory = std::move(eval.trajectory);
+    result.cost = eval.duration;
+  }
+  result.planning_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
+  return Status::success();
+}
+
 void recordSearch(const SearchResult& search, double setup_ms, PlanResult& result) {
   result.stop = search.stop;
   result.no_path = search.exhausted;

@@ -5,7 +5,9 @@
 #include "tseasl/core/costmap.hpp"
 #include "tseasl/core/types.hpp"
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -53,5 +55,67 @@ struct RobotModel {
 
 /// True when point p is inside (or on) the convex polygon.
 [[nodiscard]] bool pointInPolygon(const std::vector<Vec2>& polygon, const Vec2& p);
+
+template <class Visit>
+bool visitFootprintCells(const std::vector<Vec2>& footprint, const Pose2& pose, double resolution,
+                         Visit&& visit) {
+  constexpr std::size_t kMaxPoints = 16;
+  if (footprint.size() < 3 || footprint.size() > kMaxPoints) return false;
+  const double c = std::cos(pose.yaw);
+  const double s = std::sin(pose.yaw);
+  std::array<Vec2, kMaxPoints> world;
+  double min_y = 1e300;
+  double max_y = -1e300;
+  for (std::size_t k = 0; k < footprint.size(); ++k) {
+    const Vec2& p = footprint[k];
+    world[k] = {pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y()};
+    min_y = std::min(min_y, world[k].y());
+    max_y = std::max(max_y, world[k].y());
+  }
+  const std::size_t n = footprint.size();
+  auto toCell = [resolution](double v) { return static_cast<int>(std::floor(v / resolution + 0.5)); };
+  // Interior: cells whose centre is inside, row by row (a convex polygon cuts each row of cell
+  // centres in one interval).
+  for (int j = toCell(min_y); j <= toCell(max_y); ++j) {
+    const double y = j * resolution;
+    double lo = 1e300;
+    double hi = -1e300;
+    for (std::size_t k = 0; k < n; ++k) {
+      const Vec2 a = world[k];
+      const Vec2 b = world[(k + 1) % n];
+      if ((a.y() - y) * (b.y() - y) > 0.0 || a.y() == b.y()) continue;
+      const double x = a.x() + (y - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+    if (lo > hi) continue;
+    const int ilo = static_cast<int>(std::ceil(lo / resolution - 1e-9));
+    const int ihi = static_cast<int>(std::floor(hi / resolution + 1e-9));
+    for (int i = ilo; i <= ihi; ++i) {
+      if (visit(i, j)) return true;
+    }
+  }
+  // The outline, sampled finer than a cell, so thin footprints and edges are never missed
+  // (consecutive samples in one cell visit it once).
+  int last_i = 0;
+  int last_j = 0;
+  bool have_last = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 a = world[k];
+    const Vec2 b = world[(k + 1) % n];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (resolution * 0.25))));
+    for (int t = 0; t <= steps; ++t) {
+      const Vec2 p = a + (b - a) * (static_cast<double>(t) / steps);
+      const int i = toCell(p.x());
+      const int j = toCell(p.y());
+      if (have_last && i == last_i && j == last_j) continue;
+      have_last = true;
+      last_i = i;
+      last_j = j;
+      if (visit(i, j)) return true;
+    }
+  }
+  return false;
+}
 
 }  // namespace tseasl

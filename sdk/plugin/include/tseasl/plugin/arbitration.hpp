@@ -3,10 +3,10 @@
 // arbiter plugins: plan t_now; on the first cycle or a new goal publish it; otherwise trim the
 // previously published trajectory at the robot (progress monotonic along it), re-time it on the
 // new map from the robot's speed (t_prev'), and publish t_now only if it is sufficiently cheaper
-// than t_prev' (cost(t_now) < alpha * cost(t_prev')). A colliding t_prev' would be repaired
-// (t_prev''); the search spaces do not offer the repair yet, so a colliding t_prev' takes the
-// "repair failed" route and t_now is published. Variants: a distance threshold beyond which t_now
-// is published, and alpha chosen from the surroundings.
+// than t_prev' (cost(t_now) < alpha * cost(t_prev')). A colliding t_prev' is repaired by the
+// search space (t_prev'') and t_now is published only if cost(t_now) < alpha * cost(t_prev''), or
+// when the repair fails. Variants: a distance threshold beyond which t_now is published, and alpha
+// chosen from the surroundings.
 
 #include "tseasl/plugin/arbiter.hpp"
 #include "tseasl/plugin/search_space.hpp"
@@ -33,7 +33,9 @@ struct ArbitrationOptions {
   bool always_publish_new = false;   ///< the baseline (passthrough): skip the comparison
   double distance_threshold = -1.0;  ///< m; < 0 disables the distance-threshold variant
   AdaptiveAlpha adaptive;
-  double mhd_sample_step = 0.1;  ///< m between samples of the published trajectory
+  double mhd_sample_step = 0.1;   ///< m between samples of the published trajectory
+  RepairOptions repair;           ///< the lateral lattice of the t_prev' optimizer
+  bool repair_when_free = false;  ///< also repair a collision-free t_prev' (kept if cheaper)
 };
 
 /// One session's arbitration state: the previously published trajectory, the goal it was for,

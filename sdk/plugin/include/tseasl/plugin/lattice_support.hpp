@@ -61,6 +61,11 @@ class PerResolution {
 /// number of cells at it.
 [[nodiscard]] Status checkPrecomputeResolution(const LatticeSettings& settings);
 
+/// The repair every lattice search space offers: checks the request, runs repairAlongReference
+/// on the checker's map and re-times the result from the start speed with the full profile.
+[[nodiscard]] Status repairOnLattice(const RepairRequest& request, const CollisionChecker& checker,
+                                     const StopCondition& stop, PlanResult& result);
+
 /// Copies ARA*'s outcome into the result: stop reason, exhaustion, expansions, the anytime
 /// solutions (their times shifted by the setup time before the search) and the proven bound.
 void recordSearch(const SearchResult& search, double setup_ms, PlanResult& result);

@@ -14,6 +14,7 @@
 #include "tseasl/core/robot_model.hpp"
 #include "tseasl/core/stop_condition.hpp"
 #include "tseasl/core/trajectory.hpp"
+#include "tseasl/core/trajectory_repair.hpp"
 #include "tseasl/plugin/parameters.hpp"
 #include "tseasl/plugin/status.hpp"
 
@@ -52,6 +53,13 @@ struct EvaluateRequest {
   double start_speed = 0.0;  ///< m/s at the path's first point
 };
 
+struct RepairRequest {
+  std::shared_ptr<const CostMap> map;
+  Trajectory reference;      ///< t_prev': the previous trajectory trimmed at the robot
+  double start_speed = 0.0;  ///< m/s at the reference's first point
+  RepairOptions options;     ///< the lateral lattice (stations, offsets, deadline-free settings)
+};
+
 class SearchContext {
  public:
   virtual ~SearchContext() = default;
@@ -68,6 +76,13 @@ class SearchContext {
   /// colliding sample (section 4 of ALGORITHMS.md), with the same robot model and cost model the
   /// context plans with, so that costs are comparable.
   virtual Status evaluate(const EvaluateRequest& request, PathEvaluation& result) = 0;
+
+  /// Repairs a reference trajectory on a map by searching a lattice aligned with it (lateral
+  /// offsets at stations along it), changing only what needs changing, under the stop condition.
+  /// OK with found = false when no repair exists (or the stop fired first); UNIMPLEMENTED when
+  /// the search space cannot repair (the arbiter then publishes t_now); INVALID_ARGUMENT for a
+  /// malformed request. The result is timed like plan()'s.
+  virtual Status repair(const RepairRequest& request, const StopCondition& stop, PlanResult& result) = 0;
 
   /// Forgets cached per-map data; the next plan starts fresh.
   virtual void reset() = 0;

@@ -1,0 +1,140 @@
+// The arbitration's costs. (1) Repair vs planning: on scenarios where a new tree blocks a KEASL
+// trajectory halfway, the repair of that trajectory (the t_prev' optimizer) against a full KEASL
+// plan on the same new map. (2) The arbitration overhead without the repair (trim at the robot,
+// re-time and collision-check on the map, MHD) for a trajectory of about 100 m.
+//
+//   tseasl_arbitration_bench --benchmark_out=arbitration.json --benchmark_out_format=json
+
+#include "bench_scenarios.hpp"
+#include "tseasl/core/mhd.hpp"
+#include "tseasl/host/plugin_loader.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <thread>
+
+namespace tseasl::bench {
+namespace {
+
+struct Keasl {
+  std::unique_ptr<host::PluginLoader> loader;
+  std::shared_ptr<plugin::SearchContext> context;
+};
+Keasl loadKeasl() {
+  Keasl k;
+  k.loader = std::make_unique<host::PluginLoader>(std::vector<std::filesystem::path>{TSEASL_PLUGIN_DIR});
+  auto space = k.loader->createSearchSpace("keasl");
+  if (auto st = space->configure(RobotModel::warthog(), {}); !st.ok())
+    throw std::runtime_error(st.toString());
+  k.context = host::makeContext(space);
+  return k;
+}
+
+/// The map with a tree (a lethal disc) on the trajectory at `fraction` of its length.
+std::shared_ptr<const CostMap> withTree(const CostMap& map, const Trajectory& t, double fraction,
+                                        double radius) {
+  CostMap out = map;
+  const Vec2 c = t.interpolateAtArcLength(fraction * t.length()).position();
+  const CellIndex lo = out.worldToCell(c.x() - radius, c.y() - radius);
+  const CellIndex hi = out.worldToCell(c.x() + radius, c.y() + radius);
+  for (int j = std::max(0, lo.j); j <= std::min(out.height() - 1, hi.j); ++j) {
+    for (int i = std::max(0, lo.i); i <= std::min(out.width() - 1, hi.i); ++i) {
+      if ((out.cellCenter(i, j) - c).norm() <= radius) out.set(i, j, cost::kLethal);
+    }
+  }
+  return std::make_shared<const CostMap>(std::move(out));
+}
+
+void BM_RepairVersusPlan(benchmark::State& state) {
+  Keasl k = loadKeasl();
+  struct Scenario {
+    Query query;
+    Trajectory previous;
+    std::shared_ptr<const CostMap> map;
+  };
+  std::vector<Scenario> scenarios;
+  for (const char* name : {"100by100_10", "100by100_15"}) {
+    const auto base = nav2Forest(name);
+    for (const auto& q : querySet(base, 12)) {
+      plugin::PlanResult r;
+      if (!k.context->plan({base, {q.start, 0.0}, q.goal, false}, {}, r).ok() || !r.found) continue;
+      scenarios.push_back({q, r.trajectory, withTree(*base, r.trajectory, 0.5, 0.5)});
+    }
+  }
+  std::vector<double> plan_ms, repair_ms, duration_ratio;
+  std::size_t repaired = 0, repaired_free = 0, blocked = 0;
+  for (auto _ : state) {
+    plan_ms.clear();
+    repair_ms.clear();
+    duration_ratio.clear();
+    repaired = repaired_free = blocked = 0;
+    for (const auto& sc : scenarios) {
+      auto map = std::make_shared<const CostMap>(*sc.map);  // a new map, as each cycle brings
+      plugin::PlanResult plan;
+      if (!k.context->plan({map, {sc.query.start, 0.0}, sc.query.goal, false}, {}, plan).ok() || !plan.found)
+        continue;
+      PathEvaluation before;
+      (void)k.context->evaluate({map, sc.previous, 0.0}, before);
+      if (before.collision_free) continue;  // the tree missed the footprint: not a repair scenario
+      ++blocked;
+      plugin::PlanResult rep;
+      if (!k.context->repair({map, sc.previous, 0.0, {}}, {}, rep).ok()) continue;
+      plan_ms.push_back(plan.planning_ms);
+      repair_ms.push_back(rep.planning_ms);
+      if (!rep.found) continue;
+      ++repaired;
+      PathEvaluation check;
+      (void)k.context->evaluate({map, rep.trajectory, 0.0}, check);
+      repaired_free += check.collision_free ? 1 : 0;
+      duration_ratio.push_back(rep.cost / plan.cost);
+    }
+  }
+  state.counters["scenarios"] = static_cast<double>(blocked);
+  state.counters["repaired"] = static_cast<double>(repaired);
+  state.counters["repaired_collision_free"] = static_cast<double>(repaired_free);
+  state.counters["median_plan_ms"] = median(plan_ms);
+  state.counters["median_repair_ms"] = median(repair_ms);
+  state.counters["repair_over_plan_time"] = median(repair_ms) / std::max(1e-9, median(plan_ms));
+  state.counters["median_repaired_over_planned_duration"] = median(duration_ratio);
+}
+BENCHMARK(BM_RepairVersusPlan)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+/// Trim + re-time + collision check + MHD, without the repair, for a ~100 m trajectory.
+void BM_ArbitrationOverhead(benchmark::State& state) {
+  Keasl k = loadKeasl();
+  const auto map = nav2Forest("100by100_10");
+  const Query q{{8.0, 8.0, 0.78}, {80.0, 80.0, 0.78}};
+  plugin::PlanResult r;
+  if (!k.context->plan({map, {q.start, 0.0}, q.goal, false}, {}, r).ok() || !r.found) {
+    state.SkipWithError("no trajectory to arbitrate");
+    return;
+  }
+  const Trajectory& previous = r.trajectory;
+  const auto robot = previous.interpolateAtArcLength(3.0);
+  std::vector<double> us;
+  for (auto _ : state) {
+    const auto t0 = SteadyClock::now();
+    const auto proj = previous.project(robot.position(), 0);
+    const Trajectory trimmed = previous.trimmedFrom(proj.s);
+    PathEvaluation updated;
+    (void)k.context->evaluate({map, trimmed, robot.v}, updated);
+    const double mhd = directedMhd(updated.trajectory, previous);
+    benchmark::DoNotOptimize(mhd);
+    us.push_back(std::chrono::duration<double, std::micro>(SteadyClock::now() - t0).count());
+  }
+  state.counters["trajectory_m"] = previous.length();
+  state.counters["median_overhead_ms"] = median(us) / 1000.0;
+}
+BENCHMARK(BM_ArbitrationOverhead)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace tseasl::bench
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  benchmark::AddCustomContext("maps", "100by100_10 and 100by100_15 at 0.2 m, Warthog, KEASL defaults");
+  benchmark::AddCustomContext("hardware_concurrency", std::to_string(std::thread::hardware_concurrency()));
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

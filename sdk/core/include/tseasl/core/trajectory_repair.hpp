@@ -1,0 +1,41 @@
+#pragma once
+// Repair of a previous trajectory that now collides (the TSEASL paper's "t_prev' optimizer",
+// ALGORITHMS.md section 7): ARA* on a lattice aligned with the reference trajectory. Stations
+// every `station_spacing` metres along it (and its end), lateral offsets d in [-range, range] in
+// steps of `lateral_step` at each station; an edge joins station k to k + 1 or k + 2 with a
+// quintic lateral transition (zero slope and curvature at both ends) mapped onto the reference;
+// edges over the curvature limit or in collision are rejected. Cost = duration at the speed caps
+// plus `deviation_weight` seconds per metre of lateral offset per metre travelled, so that the
+// parts away from the collision stay where they were. Start and end are on the reference.
+
+#include "tseasl/core/ara_star.hpp"
+#include "tseasl/core/evaluation.hpp"
+#include "tseasl/core/trajectory.hpp"
+
+namespace tseasl {
+
+struct RepairOptions {
+  double station_spacing = 2.0;   ///< m between stations
+  double lateral_range = 3.0;     ///< m, largest offset either side
+  double lateral_step = 0.25;     ///< m between offsets
+  double max_lateral_rate = 0.6;  ///< largest |change of offset| per metre along the reference
+  /// s per (m offset x m travelled). 0.1 keeps a repair around a 0.6 m tree within about 7-9 m of
+  /// it at 0.15 % more duration than 0 (which bends the whole reference for a marginal gain).
+  double deviation_weight = 0.1;
+  SearchOptions search{2.0, 0.5, 1.0, true};
+  /// Empty string when usable, otherwise what is wrong (names the field).
+  [[nodiscard]] std::string validate() const;
+};
+
+struct RepairOutcome {
+  bool found = false;
+  Trajectory path;      ///< geometry (x, y, yaw, kappa, s); not timed
+  SearchResult search;  ///< ARA*'s statistics
+};
+
+/// Repairs `reference` on the checker's map. The result starts at the reference's first point
+/// and ends at its last.
+[[nodiscard]] RepairOutcome repairAlongReference(const Trajectory& reference, const CollisionChecker& checker,
+                                                 const RepairOptions& options, const StopCondition& stop);
+
+}  // namespace tseasl
