@@ -273,52 +273,24 @@ class KeaslGraph {
   std::vector<float> steps_;
 };
 
-class KeaslContext final : public SearchContext {
+class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
  public:
-  explicit KeaslContext(std::shared_ptr<const SharedKeasl> shared) : shared_(std::move(shared)) {}
+  explicit KeaslContext(std::shared_ptr<const SharedKeasl> shared)
+      : LatticeContextBase("keasl", shared->robot, shared->settings.lattice.unknown, shared->libraries),
+        shared_(std::move(shared)) {}
 
   Status plan(const PlanRequest& request, const StopCondition& stop, PlanResult& result) override {
     return guard("keasl.plan", [&] { return planImpl(request, stop, result); });
   }
 
-  Status evaluate(const EvaluateRequest& request, PathEvaluation& result) override {
-    return guard("keasl.evaluate", [&] {
-      if (auto st = checkEvaluateRequest(request, "evaluate"); !st.ok()) return st;
-      result = evaluatePath(request.path, request.start_speed, mapData(request.map).checker());
-      return Status::success();
-    });
-  }
-
-  Status repair(const RepairRequest& request, const StopCondition& stop, PlanResult& result) override {
-    return guard("keasl.repair", [&] {
-      if (!request.map) return invalidArgument("repair: no map");
-      return repairOnLattice(request, mapData(request.map).checker(), stop, result);
-    });
-  }
-
-  void reset() override {
-    data_.reset();
-    map_.reset();
-  }
-
  private:
-  const LatticeMapData& mapData(const std::shared_ptr<const CostMap>& map) {
-    if (map_ != map || !data_) {
-      auto library = shared_->libraries.get(map->resolution());
-      data_ = std::make_unique<LatticeMapData>(map, shared_->robot, shared_->settings.lattice.unknown);
-      library_ = std::move(library);
-      map_ = map;
-    }
-    return *data_;
-  }
-
   /// Online edges from the robot's exact pose to the successors of the lattice start state, each
   /// to the adaptation that minimises free-ground duration + heuristic among the clear ones.
   void buildStartEdges(const LatticeFrame& frame, const LatticeMapData& data, const RobotState& start,
                        int start_heading, CellIndex start_cell) {
     start_edges_.clear();
     const CostMap& map = data.map();
-    const EdgeLibrary& lib = *library_;
+    const EdgeLibrary& lib = *tables_;
     const Vec2 origin = map.cellCenter(start_cell.i, start_cell.j);
     const Pose2 from{start.pose.x - origin.x(), start.pose.y - origin.y(), start.pose.yaw};
     const double spacing = lib.controls().options().lattice_spacing;
@@ -393,7 +365,7 @@ class KeaslContext final : public SearchContext {
     const CostMap& map = *request.map;
     const LatticeSettings& settings = shared_->settings.lattice;
     const LatticeMapData& data = mapData(request.map);
-    const EdgeLibrary& lib = *library_;
+    const EdgeLibrary& lib = *tables_;
     if (auto st = checkStartAndGoalFree(data.checker(), request, "plan"); !st.ok()) return st;
     const CellIndex start_cell = map.worldToCell(request.start.pose.x, request.start.pose.y);
     const int start_heading = HeadingSet::nearest(request.start.pose.yaw);
@@ -448,7 +420,7 @@ class KeaslContext final : public SearchContext {
   /// The adapted path's poses in world coordinates, with arc length and curvature.
   Trajectory assemble(const KeaslGraph& graph, const LatticeFrame& frame, const CostMap& map,
                       const std::vector<std::uint32_t>& states) const {
-    const EdgeLibrary& lib = *library_;
+    const EdgeLibrary& lib = *tables_;
     Trajectory traj;
     double s0 = 0.0;
     auto append = [&](const std::vector<Primitive::Sample>& poses, const Vec2& at) {
@@ -502,9 +474,6 @@ class KeaslContext final : public SearchContext {
   }
 
   std::shared_ptr<const SharedKeasl> shared_;
-  std::shared_ptr<const CostMap> map_;
-  std::shared_ptr<const EdgeLibrary> library_;
-  std::unique_ptr<LatticeMapData> data_;
   TimeHeuristic heuristic_;
   NodeScratch nodes_;
   std::vector<StartEdge> start_edges_;

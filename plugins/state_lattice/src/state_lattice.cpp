@@ -24,46 +24,17 @@ struct SharedLattice {
       [this](double resolution) { return std::make_shared<const MotionTable>(controls, robot, resolution); }};
 };
 
-class StateLatticeContext final : public SearchContext {
+class StateLatticeContext final : public LatticeContextBase<MotionTable> {
  public:
-  explicit StateLatticeContext(std::shared_ptr<const SharedLattice> shared) : shared_(std::move(shared)) {}
+  explicit StateLatticeContext(std::shared_ptr<const SharedLattice> shared)
+      : LatticeContextBase("state_lattice", shared->robot, shared->settings.unknown, shared->tables),
+        shared_(std::move(shared)) {}
 
   Status plan(const PlanRequest& request, const StopCondition& stop, PlanResult& result) override {
     return guard("state_lattice.plan", [&] { return planImpl(request, stop, result); });
   }
 
-  Status evaluate(const EvaluateRequest& request, PathEvaluation& result) override {
-    return guard("state_lattice.evaluate", [&] {
-      if (auto st = checkEvaluateRequest(request, "evaluate"); !st.ok()) return st;
-      const LatticeMapData& data = mapData(request.map);
-      result = evaluatePath(request.path, request.start_speed, data.checker());
-      return Status::success();
-    });
-  }
-
-  Status repair(const RepairRequest& request, const StopCondition& stop, PlanResult& result) override {
-    return guard("state_lattice.repair", [&] {
-      if (!request.map) return invalidArgument("repair: no map");
-      return repairOnLattice(request, mapData(request.map).checker(), stop, result);
-    });
-  }
-
-  void reset() override {
-    data_.reset();
-    map_.reset();
-  }
-
  private:
-  const LatticeMapData& mapData(const std::shared_ptr<const CostMap>& map) {
-    if (map_ != map || !data_) {
-      auto tables = shared_->tables.get(map->resolution());
-      data_ = std::make_unique<LatticeMapData>(map, shared_->robot, shared_->settings.unknown);
-      tables_ = std::move(tables);
-      map_ = map;
-    }
-    return *data_;
-  }
-
   Status planImpl(const PlanRequest& request, const StopCondition& caller_stop, PlanResult& result) {
     const auto t0 = SteadyClock::now();
     auto msSince = [](SteadyClock::time_point t) {
@@ -115,9 +86,6 @@ class StateLatticeContext final : public SearchContext {
   }
 
   std::shared_ptr<const SharedLattice> shared_;
-  std::shared_ptr<const CostMap> map_;
-  std::shared_ptr<const MotionTable> tables_;
-  std::unique_ptr<LatticeMapData> data_;
   TimeHeuristic heuristic_;
   AraStar ara_;
 };

@@ -2,6 +2,7 @@
 // What every lattice search space does the same way: request checks before searching, and
 // copying ARA*'s outcome into the plan result.
 
+#include "tseasl/core/lattice_search.hpp"
 #include "tseasl/plugin/lattice_parameters.hpp"
 #include "tseasl/plugin/search_space.hpp"
 
@@ -65,6 +66,61 @@ class PerResolution {
 /// on the checker's map and re-times the result from the start speed with the full profile.
 [[nodiscard]] Status repairOnLattice(const RepairRequest& request, const CollisionChecker& checker,
                                      const StopCondition& stop, PlanResult& result);
+
+/// The part of a lattice search space's context that does not depend on its graph: the per-map
+/// data (collision checker, speed tables) and the per-resolution tables, rebuilt only when the
+/// map object changes; evaluate(), repair() and reset(). A plugin's context derives from it and
+/// implements plan().
+template <class Tables>
+class LatticeContextBase : public SearchContext {
+ public:
+  Status evaluate(const EvaluateRequest& request, PathEvaluation& result) override {
+    return guard(evaluate_name_.c_str(), [&] {
+      if (auto st = checkEvaluateRequest(request, "evaluate"); !st.ok()) return st;
+      result = evaluatePath(request.path, request.start_speed, mapData(request.map).checker());
+      return Status::success();
+    });
+  }
+  Status repair(const RepairRequest& request, const StopCondition& stop, PlanResult& result) override {
+    return guard(repair_name_.c_str(), [&] {
+      if (!request.map) return invalidArgument("repair: no map");
+      return repairOnLattice(request, mapData(request.map).checker(), stop, result);
+    });
+  }
+  void reset() override {
+    data_.reset();
+    map_.reset();
+  }
+
+ protected:
+  LatticeContextBase(const std::string& plugin, const RobotModel& robot, const UnknownCellPolicy& policy,
+                     const PerResolution<Tables>& tables)
+      : evaluate_name_(plugin + ".evaluate"),
+        repair_name_(plugin + ".repair"),
+        robot_(robot),
+        policy_(policy),
+        per_resolution_(tables) {}
+  /// The data of this map (and tables_ for its resolution), built on first use.
+  const LatticeMapData& mapData(const std::shared_ptr<const CostMap>& map) {
+    if (map_ != map || !data_) {
+      auto tables = per_resolution_.get(map->resolution());
+      data_ = std::make_unique<LatticeMapData>(map, robot_, policy_);
+      tables_ = std::move(tables);
+      map_ = map;
+    }
+    return *data_;
+  }
+  std::shared_ptr<const Tables> tables_;
+
+ private:
+  std::string evaluate_name_;
+  std::string repair_name_;
+  const RobotModel& robot_;
+  UnknownCellPolicy policy_;
+  const PerResolution<Tables>& per_resolution_;
+  std::shared_ptr<const CostMap> map_;
+  std::unique_ptr<LatticeMapData> data_;
+};
 
 /// Copies ARA*'s outcome into the result: stop reason, exhaustion, expansions, the anytime
 /// solutions (their times shifted by the setup time before the search) and the proven bound.
