@@ -16,20 +16,6 @@
 namespace tseasl::bench {
 namespace {
 
-struct Keasl {
-  std::unique_ptr<host::PluginLoader> loader;
-  std::shared_ptr<plugin::SearchContext> context;
-};
-Keasl loadKeasl() {
-  Keasl k;
-  k.loader = std::make_unique<host::PluginLoader>(std::vector<std::filesystem::path>{TSEASL_PLUGIN_DIR});
-  auto space = k.loader->createSearchSpace("keasl");
-  if (auto st = space->configure(RobotModel::warthog(), {}); !st.ok())
-    throw std::runtime_error(st.toString());
-  k.context = host::makeContext(space);
-  return k;
-}
-
 /// The map with a tree (a lethal disc) on the trajectory at `fraction` of its length.
 std::shared_ptr<const CostMap> withTree(const CostMap& map, const Trajectory& t, double fraction,
                                         double radius) {
@@ -46,7 +32,7 @@ std::shared_ptr<const CostMap> withTree(const CostMap& map, const Trajectory& t,
 }
 
 void BM_RepairVersusPlan(benchmark::State& state) {
-  Keasl k = loadKeasl();
+  Planner k = loadPlanner("keasl");
   struct Scenario {
     Query query;
     Trajectory previous;
@@ -101,7 +87,7 @@ BENCHMARK(BM_RepairVersusPlan)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 /// Trim + re-time + collision check + MHD, without the repair, for a ~100 m trajectory.
 void BM_ArbitrationOverhead(benchmark::State& state) {
-  Keasl k = loadKeasl();
+  Planner k = loadPlanner("keasl");
   const auto map = nav2Forest("100by100_10");
   const Query q{{8.0, 8.0, 0.78}, {80.0, 80.0, 0.78}};
   plugin::PlanResult r;

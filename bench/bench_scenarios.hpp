@@ -8,9 +8,12 @@
 #include "tseasl/core/grid_dijkstra.hpp"
 #include "tseasl/core/map_io.hpp"
 #include "tseasl/core/map_ops.hpp"
+#include "tseasl/host/plugin_loader.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -87,6 +90,37 @@ inline std::vector<Query> querySet(const std::shared_ptr<const CostMap>& map, st
     out.push_back({s, g});
   }
   return out;
+}
+
+/// A search space loaded from its .so in the build's plugin directory, configured for the Warthog.
+struct Planner {
+  std::unique_ptr<host::PluginLoader> loader;
+  std::shared_ptr<plugin::SearchSpace> space;
+  std::shared_ptr<plugin::SearchContext> context;
+  double configure_ms = 0.0;
+};
+
+inline Planner loadPlanner(const std::string& type, const plugin::ParameterMap& params = {}) {
+  Planner p;
+  p.loader = std::make_unique<host::PluginLoader>(std::vector<std::filesystem::path>{TSEASL_PLUGIN_DIR});
+  p.space = p.loader->createSearchSpace(type);
+  const auto t0 = SteadyClock::now();
+  if (auto st = p.space->configure(RobotModel::warthog(), params); !st.ok())
+    throw std::runtime_error(st.toString());
+  p.configure_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
+  p.context = host::makeContext(p.space);
+  return p;
+}
+
+/// One plan on a new copy of the map, as the server hands a context a new map every cycle: the
+/// distance field and the heuristic are part of the measured time.
+inline plugin::PlanResult planOnce(Planner& p, const std::shared_ptr<const CostMap>& base, const Query& q) {
+  auto map = std::make_shared<const CostMap>(*base);
+  plugin::PlanResult r;
+  if (auto st = p.context->plan({map, {q.start, 0.0}, q.goal, false}, {}, r); !st.ok()) {
+    throw std::runtime_error(st.toString());
+  }
+  return r;
 }
 
 inline double median(std::vector<double> v) {

@@ -18,25 +18,6 @@ namespace {
 
 constexpr std::size_t kQueriesPerMap = 12;
 
-struct Planner {
-  std::unique_ptr<host::PluginLoader> loader;
-  std::shared_ptr<plugin::SearchSpace> space;
-  std::shared_ptr<plugin::SearchContext> context;
-  double configure_ms = 0.0;
-};
-
-Planner loadPlanner(const std::string& type, const plugin::ParameterMap& params = {}) {
-  Planner p;
-  p.loader = std::make_unique<host::PluginLoader>(std::vector<std::filesystem::path>{TSEASL_PLUGIN_DIR});
-  p.space = p.loader->createSearchSpace(type);
-  const auto t0 = SteadyClock::now();
-  if (auto st = p.space->configure(RobotModel::warthog(), params); !st.ok())
-    throw std::runtime_error(st.toString());
-  p.configure_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
-  p.context = host::makeContext(p.space);
-  return p;
-}
-
 struct Scenario {
   std::string map_name;
   std::shared_ptr<const CostMap> map;
@@ -56,15 +37,6 @@ const std::vector<Scenario>& scenarios() {
     return out;
   }();
   return s;
-}
-
-plugin::PlanResult planOnce(Planner& p, const std::shared_ptr<const CostMap>& base, const Query& q) {
-  auto map = std::make_shared<const CostMap>(*base);  // a new map per cycle, as the server does
-  plugin::PlanResult r;
-  if (auto st = p.context->plan({map, {q.start, 0.0}, q.goal, false}, {}, r); !st.ok()) {
-    throw std::runtime_error(st.toString());
-  }
-  return r;
 }
 
 void BM_KeaslVersusLattice(benchmark::State& state, const plugin::ParameterMap& keasl_params, bool brush) {

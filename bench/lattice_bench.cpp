@@ -96,32 +96,6 @@ void BM_SwathCheck(benchmark::State& state) {
 }
 BENCHMARK(BM_SwathCheck);
 
-struct Planner {
-  std::unique_ptr<host::PluginLoader> loader;
-  std::shared_ptr<plugin::SearchSpace> space;
-  std::shared_ptr<plugin::SearchContext> context;
-};
-Planner loadPlanner(const std::string& type) {
-  Planner p;
-  p.loader = std::make_unique<host::PluginLoader>(std::vector<std::filesystem::path>{TSEASL_PLUGIN_DIR});
-  p.space = p.loader->createSearchSpace(type);
-  if (auto st = p.space->configure(RobotModel::warthog(), {}); !st.ok())
-    throw std::runtime_error(st.toString());
-  p.context = host::makeContext(p.space);
-  return p;
-}
-
-/// Each planning cycle gets its map as a new object, as the server hands a context a new map
-/// every cycle: the distance field and the heuristic are part of the measured time.
-plugin::PlanResult planOnce(Planner& p, const Query& q) {
-  auto map = std::make_shared<const CostMap>(*forest());
-  plugin::PlanResult r;
-  if (auto st = p.context->plan({map, {q.start, 0.0}, q.goal, false}, {}, r); !st.ok()) {
-    throw std::runtime_error(st.toString());
-  }
-  return r;
-}
-
 /// All queries per iteration; the counters are medians over the query set.
 void BM_LatticePlanQuerySet(benchmark::State& state, const std::string& type) {
   Planner p = loadPlanner(type);
@@ -152,7 +126,7 @@ void BM_LatticePlanQuerySet(benchmark::State& state, const std::string& type) {
     expansions.clear();
     eps1 = found = 0;
     for (std::size_t k = 0; k < queries().size(); ++k) {
-      const auto r = planOnce(p, queries()[k]);
+      const auto r = planOnce(p, forest(), queries()[k]);
       if (!r.found) continue;
       ++found;
       first.push_back(r.first_solution_ms);

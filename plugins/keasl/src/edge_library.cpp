@@ -97,7 +97,6 @@ EdgeLibrary::EdgeLibrary(const ControlSet& controls, const AdaptationSet& adapta
           if (a == adaptations_.zero() && b == adaptations_.zero()) len = prim.length;
           if (poses.empty()) continue;
           e.motion = makeMotion(std::move(poses), len, robot, resolution);
-          e.motion.primitive = &prim;
           e.motion.end_heading = prim.end_heading;
           e.motion.dx = prim.dx;
           e.motion.dy = prim.dy;

@@ -256,7 +256,6 @@ MotionTable::MotionTable(const ControlSet& controls, const RobotModel& robot, do
     for (const auto& prim : controls.forHeading(k)) {
       const int count = std::max(1, static_cast<int>(std::ceil(prim.length / (resolution * 0.5))));
       Motion m = makeMotion(prim.sample(count, spacing), prim.length, robot, resolution);
-      m.primitive = &prim;
       m.end_heading = prim.end_heading;
       m.dx = prim.dx;
       m.dy = prim.dy;

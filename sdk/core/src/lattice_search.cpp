@@ -20,11 +20,11 @@ LatticeMapData::LatticeMapData(std::shared_ptr<const CostMap> map, const RobotMo
     : checker_(std::move(map), robot, policy),
       surely_free_(static_cast<float>(checker_.surelyFreeDistance())),
       surely_colliding_(static_cast<float>(checker_.surelyCollidingDistance())) {
-  for (int c = 0; c < 256; ++c) {
-    const double v = robot.terrainSpeed(static_cast<std::uint8_t>(c), policy);
-    inv_speed_[static_cast<std::size_t>(c)] =
-        v > 0.0 ? static_cast<float>(1.0 / v) : std::numeric_limits<float>::infinity();
-    speed_[static_cast<std::size_t>(c)] = static_cast<float>(v);
+  const auto speeds = robot.terrainSpeedTable(policy);
+  for (std::size_t c = 0; c < speeds.size(); ++c) {
+    inv_speed_[c] =
+        speeds[c] > 0.0 ? static_cast<float>(1.0 / speeds[c]) : std::numeric_limits<float>::infinity();
+    speed_[c] = static_cast<float>(speeds[c]);
   }
 }
 

@@ -27,12 +27,6 @@ double distanceWith(GridDijkstra& search, const std::vector<float>& weights, con
 }
 }  // namespace
 
-double movingAiDistance(const CostMap& map, int sx, int sy, int gx, int gy) {
-  GridDijkstra search;
-  const auto weights = unitWeights(map);
-  return distanceWith(search, weights, map, sx, sy, gx, gy);
-}
-
 std::vector<ScenarioOutcome> runMovingAiScenario(const CostMap& map,
                                                  const std::vector<MovingAiQuery>& queries,
                                                  std::size_t limit) {

@@ -130,12 +130,6 @@ Trajectory Trajectory::trimmedFrom(double s) const {
   return out;
 }
 
-double Trajectory::maxAbsCurvature() const {
-  double m = 0.0;
-  for (const auto& p : points) m = std::max(m, std::abs(p.kappa));
-  return m;
-}
-
 double distanceToPolyline(const Trajectory& traj, const Vec2& p) {
   if (traj.points.empty()) return std::numeric_limits<double>::infinity();
   if (traj.points.size() == 1) return (traj.points.front().position() - p).norm();

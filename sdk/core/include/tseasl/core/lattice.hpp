@@ -89,7 +89,6 @@ struct Motion {
     float inv_curvature_cap;  ///< 1 / curvature_cap
     float curvature_cap;      ///< speed cap from curvature and max speed (m/s)
   };
-  const Primitive* primitive = nullptr;
   int end_heading = 0;
   int dx = 0;  ///< end offset in lattice units
   int dy = 0;
@@ -104,7 +103,7 @@ struct Motion {
 
 /// Builds a Motion from poses relative to the start cell's centre (the first pose is the start):
 /// centre-line samples, swath (cells swept minus those of the first pose's footprint), bounds.
-/// `primitive`, the lattice end offset and the end heading are left for the caller.
+/// The lattice end offset and the end heading are left for the caller.
 [[nodiscard]] Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const RobotModel& robot,
                                 double resolution);
 

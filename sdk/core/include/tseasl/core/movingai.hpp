@@ -20,7 +20,5 @@ struct ScenarioOutcome {
 [[nodiscard]] std::vector<ScenarioOutcome> runMovingAiScenario(const CostMap& map,
                                                                const std::vector<MovingAiQuery>& queries,
                                                                std::size_t limit = 0);
-/// The octile distance from start to goal (Moving AI cells); +inf when unreachable.
-[[nodiscard]] double movingAiDistance(const CostMap& map, int sx, int sy, int gx, int gy);
 
 }  // namespace tseasl

@@ -58,8 +58,6 @@ class Trajectory {
   [[nodiscard]] Projection project(const Vec2& p, std::size_t from_segment = 0) const;
   /// The part from arc length s to the end; s and t restart at 0 at the cut.
   [[nodiscard]] Trajectory trimmedFrom(double s) const;
-  /// Largest |kappa| over all points.
-  [[nodiscard]] double maxAbsCurvature() const;
 };
 
 /// Point-to-polyline distance (m) from p to the trajectory's segments.

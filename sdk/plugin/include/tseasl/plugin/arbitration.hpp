@@ -45,7 +45,6 @@ class ArbitrationCycle {
   Status run(const CycleInput& input, SearchContext& search, const StopCondition& stop,
              const ArbitrationOptions& options, CycleResult& result);
   void reset();
-  [[nodiscard]] const std::optional<Trajectory>& previous() const { return previous_; }
 
  private:
   std::optional<Trajectory> previous_;
