@@ -36,9 +36,17 @@ find_package(spdlog REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+# The wire contract and the service (Debian's gRPC and protobuf packages).
+find_package(Protobuf REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+find_package(prometheus-cpp CONFIG REQUIRED)
+find_program(TSEASL_PROTOC protoc REQUIRED)
+find_program(TSEASL_GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)
 
+add_subdirectory(api)
 add_subdirectory(sdk)
 add_subdirectory(plugins)
+add_subdirectory(server)
 add_subdirectory(clients)
 
 if(TSEASL_BUILD_TESTS)

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libboost-dev libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc prometheus-cpp-dev
 )
 missing=()
 for p in "${packages[@]}"; do

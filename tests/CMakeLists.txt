@@ -23,3 +23,4 @@ endfunction()
 
 add_subdirectory(unit)
 add_subdirectory(plugins)
+add_subdirectory(integration)

@@ -1,6 +1,17 @@
 # tseasl configuration for a Clearpath Warthog (Nav2-style: plugins by id with their `plugin:`
 # type and own parameters). Read by `tseasl plan --config` (and, with its server section and
-# profiles, by the planning server).
+# profiles, by the planning server: `tseasl-server --config deploy/config/default.yaml`).
+
+server:
+  listen: "127.0.0.1:50051"         # host:port; port 0 picks a free one
+  metrics_listen: "127.0.0.1:9464"  # Prometheus /metrics; "" turns it off
+  planning_threads: 2               # worker threads running planning cycles
+  max_sessions: 64
+  max_map_cells: 4000000            # 2000 x 2000 cells
+  max_message_bytes: 67108864       # 64 MiB
+  drain_timeout_s: 5.0              # SIGTERM: time running cycles get to finish
+  deadline_grace_ms: 250.0          # a cycle this far over its deadline fails with DEADLINE_EXCEEDED
+  log_level: info
 
 robots:
   warthog:

@@ -13,7 +13,7 @@ target_link_libraries(tseasl_plugin PUBLIC tseasl_core Boost::headers)
 tseasl_warnings(tseasl_plugin)
 
 # tseasl::plugin_host: what a host links against: the Boost.DLL loader and the YAML config.
-add_library(tseasl_plugin_host SHARED src/plugin_loader.cpp src/config.cpp)
+add_library(tseasl_plugin_host SHARED src/plugin_loader.cpp src/config.cpp src/registry.cpp)
 add_library(tseasl::plugin_host ALIAS tseasl_plugin_host)
 set_target_properties(tseasl_plugin_host PROPERTIES EXPORT_NAME plugin_host
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

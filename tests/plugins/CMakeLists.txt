@@ -11,6 +11,7 @@ tseasl_test_plugin(tseasl_wrong_abi wrong_abi.cpp)
 tseasl_test_plugin(tseasl_no_factory no_factory.cpp)
 tseasl_test_plugin(tseasl_throwing throwing.cpp)
 tseasl_test_plugin(tseasl_not_a_plugin not_a_plugin.cpp)
+tseasl_test_plugin(tseasl_slow slow.cpp)
 
 tseasl_add_test(tseasl_plugin_tests SOURCES loader_test.cpp search_space_conformance_test.cpp keasl_test.cpp
   arbiter_test.cpp repair_test.cpp

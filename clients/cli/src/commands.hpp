@@ -15,6 +15,7 @@ Runner addPlanCommand(CLI::App& app);
 Runner addScenCheckCommand(CLI::App& app);
 Runner addGenForestCommand(CLI::App& app);
 Runner addPluginsCommand(CLI::App& app);
+Runner addProfilesCommand(CLI::App& app);
 
 /// "x,y,yaw" -> three numbers; throws CLI::ValidationError naming the option otherwise.
 struct PoseArg {

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     add(tseasl::cli::addScenCheckCommand);
     add(tseasl::cli::addGenForestCommand);
     add(tseasl::cli::addPluginsCommand);
+    add(tseasl::cli::addProfilesCommand);
     return list;
   }();
   try {

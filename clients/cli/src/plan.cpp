@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "setup.hpp"
 
+#include "tseasl/client/client.hpp"
 #include "tseasl/core/error.hpp"
 #include "tseasl/core/map_io.hpp"
 #include "tseasl/core/map_ops.hpp"
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 
 namespace tseasl::cli {
@@ -30,7 +32,38 @@ struct PlanOptions {
   bool show_search = false;
   bool json = false;
   bool json_trajectory = false;
+  std::string server;  ///< plan through a server instead of offline
+  std::string profile = "default";
 };
+
+/// A plan from the server, in the form offline planning gives.
+plugin::PlanResult fromResponse(const v1::PlanResponse& r) {
+  plugin::PlanResult out;
+  const auto& s = r.search();
+  out.found = s.found();
+  out.trajectory = api::fromMessage(r.trajectory());
+  out.cost = r.cost();
+  out.no_path = s.no_path();
+  out.final_eps = s.found() ? s.final_eps() : std::numeric_limits<double>::infinity();
+  for (const StopReason reason :
+       {StopReason::kDeadline, StopReason::kCancelled, StopReason::kExpansionLimit}) {
+    if (s.stop_reason() == toString(reason)) out.stop = reason;
+  }
+  out.expansions = s.expansions();
+  out.first_solution_ms = s.first_solution_ms();
+  out.planning_ms = s.planning_ms();
+  out.heuristic_ms = s.heuristic_ms();
+  for (const auto& sol : s.solutions()) {
+    out.solutions.push_back({sol.eps() > 0.0 ? sol.eps() : std::numeric_limits<double>::infinity(),
+                             sol.cost(), sol.expansions(), sol.time_ms()});
+  }
+  for (int i = 0; i + 1 < s.open_nodes_size(); i += 2)
+    out.open_nodes.emplace_back(s.open_nodes(i), s.open_nodes(i + 1));
+  for (int i = 0; i + 1 < s.closed_nodes_size(); i += 2) {
+    out.closed_nodes.emplace_back(s.closed_nodes(i), s.closed_nodes(i + 1));
+  }
+  return out;
+}
 
 void drawPicture(const PlanOptions& o, const CostMap& map, const RobotModel& robot,
                  const plugin::PlanRequest& req, const plugin::PlanResult& res) {
@@ -86,6 +119,9 @@ Runner addPlanCommand(CLI::App& app) {
   cmd->add_flag("--show-search", opt->show_search, "Draw closed (blue) and open (red) nodes in the picture");
   cmd->add_flag("--json", opt->json, "Print one JSON object instead of the summary");
   cmd->add_flag("--json-trajectory", opt->json_trajectory, "Include the trajectory's points in the JSON");
+  cmd->add_option("--server", opt->server, "Plan through a tseasl-server at host:port instead of offline");
+  cmd->add_option("--profile", opt->profile, "With --server: the server's profile whose search space plans")
+      ->capture_default_str();
   return [opt] {
     const PoseArg start = parsePoseArg(opt->start, "--start");
     const PoseArg goal = parsePoseArg(opt->goal, "--goal");
@@ -94,23 +130,40 @@ Runner addPlanCommand(CLI::App& app) {
       loaded = resampleConservative(loaded, opt->resolution);
     }
     auto map = std::make_shared<const CostMap>(std::move(loaded));
-    SearchSpaceSetup setup = setupSearchSpace(opt->setup);
-    auto context = host::makeContext(setup.space);
-
     plugin::PlanRequest req;
     req.map = map;
     req.start = {{start.x, start.y, start.yaw}, opt->start_speed};
     req.goal = {goal.x, goal.y, goal.yaw};
     req.record_search_sets = opt->show_search && !opt->png.empty();
     plugin::PlanResult res;
-    if (auto st = context->plan(req, StopCondition{}, res); !st.ok()) throw Error(st.message);
-
     bool collision_free = false;
-    if (res.found) {
-      PathEvaluation check;
-      if (auto st = context->evaluate({map, res.trajectory, opt->start_speed}, check); !st.ok())
-        throw Error(st.message);
-      collision_free = check.collision_free;
+    SearchSpaceSetup setup;
+    if (!opt->server.empty()) {
+      // The same plan through the server's profile; the output is the offline one.
+      client::Client client(opt->server);
+      v1::PlanRequest request;
+      request.set_profile(opt->profile);
+      api::toMessage(*map, *request.mutable_map());
+      api::toMessage(req.start, *request.mutable_start());
+      api::toMessage(req.goal, *request.mutable_goal());
+      request.set_record_search_sets(req.record_search_sets);
+      v1::PlanResponse response;
+      if (auto st = client.plan(request, response); !st.ok()) throw Error(opt->server + ": " + st.toString());
+      res = fromResponse(response);
+      collision_free = response.collision_free();
+      setup.id = response.search_space();
+      setup.type = response.plugin();
+      setup.robot = RobotModel::warthog();
+    } else {
+      setup = setupSearchSpace(opt->setup);
+      auto context = host::makeContext(setup.space);
+      if (auto st = context->plan(req, StopCondition{}, res); !st.ok()) throw Error(st.message);
+      if (res.found) {
+        PathEvaluation check;
+        if (auto st = context->evaluate({map, res.trajectory, opt->start_speed}, check); !st.ok())
+          throw Error(st.message);
+        collision_free = check.collision_free;
+      }
     }
     const std::string status = res.found ? "ok" : (res.no_path ? "no_path" : "stopped");
     if (opt->json) {

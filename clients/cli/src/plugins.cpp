@@ -1,7 +1,11 @@
 // tseasl plugins: the plugins found in the plugin directories, with their parameters.
+// tseasl profiles --server: what a running server offers.
 
 #include "commands.hpp"
 #include "setup.hpp"
+
+#include "tseasl/client/client.hpp"
+#include "tseasl/core/error.hpp"
 
 #include <iostream>
 #include <memory>
@@ -31,6 +35,35 @@ Runner addPluginsCommand(CLI::App& app) {
       }
     }
     for (const auto& e : errors) std::cerr << "tseasl: warning: " << e << "\n";
+    return 0;
+  };
+}
+
+Runner addProfilesCommand(CLI::App& app) {
+  auto server = std::make_shared<std::string>();
+  auto* cmd =
+      app.add_subcommand("profiles", "List a server's profiles and loaded plugins with their parameters");
+  cmd->add_option("--server", *server, "tseasl-server address, host:port")->required();
+  return [server] {
+    client::Client client(*server);
+    v1::ListProfilesResponse list;
+    if (auto st = client.listProfiles(list); !st.ok()) throw Error(*server + ": " + st.toString());
+    std::cout << "server " << *server << " (tseasl " << list.server_version() << ", plugin ABI "
+              << list.abi_version() << ")\nprofiles:\n";
+    for (const auto& p : list.profiles()) {
+      std::cout << "  " << p.name() << ": search space " << p.search_space() << ", arbiter " << p.arbiter()
+                << ", robot " << p.robot() << "\n";
+    }
+    std::cout << "plugins:\n";
+    for (const auto& p : list.plugins()) {
+      std::cout << "  " << p.id() << " (" << p.kind() << ", plugin " << p.plugin() << ")\n    " << p.file()
+                << "\n";
+      for (const auto& q : p.parameters()) {
+        std::cout << "    " << q.name() << " = " << q.value() << " (" << q.type() << ", default "
+                  << q.default_value() << (q.range().empty() ? "" : ", " + q.range())
+                  << "): " << q.description() << "\n";
+      }
+    }
     return 0;
   };
 }

@@ -1,0 +1,62 @@
+#pragma once
+// The one place where core types and tseasl.v1 messages are converted (used by the server and
+// by sdk/client). Conversions from messages validate what they read and throw
+// tseasl::api::WireError naming the field at fault (e.g. "map.info.resolution").
+
+#include "tseasl/core/costmap.hpp"
+#include "tseasl/core/robot_model.hpp"
+#include "tseasl/core/trajectory.hpp"
+#include "tseasl/v1/planning.pb.h"
+#include "tseasl/v1/types.pb.h"
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace tseasl::api {
+
+/// A message that cannot be converted: `field` names what is wrong in it.
+class WireError : public std::runtime_error {
+ public:
+  WireError(std::string field, const std::string& what)
+      : std::runtime_error(field + ": " + what), field_(std::move(field)) {}
+  [[nodiscard]] const std::string& field() const { return field_; }
+
+ private:
+  std::string field_;
+};
+
+/// A well-formed message over one of the server's limits (RESOURCE_EXHAUSTED rather than
+/// INVALID_ARGUMENT).
+class LimitError : public WireError {
+ public:
+  using WireError::WireError;
+};
+
+/// Limits applied while reading maps (0: none).
+struct MapLimits {
+  std::size_t max_cells = 0;
+};
+
+// Core -> message.
+void toMessage(const Pose2& pose, v1::Pose2& out);
+void toMessage(const RobotState& state, v1::RobotState& out);
+void toMessage(const GridInfo& info, v1::GridInfo& out);
+void toMessage(const CostMap& map, v1::CostMap& out);
+void toMessage(const MapPatch& patch, v1::MapPatch& out);
+void toMessage(const Trajectory& trajectory, v1::Trajectory& out);
+
+// Message -> core, validated. `field` is the name the message has in its request.
+[[nodiscard]] Pose2 fromMessage(const v1::Pose2& msg, const std::string& field);
+[[nodiscard]] RobotState fromMessage(const v1::RobotState& msg, const std::string& field);
+[[nodiscard]] GridInfo fromMessage(const v1::GridInfo& msg, const std::string& field,
+                                   const MapLimits& limits);
+[[nodiscard]] CostMap fromMessage(const v1::CostMap& msg, const std::string& field, const MapLimits& limits);
+/// Checks the patch against the map it will be written into.
+[[nodiscard]] MapPatch fromMessage(const v1::MapPatch& msg, const std::string& field, const GridInfo& map);
+[[nodiscard]] Trajectory fromMessage(const v1::Trajectory& msg);
+
+/// Throws WireError(field) unless the pose lies inside the map.
+void requireOnMap(const Pose2& pose, const CostMap& map, const std::string& field);
+
+}  // namespace tseasl::api

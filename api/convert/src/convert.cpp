@@ -1,0 +1,163 @@
+#include "tseasl/api/convert.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace tseasl::api {
+
+namespace {
+
+double finite(double v, const std::string& field) {
+  if (!std::isfinite(v)) throw WireError(field, "must be a finite number");
+  return v;
+}
+
+}  // namespace
+
+void toMessage(const Pose2& pose, v1::Pose2& out) {
+  out.set_x(pose.x);
+  out.set_y(pose.y);
+  out.set_yaw(pose.yaw);
+}
+
+void toMessage(const RobotState& state, v1::RobotState& out) {
+  toMessage(state.pose, *out.mutable_pose());
+  out.set_speed(state.speed);
+}
+
+void toMessage(const GridInfo& info, v1::GridInfo& out) {
+  out.set_resolution(info.resolution);
+  out.set_width(static_cast<std::uint32_t>(info.width));
+  out.set_height(static_cast<std::uint32_t>(info.height));
+  out.set_origin_x(info.origin_x);
+  out.set_origin_y(info.origin_y);
+  out.set_frame_id(info.frame_id);
+}
+
+void toMessage(const CostMap& map, v1::CostMap& out) {
+  toMessage(map.info(), *out.mutable_info());
+  out.set_cells(map.cells().data(), map.cells().size());
+}
+
+void toMessage(const MapPatch& patch, v1::MapPatch& out) {
+  out.set_x(static_cast<std::uint32_t>(patch.x));
+  out.set_y(static_cast<std::uint32_t>(patch.y));
+  out.set_width(static_cast<std::uint32_t>(patch.width));
+  out.set_height(static_cast<std::uint32_t>(patch.height));
+  out.set_cells(patch.cells.data(), patch.cells.size());
+}
+
+void toMessage(const Trajectory& trajectory, v1::Trajectory& out) {
+  out.clear_points();
+  out.mutable_points()->Reserve(static_cast<int>(trajectory.size()));
+  for (const auto& p : trajectory.points) {
+    auto* m = out.add_points();
+    m->set_x(p.x);
+    m->set_y(p.y);
+    m->set_yaw(p.yaw);
+    m->set_kappa(p.kappa);
+    m->set_s(p.s);
+    m->set_v(p.v);
+    m->set_t(p.t);
+  }
+}
+
+Pose2 fromMessage(const v1::Pose2& msg, const std::string& field) {
+  return {finite(msg.x(), field + ".x"), finite(msg.y(), field + ".y"), finite(msg.yaw(), field + ".yaw")};
+}
+
+RobotState fromMessage(const v1::RobotState& msg, const std::string& field) {
+  if (!msg.has_pose()) throw WireError(field + ".pose", "is missing");
+  RobotState s;
+  s.pose = fromMessage(msg.pose(), field + ".pose");
+  s.speed = finite(msg.speed(), field + ".speed");
+  if (s.speed < 0.0) throw WireError(field + ".speed", "must be >= 0 m/s (the planners drive forward)");
+  return s;
+}
+
+GridInfo fromMessage(const v1::GridInfo& msg, const std::string& field, const MapLimits& limits) {
+  GridInfo g;
+  g.resolution = finite(msg.resolution(), field + ".resolution");
+  if (g.resolution <= 0.0) throw WireError(field + ".resolution", "must be > 0 m per cell");
+  // Sizes are bounded before converting, so that a huge width cannot overflow anything.
+  constexpr std::uint32_t kMaxSide = 1U << 20;
+  if (msg.width() == 0 || msg.width() > kMaxSide) {
+    throw WireError(field + ".width", "must be between 1 and " + std::to_string(kMaxSide) + " cells");
+  }
+  if (msg.height() == 0 || msg.height() > kMaxSide) {
+    throw WireError(field + ".height", "must be between 1 and " + std::to_string(kMaxSide) + " cells");
+  }
+  g.width = static_cast<int>(msg.width());
+  g.height = static_cast<int>(msg.height());
+  if (limits.max_cells != 0 && g.cellCount() > limits.max_cells) {
+    throw LimitError(field, "map of " + std::to_string(g.width) + " x " + std::to_string(g.height) +
+                                " cells is over the server's limit of " + std::to_string(limits.max_cells) +
+                                " cells");
+  }
+  g.origin_x = finite(msg.origin_x(), field + ".origin_x");
+  g.origin_y = finite(msg.origin_y(), field + ".origin_y");
+  g.frame_id = msg.frame_id().empty() ? std::string("map") : msg.frame_id();
+  if (const std::string problem = g.validate(); !problem.empty()) throw WireError(field, problem);
+  return g;
+}
+
+CostMap fromMessage(const v1::CostMap& msg, const std::string& field, const MapLimits& limits) {
+  if (!msg.has_info()) throw WireError(field + ".info", "is missing");
+  GridInfo info = fromMessage(msg.info(), field + ".info", limits);
+  if (msg.cells().size() != info.cellCount()) {
+    throw WireError(field + ".cells", "has " + std::to_string(msg.cells().size()) +
+                                          " bytes, width * height = " + std::to_string(info.cellCount()));
+  }
+  const auto* data = reinterpret_cast<const std::uint8_t*>(msg.cells().data());
+  return CostMap(std::move(info), std::vector<std::uint8_t>(data, data + msg.cells().size()));
+}
+
+MapPatch fromMessage(const v1::MapPatch& msg, const std::string& field, const GridInfo& map) {
+  const auto fits = [](std::uint64_t start, std::uint64_t size, int limit) {
+    return size > 0 && start + size <= static_cast<std::uint64_t>(limit);
+  };
+  if (!fits(msg.x(), msg.width(), map.width)) {
+    throw WireError(field + ".width", "columns " + std::to_string(msg.x()) + " + " +
+                                          std::to_string(msg.width()) + " do not fit in the map's " +
+                                          std::to_string(map.width));
+  }
+  if (!fits(msg.y(), msg.height(), map.height)) {
+    throw WireError(field + ".height", "rows " + std::to_string(msg.y()) + " + " +
+                                           std::to_string(msg.height()) + " do not fit in the map's " +
+                                           std::to_string(map.height));
+  }
+  const std::uint64_t expected = std::uint64_t{msg.width()} * msg.height();
+  if (msg.cells().size() != expected) {
+    throw WireError(field + ".cells", "has " + std::to_string(msg.cells().size()) +
+                                          " bytes, width * height = " + std::to_string(expected));
+  }
+  MapPatch p;
+  p.x = static_cast<int>(msg.x());
+  p.y = static_cast<int>(msg.y());
+  p.width = static_cast<int>(msg.width());
+  p.height = static_cast<int>(msg.height());
+  const auto* data = reinterpret_cast<const std::uint8_t*>(msg.cells().data());
+  p.cells.assign(data, data + msg.cells().size());
+  return p;
+}
+
+Trajectory fromMessage(const v1::Trajectory& msg) {
+  Trajectory t;
+  t.points.reserve(static_cast<std::size_t>(msg.points_size()));
+  for (const auto& m : msg.points())
+    t.points.push_back({m.x(), m.y(), m.yaw(), m.kappa(), m.s(), m.v(), m.t()});
+  return t;
+}
+
+void requireOnMap(const Pose2& pose, const CostMap& map, const std::string& field) {
+  if (!map.containsWorld(pose.x, pose.y)) {
+    const auto& g = map.info();
+    throw WireError(field, "(" + std::to_string(pose.x) + ", " + std::to_string(pose.y) +
+                               ") is off the map [" + std::to_string(g.origin_x) + ", " +
+                               std::to_string(g.origin_x + g.widthMetres()) + "] x [" +
+                               std::to_string(g.origin_y) + ", " +
+                               std::to_string(g.origin_y + g.heightMetres()) + "]");
+  }
+}
+
+}  // namespace tseasl::api

@@ -1,0 +1,161 @@
+#pragma once
+// The C++ client of the tseasl planning service.
+//
+//   tseasl::client::Client client("127.0.0.1:50051");
+//   auto session = client.navigate("warthog-1", "default");   // opens the Navigate stream
+//   session->sendMap(map);  session->sendState(state);  session->sendGoal(goal);
+//   auto outcome = session->cycle();                          // one planning cycle
+//   if (outcome.ok()) follow(outcome.result.selected());
+//
+// Session keeps the latest map (with patches applied), state and goal it sent, so reconnect()
+// re-opens the stream after a server restart and resends them. All calls are thread-safe.
+
+#include "tseasl/api/convert.hpp"
+#include "tseasl/v1/planning.grpc.pb.h"
+
+#include <grpcpp/grpcpp.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+namespace tseasl::client {
+
+/// A gRPC status, or a per-message error the server answered in the stream.
+struct CallStatus {
+  grpc::StatusCode code = grpc::StatusCode::OK;
+  std::string field;  ///< for per-message errors: the field at fault
+  std::string message;
+  [[nodiscard]] bool ok() const { return code == grpc::StatusCode::OK; }
+  [[nodiscard]] std::string toString() const;
+};
+
+struct CycleOptions {
+  double deadline_ms = 0.0;          ///< 0: the search space's own budget
+  std::uint64_t max_expansions = 0;  ///< 0: no cap
+  bool record_search_sets = false;
+};
+
+struct CycleOutcome {
+  CallStatus status;
+  v1::CycleResult result;  ///< when status.ok()
+  [[nodiscard]] bool ok() const { return status.ok(); }
+};
+
+class Session {
+ public:
+  ~Session();  ///< closes the stream
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  [[nodiscard]] const v1::HelloAck& helloAck() const { return ack_; }
+  [[nodiscard]] const std::string& robotId() const { return robot_id_; }
+
+  /// Sending fails (UNAVAILABLE) once the stream has ended; see ended() and reconnect().
+  CallStatus sendMap(const CostMap& map);
+  /// Writes the patch into the client's copy of the map and sends it.
+  CallStatus sendPatch(const MapPatch& patch);
+  CallStatus sendState(const RobotState& state);
+  CallStatus sendGoal(const Pose2& goal, std::uint64_t goal_id = 0);
+  /// Sends a raw message (for tests of malformed input); returns its sequence number.
+  std::uint64_t sendRaw(v1::ClientMessage message);
+
+  /// Requests a cycle and waits for its result (or for a later one that answers it after
+  /// coalescing), an error about it, or the end of the stream.
+  CycleOutcome cycle(const CycleOptions& options = {},
+                     std::chrono::milliseconds timeout = std::chrono::seconds(60));
+  /// Requests a cycle without waiting; returns its sequence number (0 when the stream ended).
+  std::uint64_t requestCycle(const CycleOptions& options = {});
+  /// The next server message (result or error) after the hello, or nullopt at the timeout or the
+  /// end of the stream.
+  std::optional<v1::ServerMessage> next(std::chrono::milliseconds timeout);
+  /// Waits for the answer to `sequence`: a result with sequence >= it, or an error about it.
+  CycleOutcome waitFor(std::uint64_t sequence, std::chrono::milliseconds timeout);
+
+  /// The stream's final status once it has ended (e.g. ABORTED when replaced).
+  [[nodiscard]] std::optional<CallStatus> ended();
+  /// Waits up to `timeout` for the stream to end.
+  std::optional<CallStatus> waitEnded(std::chrono::milliseconds timeout);
+  /// Re-opens the stream with the same robot id and profile and resends map, state and goal.
+  CallStatus reconnect(std::chrono::milliseconds timeout = std::chrono::seconds(10));
+  /// Half-closes the stream and waits for the server to end it.
+  CallStatus close();
+
+ private:
+  friend class Client;
+  Session(std::shared_ptr<v1::Planner::Stub> stub, std::string robot_id, std::string profile);
+  CallStatus open(std::chrono::milliseconds timeout);
+  void readLoop();
+  CallStatus write(v1::ClientMessage& message);
+  void shutdownStream();
+
+  std::shared_ptr<v1::Planner::Stub> stub_;
+  std::string robot_id_;
+  std::string profile_;
+  v1::HelloAck ack_;
+
+  std::mutex write_mutex_;  // one writer at a time; also guards the stream's replacement
+  std::unique_ptr<grpc::ClientContext> context_;
+  std::unique_ptr<grpc::ClientReaderWriter<v1::ClientMessage, v1::ServerMessage>> stream_;
+  std::thread reader_;
+  bool writes_done_ = false;
+
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<v1::ServerMessage> inbox_;
+  std::optional<v1::HelloAck> hello_;
+  std::optional<CallStatus> ended_;
+  std::uint64_t sequence_ = 0;
+
+  // What reconnect() resends.
+  std::optional<CostMap> map_;
+  std::optional<RobotState> state_;
+  std::optional<std::pair<Pose2, std::uint64_t>> goal_;
+};
+
+class Client {
+ public:
+  explicit Client(const std::string& address);
+  explicit Client(std::shared_ptr<grpc::Channel> channel);
+
+  /// Opens a Navigate session; throws ClientError with the server's status when refused.
+  [[nodiscard]] std::unique_ptr<Session> navigate(
+      const std::string& robot_id, const std::string& profile = "default",
+      std::chrono::milliseconds timeout = std::chrono::seconds(10));
+  /// The same, returning the status instead of throwing.
+  CallStatus tryNavigate(const std::string& robot_id, const std::string& profile,
+                         std::unique_ptr<Session>& session,
+                         std::chrono::milliseconds timeout = std::chrono::seconds(10));
+
+  CallStatus plan(const v1::PlanRequest& request, v1::PlanResponse& response,
+                  std::chrono::milliseconds timeout = std::chrono::seconds(60));
+  CallStatus listProfiles(v1::ListProfilesResponse& response,
+                          std::chrono::milliseconds timeout = std::chrono::seconds(10));
+  /// grpc.health.v1 status of the whole server: true when SERVING.
+  CallStatus health(bool& serving, std::chrono::milliseconds timeout = std::chrono::seconds(5));
+  /// Waits until the channel connects (for a server that is starting).
+  bool waitForConnected(std::chrono::milliseconds timeout);
+
+  [[nodiscard]] const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
+
+ private:
+  std::shared_ptr<grpc::Channel> channel_;
+  std::shared_ptr<v1::Planner::Stub> stub_;
+};
+
+class ClientError : public std::runtime_error {
+ public:
+  explicit ClientError(CallStatus status)
+      : std::runtime_error(status.toString()), status_(std::move(status)) {}
+  [[nodiscard]] const CallStatus& status() const { return status_; }
+
+ private:
+  CallStatus status_;
+};
+
+}  // namespace tseasl::client

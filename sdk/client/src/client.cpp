@@ -1,0 +1,333 @@
+#include "tseasl/client/client.hpp"
+
+#include "grpc/health/v1/health.grpc.pb.h"
+
+namespace tseasl::client {
+
+namespace {
+
+CallStatus fromGrpc(const grpc::Status& s) {
+  return {s.error_code(), {}, s.error_message()};
+}
+
+const char* codeName(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK: return "OK";
+    case grpc::StatusCode::CANCELLED: return "CANCELLED";
+    case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
+    case grpc::StatusCode::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
+    case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
+    case grpc::StatusCode::ABORTED: return "ABORTED";
+    case grpc::StatusCode::UNIMPLEMENTED: return "UNIMPLEMENTED";
+    case grpc::StatusCode::INTERNAL: return "INTERNAL";
+    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
+    default: return "UNKNOWN";
+  }
+}
+
+std::chrono::system_clock::time_point after(std::chrono::milliseconds timeout) {
+  return std::chrono::system_clock::now() + timeout;
+}
+
+}  // namespace
+
+std::string CallStatus::toString() const {
+  std::string s = codeName(code);
+  if (!message.empty()) s += ": " + message;
+  return s;
+}
+
+// ---- Session ----------------------------------------------------------------------------------
+
+Session::Session(std::shared_ptr<v1::Planner::Stub> stub, std::string robot_id, std::string profile)
+    : stub_(std::move(stub)), robot_id_(std::move(robot_id)), profile_(std::move(profile)) {}
+
+Session::~Session() {
+  shutdownStream();
+}
+
+void Session::shutdownStream() {
+  {
+    std::lock_guard lock(write_mutex_);
+    if (context_) context_->TryCancel();
+  }
+  if (reader_.joinable()) reader_.join();
+}
+
+CallStatus Session::open(std::chrono::milliseconds timeout) {
+  {
+    std::lock_guard lock(mutex_);
+    inbox_.clear();
+    hello_.reset();
+    ended_.reset();
+  }
+  {
+    std::lock_guard lock(write_mutex_);
+    context_ = std::make_unique<grpc::ClientContext>();
+    stream_ = stub_->Navigate(context_.get());
+    writes_done_ = false;
+  }
+  reader_ = std::thread([this] { readLoop(); });
+  v1::ClientMessage hello;
+  hello.mutable_hello()->set_robot_id(robot_id_);
+  hello.mutable_hello()->set_profile(profile_);
+  if (auto st = write(hello); !st.ok()) {
+    // The reason is the stream's status, which the reader collects.
+    if (auto end = waitEnded(timeout)) return *end;
+    return st;
+  }
+  std::unique_lock lock(mutex_);
+  if (!changed_.wait_for(lock, timeout, [this] { return hello_.has_value() || ended_.has_value(); })) {
+    return {grpc::StatusCode::DEADLINE_EXCEEDED, {}, "no answer to the hello within the timeout"};
+  }
+  if (ended_) return *ended_;
+  ack_ = *hello_;
+  return {};
+}
+
+void Session::readLoop() {
+  v1::ServerMessage message;
+  while (stream_->Read(&message)) {
+    std::lock_guard lock(mutex_);
+    if (message.has_hello_ack()) {
+      hello_ = message.hello_ack();
+    } else {
+      inbox_.push_back(std::move(message));
+    }
+    changed_.notify_all();
+  }
+  const grpc::Status status = stream_->Finish();
+  std::lock_guard lock(mutex_);
+  ended_ = fromGrpc(status);
+  changed_.notify_all();
+}
+
+CallStatus Session::write(v1::ClientMessage& message) {
+  std::lock_guard lock(write_mutex_);
+  {
+    std::lock_guard state(mutex_);
+    if (ended_) return {grpc::StatusCode::UNAVAILABLE, {}, "the stream has ended: " + ended_->toString()};
+    message.set_sequence(++sequence_);
+  }
+  if (writes_done_ || !stream_->Write(message)) {
+    return {grpc::StatusCode::UNAVAILABLE, {}, "the stream is closed"};
+  }
+  return {};
+}
+
+CallStatus Session::sendMap(const CostMap& map) {
+  v1::ClientMessage m;
+  api::toMessage(map, *m.mutable_map());
+  auto st = write(m);
+  std::lock_guard lock(mutex_);
+  map_ = map;
+  return st;
+}
+
+CallStatus Session::sendPatch(const MapPatch& patch) {
+  v1::ClientMessage m;
+  api::toMessage(patch, *m.mutable_patch());
+  auto st = write(m);
+  std::lock_guard lock(mutex_);
+  if (map_) {
+    try {
+      map_->applyPatch(patch);
+    } catch (const std::exception&) {
+      // The server reports the bad patch; the client's copy stays as the server's does.
+    }
+  }
+  return st;
+}
+
+CallStatus Session::sendState(const RobotState& state) {
+  v1::ClientMessage m;
+  api::toMessage(state, *m.mutable_state());
+  auto st = write(m);
+  std::lock_guard lock(mutex_);
+  state_ = state;
+  return st;
+}
+
+CallStatus Session::sendGoal(const Pose2& goal, std::uint64_t goal_id) {
+  v1::ClientMessage m;
+  api::toMessage(goal, *m.mutable_goal()->mutable_pose());
+  m.mutable_goal()->set_goal_id(goal_id);
+  auto st = write(m);
+  std::lock_guard lock(mutex_);
+  goal_ = {goal, goal_id};
+  return st;
+}
+
+std::uint64_t Session::sendRaw(v1::ClientMessage message) {
+  if (!write(message).ok()) return 0;
+  return message.sequence();
+}
+
+std::uint64_t Session::requestCycle(const CycleOptions& options) {
+  v1::ClientMessage m;
+  auto* c = m.mutable_cycle();
+  c->set_deadline_ms(options.deadline_ms);
+  c->set_max_expansions(options.max_expansions);
+  c->set_record_search_sets(options.record_search_sets);
+  if (!write(m).ok()) return 0;
+  return m.sequence();
+}
+
+CycleOutcome Session::cycle(const CycleOptions& options, std::chrono::milliseconds timeout) {
+  const std::uint64_t seq = requestCycle(options);
+  if (seq == 0) {
+    CycleOutcome out;
+    out.status = {grpc::StatusCode::UNAVAILABLE, {}, "the stream has ended"};
+    if (auto end = ended()) out.status.message += ": " + end->toString();
+    return out;
+  }
+  return waitFor(seq, timeout);
+}
+
+std::optional<v1::ServerMessage> Session::next(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  changed_.wait_for(lock, timeout, [this] { return !inbox_.empty() || ended_.has_value(); });
+  if (inbox_.empty()) return std::nullopt;
+  v1::ServerMessage m = std::move(inbox_.front());
+  inbox_.pop_front();
+  return m;
+}
+
+CycleOutcome Session::waitFor(std::uint64_t sequence, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  CycleOutcome out;
+  std::unique_lock lock(mutex_);
+  for (;;) {
+    while (!inbox_.empty()) {
+      v1::ServerMessage m = std::move(inbox_.front());
+      inbox_.pop_front();
+      if (m.has_cycle() && m.sequence() >= sequence) {
+        out.result = std::move(*m.mutable_cycle());
+        return out;
+      }
+      if (m.has_error() && m.sequence() == sequence) {
+        out.status = {static_cast<grpc::StatusCode>(m.error().code()), m.error().field(),
+                      m.error().message()};
+        return out;
+      }
+      // An older answer or an error about another message: not what the caller waits for.
+    }
+    if (ended_) {
+      out.status = {grpc::StatusCode::UNAVAILABLE, {}, "the stream ended: " + ended_->toString()};
+      return out;
+    }
+    if (changed_.wait_until(lock, deadline) == std::cv_status::timeout && inbox_.empty() && !ended_) {
+      out.status = {grpc::StatusCode::DEADLINE_EXCEEDED, {}, "no cycle result within the timeout"};
+      return out;
+    }
+  }
+}
+
+std::optional<CallStatus> Session::ended() {
+  std::lock_guard lock(mutex_);
+  return ended_;
+}
+
+std::optional<CallStatus> Session::waitEnded(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  changed_.wait_for(lock, timeout, [this] { return ended_.has_value(); });
+  return ended_;
+}
+
+CallStatus Session::reconnect(std::chrono::milliseconds timeout) {
+  shutdownStream();
+  std::optional<CostMap> map;
+  std::optional<RobotState> state;
+  std::optional<std::pair<Pose2, std::uint64_t>> goal;
+  {
+    std::lock_guard lock(mutex_);
+    map = map_;
+    state = state_;
+    goal = goal_;
+  }
+  if (auto st = open(timeout); !st.ok()) return st;
+  if (map) {
+    if (auto st = sendMap(*map); !st.ok()) return st;
+  }
+  if (state) {
+    if (auto st = sendState(*state); !st.ok()) return st;
+  }
+  if (goal) {
+    if (auto st = sendGoal(goal->first, goal->second); !st.ok()) return st;
+  }
+  return {};
+}
+
+CallStatus Session::close() {
+  {
+    std::lock_guard lock(write_mutex_);
+    if (stream_ && !writes_done_) {
+      writes_done_ = true;
+      stream_->WritesDone();
+    }
+  }
+  if (reader_.joinable()) reader_.join();
+  std::lock_guard lock(mutex_);
+  return ended_.value_or(CallStatus{});
+}
+
+// ---- Client -----------------------------------------------------------------------------------
+
+Client::Client(const std::string& address)
+    : Client([&address] {
+        grpc::ChannelArguments args;
+        args.SetMaxReceiveMessageSize(64 * 1024 * 1024);
+        // Reconnect quickly after a server restart.
+        args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+        args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
+        return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+      }()) {}
+
+Client::Client(std::shared_ptr<grpc::Channel> channel)
+    : channel_(std::move(channel)), stub_(v1::Planner::NewStub(channel_)) {}
+
+CallStatus Client::tryNavigate(const std::string& robot_id, const std::string& profile,
+                               std::unique_ptr<Session>& session, std::chrono::milliseconds timeout) {
+  session.reset(new Session(stub_, robot_id, profile));
+  auto st = session->open(timeout);
+  if (!st.ok()) session.reset();
+  return st;
+}
+
+std::unique_ptr<Session> Client::navigate(const std::string& robot_id, const std::string& profile,
+                                          std::chrono::milliseconds timeout) {
+  std::unique_ptr<Session> session;
+  if (auto st = tryNavigate(robot_id, profile, session, timeout); !st.ok()) throw ClientError(st);
+  return session;
+}
+
+CallStatus Client::plan(const v1::PlanRequest& request, v1::PlanResponse& response,
+                        std::chrono::milliseconds timeout) {
+  grpc::ClientContext ctx;
+  ctx.set_deadline(after(timeout));
+  return fromGrpc(stub_->Plan(&ctx, request, &response));
+}
+
+CallStatus Client::listProfiles(v1::ListProfilesResponse& response, std::chrono::milliseconds timeout) {
+  grpc::ClientContext ctx;
+  ctx.set_deadline(after(timeout));
+  return fromGrpc(stub_->ListProfiles(&ctx, v1::ListProfilesRequest{}, &response));
+}
+
+CallStatus Client::health(bool& serving, std::chrono::milliseconds timeout) {
+  auto stub = grpc::health::v1::Health::NewStub(channel_);
+  grpc::ClientContext ctx;
+  ctx.set_deadline(after(timeout));
+  grpc::health::v1::HealthCheckResponse response;
+  const auto st = stub->Check(&ctx, grpc::health::v1::HealthCheckRequest{}, &response);
+  serving = st.ok() && response.status() == grpc::health::v1::HealthCheckResponse::SERVING;
+  return fromGrpc(st);
+}
+
+bool Client::waitForConnected(std::chrono::milliseconds timeout) {
+  return channel_->WaitForConnected(after(timeout));
+}
+
+}  // namespace tseasl::client

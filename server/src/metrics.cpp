@@ -1,0 +1,58 @@
+#include "metrics.hpp"
+
+namespace tseasl::server {
+
+Metrics::Metrics(const std::string& listen) : registry_(std::make_shared<prometheus::Registry>()) {
+  sessions_ = &prometheus::BuildGauge()
+                   .Name("tseasl_sessions")
+                   .Help("Open Navigate sessions")
+                   .Register(*registry_)
+                   .Add({});
+  cycles_ = &prometheus::BuildCounter()
+                 .Name("tseasl_cycles_total")
+                 .Help("Planning cycles answered")
+                 .Register(*registry_)
+                 .Add({});
+  latency_ =
+      &prometheus::BuildHistogram()
+           .Name("tseasl_cycle_latency_ms")
+           .Help("Planning cycle latency from request to result, ms")
+           .Register(*registry_)
+           .Add({}, prometheus::Histogram::BucketBoundaries{5, 10, 25, 50, 100, 250, 500, 1000, 2500, 5000});
+  routes_ = &prometheus::BuildCounter()
+                 .Name("tseasl_decisions_total")
+                 .Help("Arbitration decisions by route")
+                 .Register(*registry_);
+  errors_ = &prometheus::BuildCounter()
+                 .Name("tseasl_errors_total")
+                 .Help("Errors answered, by gRPC status code")
+                 .Register(*registry_);
+  if (!listen.empty()) {
+    exposer_ = std::make_unique<prometheus::Exposer>(listen);
+    exposer_->RegisterCollectable(registry_);
+  }
+}
+
+void Metrics::cycleDone(double latency_ms, const std::string& route) {
+  cycles_->Increment();
+  latency_->Observe(latency_ms);
+  std::lock_guard lock(mutex_);
+  auto& c = route_counters_[route];
+  if (c == nullptr) c = &routes_->Add({{"route", route}});
+  c->Increment();
+}
+
+void Metrics::error(const std::string& code) {
+  std::lock_guard lock(mutex_);
+  auto& c = error_counters_[code];
+  if (c == nullptr) c = &errors_->Add({{"code", code}});
+  c->Increment();
+}
+
+std::string Metrics::boundAddress() const {
+  if (!exposer_) return {};
+  const auto ports = exposer_->GetListeningPorts();
+  return ports.empty() ? std::string() : std::to_string(ports.front());
+}
+
+}  // namespace tseasl::server

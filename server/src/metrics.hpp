@@ -1,0 +1,45 @@
+#pragma once
+// The server's Prometheus metrics (prometheus-cpp): sessions, cycles, cycle latency, decisions by
+// route, errors by code. Served on `server.metrics_listen` when set.
+
+#include <prometheus/counter.h>
+#include <prometheus/exposer.h>
+#include <prometheus/family.h>
+#include <prometheus/gauge.h>
+#include <prometheus/histogram.h>
+#include <prometheus/registry.h>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace tseasl::server {
+
+class Metrics {
+ public:
+  /// `listen` empty: metrics are counted but not served. Throws when the address cannot be bound.
+  explicit Metrics(const std::string& listen);
+
+  void sessionOpened() { sessions_->Increment(); }
+  void sessionClosed() { sessions_->Decrement(); }
+  void cycleDone(double latency_ms, const std::string& route);
+  void error(const std::string& code);
+  [[nodiscard]] double sessions() const { return sessions_->Value(); }
+  /// The address actually bound ("" when not served).
+  [[nodiscard]] std::string boundAddress() const;
+
+ private:
+  std::shared_ptr<prometheus::Registry> registry_;
+  std::unique_ptr<prometheus::Exposer> exposer_;
+  prometheus::Gauge* sessions_ = nullptr;
+  prometheus::Counter* cycles_ = nullptr;
+  prometheus::Histogram* latency_ = nullptr;
+  prometheus::Family<prometheus::Counter>* routes_ = nullptr;
+  prometheus::Family<prometheus::Counter>* errors_ = nullptr;
+  std::mutex mutex_;  // Family::Add is thread-safe; the caches below are not
+  std::map<std::string, prometheus::Counter*> route_counters_;
+  std::map<std::string, prometheus::Counter*> error_counters_;
+};
+
+}  // namespace tseasl::server

@@ -1,0 +1,285 @@
+#include "navigate_stream.hpp"
+
+#include "tseasl/core/error.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
+namespace tseasl::server {
+
+namespace {
+
+bool validRobotId(const std::string& id) {
+  if (id.empty() || id.size() > 128) return false;
+  for (const char c : id) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+                    c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+SteadyClock::time_point rpcDeadline(const grpc::CallbackServerContext* context) {
+  const auto d = context->deadline();
+  if (d == std::chrono::system_clock::time_point::max()) return SteadyClock::time_point::max();
+  const auto remaining = d - std::chrono::system_clock::now();
+  return SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(remaining);
+}
+
+}  // namespace
+
+NavigateStream* NavigateStream::start(PlannerService& service, grpc::CallbackServerContext* context) {
+  auto stream = std::shared_ptr<NavigateStream>(new NavigateStream(service, context));
+  stream->self_ = stream;
+  stream->StartRead(&stream->incoming_);
+  return stream.get();
+}
+
+NavigateStream::NavigateStream(PlannerService& service, grpc::CallbackServerContext* context)
+    : service_(service), context_(context) {}
+
+std::string NavigateStream::tag() const {
+  return robot_id_.empty() ? std::string("[?]") : "[" + robot_id_ + "]";
+}
+
+void NavigateStream::OnReadDone(bool ok) {
+  if (!ok) {
+    std::lock_guard lock(mutex_);
+    read_closed_ = true;
+    if (!cycle_running_) finishLocked(grpc::Status::OK);
+    return;
+  }
+  bool needs_hello = false;
+  {
+    std::lock_guard lock(mutex_);
+    needs_hello = !session_;
+  }
+  if (needs_hello) {
+    handleHello(incoming_);
+  } else {
+    std::lock_guard lock(mutex_);
+    if (finish_) return;
+    const std::uint64_t seq = incoming_.sequence();
+    if (incoming_.has_cycle()) {
+      handleCycleLocked(incoming_.cycle(), seq);
+    } else if (auto err = session_->apply(incoming_)) {
+      sendErrorLocked(seq, *err);
+    }
+  }
+  std::lock_guard lock(mutex_);
+  if (!finish_) StartRead(&incoming_);
+}
+
+void NavigateStream::handleHello(const v1::ClientMessage& message) {
+  const auto refuse = [this](grpc::StatusCode code, const std::string& text) {
+    spdlog::warn("{} session refused: {}", tag(), text);
+    service_.metrics().error(codeName(code));
+    std::lock_guard lock(mutex_);
+    finishLocked(grpc::Status(code, text));
+  };
+  if (!message.has_hello()) {
+    refuse(grpc::StatusCode::INVALID_ARGUMENT,
+           "hello: the first message of a Navigate stream must be a hello");
+    return;
+  }
+  const std::string robot_id = message.hello().robot_id();
+  if (!validRobotId(robot_id)) {
+    refuse(grpc::StatusCode::INVALID_ARGUMENT,
+           "hello.robot_id: '" + robot_id.substr(0, 64) + "' must be 1-128 characters of A-Z a-z 0-9 _ . -");
+    return;
+  }
+  const std::string profile_name = message.hello().profile().empty() ? "default" : message.hello().profile();
+  const host::ResolvedProfile* profile = service_.registry().profile(profile_name);
+  if (profile == nullptr) {
+    std::string known;
+    for (const auto& [name, p] : service_.registry().profiles()) known += (known.empty() ? "" : ", ") + name;
+    refuse(grpc::StatusCode::NOT_FOUND,
+           "hello.profile: unknown profile '" + profile_name + "' (known: " + known + ")");
+    return;
+  }
+  std::unique_ptr<Session> session;
+  try {
+    api::MapLimits limits;
+    limits.max_cells = service_.options().max_map_cells;
+    session = std::make_unique<Session>(robot_id, *profile, limits);
+  } catch (const std::exception& e) {
+    refuse(grpc::StatusCode::INTERNAL,
+           std::string("hello: cannot create the session's plugin contexts: ") + e.what());
+    return;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    robot_id_ = robot_id;
+  }
+  PlannerService::Claim claim = service_.claimRobot(robot_id, shared_from_this());
+  if (!claim.status.ok()) {
+    refuse(claim.status.error_code(), claim.status.error_message());
+    return;
+  }
+  if (claim.replaced) claim.replaced->endReplaced();
+  service_.metrics().sessionOpened();
+  const std::uint64_t session_id = service_.nextSessionId();
+  spdlog::info("[{}] session {} opened with profile '{}' ({} + {}, robot {}){}", robot_id, session_id,
+               profile_name, profile->search_space_id, profile->arbiter_id, profile->robot_id,
+               claim.replaced ? ", replacing the older stream" : "");
+  std::lock_guard lock(mutex_);
+  session_ = std::move(session);
+  v1::ServerMessage ack;
+  auto* a = ack.mutable_hello_ack();
+  a->set_session_id(std::to_string(session_id));
+  a->set_profile(profile_name);
+  a->set_search_space(profile->search_space_id);
+  a->set_arbiter(profile->arbiter_id);
+  a->set_robot(profile->robot_id);
+  a->set_replaced_previous(claim.replaced != nullptr);
+  enqueueLocked(std::move(ack));
+  if (draining_) finishLocked(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+}
+
+void NavigateStream::handleCycleLocked(const v1::CycleRequest& request, std::uint64_t sequence) {
+  if (cycle_running_) {
+    const std::uint32_t coalesced = pending_ ? pending_->coalesced + 1 : 0;
+    pending_ = Pending{request, sequence, coalesced};
+    return;
+  }
+  startCycleLocked(request, sequence, 0);
+}
+
+void NavigateStream::startCycleLocked(const v1::CycleRequest& request, std::uint64_t sequence,
+                                      std::uint32_t coalesced) {
+  auto prepared = session_->prepareCycle(request, sequence, rpcDeadline(context_));
+  if (auto* err = std::get_if<MessageError>(&prepared)) {
+    sendErrorLocked(sequence, *err);
+    if (read_closed_) finishLocked(grpc::Status::OK);
+    return;
+  }
+  cycle_running_ = true;
+  service_.pool().post([self = shared_from_this(), job = std::get<CycleJob>(std::move(prepared)), coalesced] {
+    self->runCycle(job, coalesced);
+  });
+}
+
+void NavigateStream::runCycle(const CycleJob& job, std::uint32_t coalesced) {
+  v1::ServerMessage message;
+  message.set_sequence(job.sequence);
+  std::string route;
+  const auto grace = std::chrono::duration<double, std::milli>(service_.options().deadline_grace_ms);
+  // The session's contexts are used by this worker only: cycle_running_ keeps others out.
+  std::optional<MessageError> err = session_->run(job, cancel_, grace, *message.mutable_cycle(), route);
+  const double latency_ms =
+      std::chrono::duration<double, std::milli>(SteadyClock::now() - job.requested).count();
+
+  std::lock_guard lock(mutex_);
+  cycle_running_ = false;
+  if (err) {
+    spdlog::warn("[{} #{}] cycle failed: {} {}", robot_id_, job.input.cycle, codeName(err->code),
+                 err->message);
+    sendErrorLocked(job.sequence, *err);
+  } else {
+    const auto& c = message.cycle();
+    spdlog::debug("[{} #{}] {} now {:.2f} s prev' {:.2f} s mhd {:.3f} m plan {:.1f} ms", robot_id_, c.cycle(),
+                  route, c.decision().cost_now(), c.decision().cost_prev_updated(), c.decision().mhd(),
+                  c.decision().plan_ms());
+    service_.metrics().cycleDone(latency_ms, route);
+    message.mutable_cycle()->set_coalesced(coalesced);
+    enqueueLocked(std::move(message));
+  }
+  if (draining_) {
+    finishLocked(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+  } else if (pending_ && !finish_) {
+    Pending next = std::move(*pending_);
+    pending_.reset();
+    startCycleLocked(next.request, next.sequence, next.coalesced);
+  } else if (read_closed_) {
+    finishLocked(grpc::Status::OK);
+  }
+}
+
+void NavigateStream::sendErrorLocked(std::uint64_t sequence, const MessageError& error) {
+  service_.metrics().error(codeName(error.code));
+  spdlog::debug("{} {} {}: {}", tag(), codeName(error.code), error.field, error.message);
+  v1::ServerMessage message;
+  message.set_sequence(sequence);
+  auto* e = message.mutable_error();
+  e->set_code(static_cast<int>(error.code));
+  e->set_field(error.field);
+  e->set_message(error.message);
+  enqueueLocked(std::move(message));
+}
+
+void NavigateStream::enqueueLocked(v1::ServerMessage message) {
+  if (finish_) return;
+  outgoing_.push_back(std::move(message));
+  if (!writing_) {
+    writing_ = true;
+    StartWrite(&outgoing_.front());
+  }
+}
+
+void NavigateStream::OnWriteDone(bool ok) {
+  std::lock_guard lock(mutex_);
+  outgoing_.pop_front();
+  if (!ok) outgoing_.clear();  // the stream is broken; OnDone follows
+  if (!outgoing_.empty()) {
+    StartWrite(&outgoing_.front());
+    return;
+  }
+  writing_ = false;
+  if (finish_ && !finish_sent_) {
+    finish_sent_ = true;
+    Finish(*finish_);
+  }
+}
+
+void NavigateStream::finishLocked(const grpc::Status& status) {
+  if (finish_) return;
+  finish_ = status;
+  pending_.reset();
+  if (!writing_) {
+    finish_sent_ = true;
+    Finish(status);
+  }
+}
+
+void NavigateStream::endReplaced() {
+  cancel_ = true;
+  std::lock_guard lock(mutex_);
+  spdlog::info("{} older stream replaced by a new hello", tag());
+  finishLocked(
+      grpc::Status(grpc::StatusCode::ABORTED,
+                   "replaced: a newer Navigate stream opened a session for robot '" + robot_id_ + "'"));
+}
+
+void NavigateStream::drain() {
+  std::lock_guard lock(mutex_);
+  draining_ = true;
+  if (!cycle_running_)
+    finishLocked(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+}
+
+void NavigateStream::OnCancel() {
+  cancel_ = true;
+}
+
+void NavigateStream::OnDone() {
+  std::string robot;
+  bool had_session = false;
+  std::uint64_t cycles = 0;
+  {
+    std::lock_guard lock(mutex_);
+    robot = robot_id_;
+    had_session = session_ != nullptr;
+    if (session_) cycles = session_->cycles();
+  }
+  cancel_ = true;
+  service_.streamDone(this, robot);
+  if (had_session) {
+    service_.metrics().sessionClosed();
+    spdlog::info("[{}] session closed after {} cycles", robot, cycles);
+  }
+  std::shared_ptr<NavigateStream> keep = std::move(self_);
+  // `keep` goes out of scope here; a cycle still on the pool holds its own reference.
+}
+
+}  // namespace tseasl::server

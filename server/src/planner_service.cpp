@@ -1,0 +1,205 @@
+#include "planner_service.hpp"
+
+#include "navigate_stream.hpp"
+
+#include "tseasl/api/convert.hpp"
+#include "tseasl/core/error.hpp"
+#include "tseasl/plugin/export.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace tseasl::server {
+
+namespace {
+
+void describe(const host::LoadedPlugin& p, const char* kind, v1::PluginInstance& out) {
+  out.set_id(p.id);
+  out.set_kind(kind);
+  out.set_plugin(p.type);
+  out.set_file(p.file.string());
+  for (const auto& d : p.descriptions) {
+    auto* m = out.add_parameters();
+    m->set_name(d.name);
+    m->set_type(plugin::toString(d.type));
+    m->set_default_value(plugin::toString(d.default_value));
+    const auto it = p.parameters.find(d.name);
+    m->set_value(plugin::toString(it == p.parameters.end() ? d.default_value : it->second));
+    m->set_description(d.description);
+    std::ostringstream range;
+    if (!d.choices.empty()) {
+      for (std::size_t i = 0; i < d.choices.size(); ++i) range << (i ? ", " : "") << d.choices[i];
+    } else if (d.min || d.max) {
+      range << "[" << (d.min ? std::to_string(*d.min) : "-inf") << ", "
+            << (d.max ? std::to_string(*d.max) : "inf") << "]";
+    }
+    m->set_range(range.str());
+  }
+}
+
+}  // namespace
+
+PlannerService::PlannerService(std::shared_ptr<const host::Registry> registry, ServerOptions options,
+                               Metrics& metrics, WorkerPool& pool)
+    : registry_(std::move(registry)), options_(std::move(options)), metrics_(metrics), pool_(pool) {}
+
+PlannerService::~PlannerService() = default;
+
+grpc::ServerBidiReactor<v1::ClientMessage, v1::ServerMessage>* PlannerService::Navigate(
+    grpc::CallbackServerContext* context) {
+  return NavigateStream::start(*this, context);
+}
+
+PlannerService::Claim PlannerService::claimRobot(const std::string& robot_id,
+                                                 const std::shared_ptr<NavigateStream>& stream) {
+  std::lock_guard lock(mutex_);
+  Claim claim;
+  if (draining_) {
+    claim.status = grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+    return claim;
+  }
+  auto it = by_robot_.find(robot_id);
+  std::shared_ptr<NavigateStream> older = it == by_robot_.end() ? nullptr : it->second.lock();
+  if (!older &&
+      by_robot_.size() - (it == by_robot_.end() ? 0 : 1) >= static_cast<std::size_t>(options_.max_sessions)) {
+    claim.status =
+        grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED, "hello: the server has its maximum of " +
+                                                               std::to_string(options_.max_sessions) +
+                                                               " sessions (server.max_sessions)");
+    return claim;
+  }
+  by_robot_[robot_id] = stream;
+  streams_[stream.get()] = stream;
+  claim.replaced = std::move(older);
+  return claim;
+}
+
+void PlannerService::streamDone(NavigateStream* stream, const std::string& robot_id) {
+  std::lock_guard lock(mutex_);
+  streams_.erase(stream);
+  const auto it = by_robot_.find(robot_id);
+  if (it != by_robot_.end()) {
+    const auto current = it->second.lock();
+    if (!current || current.get() == stream) by_robot_.erase(it);
+  }
+}
+
+std::uint64_t PlannerService::nextSessionId() {
+  std::lock_guard lock(mutex_);
+  return ++session_counter_;
+}
+
+void PlannerService::beginDrain() {
+  std::vector<std::shared_ptr<NavigateStream>> open;
+  {
+    std::lock_guard lock(mutex_);
+    draining_ = true;
+    for (const auto& [ptr, weak] : streams_) {
+      if (auto s = weak.lock()) open.push_back(std::move(s));
+    }
+  }
+  spdlog::info("draining: ending {} open session(s) after their running cycles", open.size());
+  for (const auto& s : open) s->drain();
+}
+
+std::size_t PlannerService::openStreams() const {
+  std::lock_guard lock(mutex_);
+  return by_robot_.size();
+}
+
+grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* context,
+                                               const v1::PlanRequest* request, v1::PlanResponse* response) {
+  auto* reactor = context->DefaultReactor();
+  const auto rpc_deadline = context->deadline();
+  pool_.post([this, reactor, request, response, rpc_deadline] {
+    const auto fail = [&](grpc::StatusCode code, const std::string& message) {
+      metrics_.error(codeName(code));
+      reactor->Finish(grpc::Status(code, message));
+    };
+    const std::string name = request->profile().empty() ? "default" : request->profile();
+    const host::ResolvedProfile* profile = registry_->profile(name);
+    if (profile == nullptr)
+      return fail(grpc::StatusCode::NOT_FOUND, "profile: unknown profile '" + name + "'");
+    if (!request->has_map()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "map: is missing");
+    if (!request->has_start()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "start: is missing");
+    if (!request->has_goal()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "goal: is missing");
+    if (!std::isfinite(request->deadline_ms()) || request->deadline_ms() < 0.0) {
+      return fail(grpc::StatusCode::INVALID_ARGUMENT, "deadline_ms: must be a finite number >= 0");
+    }
+    plugin::PlanRequest req;
+    try {
+      api::MapLimits limits;
+      limits.max_cells = options_.max_map_cells;
+      req.map = std::make_shared<const CostMap>(api::fromMessage(request->map(), "map", limits));
+      req.start = api::fromMessage(request->start(), "start");
+      req.goal = api::fromMessage(request->goal(), "goal");
+      api::requireOnMap(req.start.pose, *req.map, "start.pose");
+      api::requireOnMap(req.goal, *req.map, "goal");
+    } catch (const api::LimitError& e) {
+      return fail(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
+    } catch (const api::WireError& e) {
+      return fail(grpc::StatusCode::INVALID_ARGUMENT, e.what());
+    }
+    req.record_search_sets = request->record_search_sets();
+    StopCondition stop;
+    if (rpc_deadline != std::chrono::system_clock::time_point::max()) {
+      stop.deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                               rpc_deadline - std::chrono::system_clock::now());
+    }
+    if (request->deadline_ms() > 0.0) {
+      stop = stop.tightenedBy(std::chrono::duration_cast<std::chrono::nanoseconds>(
+          std::chrono::duration<double, std::milli>(request->deadline_ms())));
+    }
+    if (request->max_expansions() > 0) stop.max_expansions = request->max_expansions();
+    plugin::PlanResult res;
+    try {
+      auto ctx = host::makeContext(profile->search_space);
+      if (auto st = ctx->plan(req, stop, res); !st.ok()) return fail(toGrpcCode(st.code), st.message);
+      bool collision_free = false;
+      if (res.found) {
+        PathEvaluation check;
+        if (auto st = ctx->evaluate({req.map, res.trajectory, req.start.speed}, check); !st.ok()) {
+          return fail(toGrpcCode(st.code), st.message);
+        }
+        collision_free = check.collision_free;
+      }
+      api::toMessage(res.trajectory, *response->mutable_trajectory());
+      response->set_cost(res.found ? res.cost : 0.0);
+      response->set_collision_free(collision_free);
+      toMessage(res, *response->mutable_search());
+      response->set_search_space(profile->search_space_id);
+      const auto decl =
+          std::find_if(registry_->searchSpaces().begin(), registry_->searchSpaces().end(),
+                       [&](const host::LoadedPlugin& p) { return p.id == profile->search_space_id; });
+      if (decl != registry_->searchSpaces().end()) response->set_plugin(decl->type);
+    } catch (const std::exception& e) {
+      return fail(grpc::StatusCode::INTERNAL, std::string("plan: ") + e.what());
+    }
+    reactor->Finish(grpc::Status::OK);
+  });
+  return reactor;
+}
+
+grpc::ServerUnaryReactor* PlannerService::ListProfiles(grpc::CallbackServerContext* context,
+                                                       const v1::ListProfilesRequest* /*request*/,
+                                                       v1::ListProfilesResponse* response) {
+  for (const auto& [name, p] : registry_->profiles()) {
+    auto* m = response->add_profiles();
+    m->set_name(name);
+    m->set_search_space(p.search_space_id);
+    m->set_arbiter(p.arbiter_id);
+    m->set_robot(p.robot_id);
+  }
+  for (const auto& p : registry_->searchSpaces()) describe(p, "search_space", *response->add_plugins());
+  for (const auto& p : registry_->arbiters()) describe(p, "arbiter", *response->add_plugins());
+  response->set_abi_version(plugin::kAbiVersion);
+  response->set_server_version(TSEASL_VERSION);
+  auto* reactor = context->DefaultReactor();
+  reactor->Finish(grpc::Status::OK);
+  return reactor;
+}
+
+}  // namespace tseasl::server

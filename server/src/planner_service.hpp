@@ -1,0 +1,65 @@
+#pragma once
+// The tseasl.v1.Planner service on gRPC's callback API: one NavigateStream per robot stream,
+// the one-shot Plan and ListProfiles. Planning runs on the worker pool, never on gRPC's threads.
+
+#include "metrics.hpp"
+#include "server_options.hpp"
+#include "worker_pool.hpp"
+
+#include "tseasl/host/registry.hpp"
+#include "tseasl/v1/planning.grpc.pb.h"
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+
+namespace tseasl::server {
+
+class NavigateStream;
+
+class PlannerService final : public v1::Planner::CallbackService {
+ public:
+  PlannerService(std::shared_ptr<const host::Registry> registry, ServerOptions options, Metrics& metrics,
+                 WorkerPool& pool);
+  ~PlannerService() override;
+
+  grpc::ServerBidiReactor<v1::ClientMessage, v1::ServerMessage>* Navigate(
+      grpc::CallbackServerContext* context) override;
+  grpc::ServerUnaryReactor* Plan(grpc::CallbackServerContext* context, const v1::PlanRequest* request,
+                                 v1::PlanResponse* response) override;
+  grpc::ServerUnaryReactor* ListProfiles(grpc::CallbackServerContext* context,
+                                         const v1::ListProfilesRequest* request,
+                                         v1::ListProfilesResponse* response) override;
+
+  /// New sessions are refused with UNAVAILABLE; open streams end after their running cycle.
+  void beginDrain();
+  [[nodiscard]] std::size_t openStreams() const;
+
+  // For NavigateStream.
+  struct Claim {
+    grpc::Status status;                       ///< not OK: refuse the hello with it
+    std::shared_ptr<NavigateStream> replaced;  ///< the older stream of the same robot id
+  };
+  Claim claimRobot(const std::string& robot_id, const std::shared_ptr<NavigateStream>& stream);
+  void streamDone(NavigateStream* stream, const std::string& robot_id);
+  [[nodiscard]] const host::Registry& registry() const { return *registry_; }
+  [[nodiscard]] const ServerOptions& options() const { return options_; }
+  [[nodiscard]] Metrics& metrics() { return metrics_; }
+  [[nodiscard]] WorkerPool& pool() { return pool_; }
+  [[nodiscard]] std::uint64_t nextSessionId();
+
+ private:
+  std::shared_ptr<const host::Registry> registry_;
+  ServerOptions options_;
+  Metrics& metrics_;
+  WorkerPool& pool_;
+  mutable std::mutex mutex_;
+  bool draining_ = false;
+  std::uint64_t session_counter_ = 0;
+  std::map<NavigateStream*, std::weak_ptr<NavigateStream>> streams_;
+  std::map<std::string, std::weak_ptr<NavigateStream>> by_robot_;
+};
+
+}  // namespace tseasl::server

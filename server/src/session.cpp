@@ -1,0 +1,232 @@
+#include "session.hpp"
+
+#include "tseasl/core/error.hpp"
+
+#include <cmath>
+
+namespace tseasl::server {
+
+static_assert(static_cast<int>(plugin::Route::kNoPath) == v1::ROUTE_NO_PATH &&
+                  static_cast<int>(plugin::Route::kNewBeyondDistance) == v1::ROUTE_NEW_BEYOND_DISTANCE &&
+                  static_cast<int>(plugin::Route::kFirstCycle) == v1::ROUTE_FIRST_CYCLE,
+              "plugin::Route and tseasl.v1.Route must number the routes alike");
+
+grpc::StatusCode toGrpcCode(plugin::StatusCode code) {
+  using P = plugin::StatusCode;
+  switch (code) {
+    case P::kOk: return grpc::StatusCode::OK;
+    case P::kInvalidArgument: return grpc::StatusCode::INVALID_ARGUMENT;
+    case P::kNotFound: return grpc::StatusCode::NOT_FOUND;
+    case P::kFailedPrecondition: return grpc::StatusCode::FAILED_PRECONDITION;
+    case P::kResourceExhausted: return grpc::StatusCode::RESOURCE_EXHAUSTED;
+    case P::kDeadlineExceeded: return grpc::StatusCode::DEADLINE_EXCEEDED;
+    case P::kCancelled: return grpc::StatusCode::CANCELLED;
+    case P::kUnimplemented: return grpc::StatusCode::UNIMPLEMENTED;
+    case P::kInternal: return grpc::StatusCode::INTERNAL;
+  }
+  return grpc::StatusCode::UNKNOWN;
+}
+
+const char* codeName(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK: return "OK";
+    case grpc::StatusCode::CANCELLED: return "CANCELLED";
+    case grpc::StatusCode::UNKNOWN: return "UNKNOWN";
+    case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
+    case grpc::StatusCode::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
+    case grpc::StatusCode::ALREADY_EXISTS: return "ALREADY_EXISTS";
+    case grpc::StatusCode::PERMISSION_DENIED: return "PERMISSION_DENIED";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
+    case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
+    case grpc::StatusCode::ABORTED: return "ABORTED";
+    case grpc::StatusCode::OUT_OF_RANGE: return "OUT_OF_RANGE";
+    case grpc::StatusCode::UNIMPLEMENTED: return "UNIMPLEMENTED";
+    case grpc::StatusCode::INTERNAL: return "INTERNAL";
+    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
+    case grpc::StatusCode::DATA_LOSS: return "DATA_LOSS";
+    case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
+    default: return "UNKNOWN";
+  }
+}
+
+Session::Session(std::string robot_id, const host::ResolvedProfile& profile, api::MapLimits limits)
+    : robot_id_(std::move(robot_id)),
+      profile_(profile),
+      limits_(limits),
+      search_(host::makeContext(profile.search_space)),
+      arbiter_(host::makeContext(profile.arbiter)) {}
+
+std::optional<MessageError> Session::apply(const v1::ClientMessage& message) {
+  try {
+    switch (message.payload_case()) {
+      case v1::ClientMessage::kMap: {
+        map_ = std::make_shared<const CostMap>(api::fromMessage(message.map(), "map", limits_));
+        ++map_version_;
+        return std::nullopt;
+      }
+      case v1::ClientMessage::kPatch: {
+        if (!map_)
+          return MessageError{grpc::StatusCode::FAILED_PRECONDITION, "patch", "a patch before any map"};
+        const MapPatch patch = api::fromMessage(message.patch(), "patch", map_->info());
+        // Copy on write: a running cycle may still read the current map.
+        auto next = std::make_shared<CostMap>(*map_);
+        next->applyPatch(patch);
+        map_ = std::move(next);
+        ++map_version_;
+        return std::nullopt;
+      }
+      case v1::ClientMessage::kState: {
+        if (!message.state().has_pose())
+          return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "state.pose", "is missing"};
+        state_ = api::fromMessage(message.state(), "state");
+        return std::nullopt;
+      }
+      case v1::ClientMessage::kGoal: {
+        if (!message.goal().has_pose())
+          return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "goal.pose", "is missing"};
+        const Pose2 goal = api::fromMessage(message.goal().pose(), "goal.pose");
+        const bool same = goal_ && client_goal_id_ == message.goal().goal_id() && goal_->x == goal.x &&
+                          goal_->y == goal.y && goal_->yaw == goal.yaw;
+        if (!same) ++goal_serial_;
+        goal_ = goal;
+        client_goal_id_ = message.goal().goal_id();
+        return std::nullopt;
+      }
+      case v1::ClientMessage::kHello:
+        return MessageError{grpc::StatusCode::FAILED_PRECONDITION, "hello",
+                            "the session already has a hello"};
+      case v1::ClientMessage::kCycle:
+      case v1::ClientMessage::PAYLOAD_NOT_SET:
+        return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "payload", "the message carries nothing"};
+    }
+  } catch (const api::LimitError& e) {
+    return MessageError{grpc::StatusCode::RESOURCE_EXHAUSTED, e.field(), e.what()};
+  } catch (const api::WireError& e) {
+    return MessageError{grpc::StatusCode::INVALID_ARGUMENT, e.field(), e.what()};
+  } catch (const Error& e) {
+    return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "payload", e.what()};
+  }
+  return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "payload", "unknown payload"};
+}
+
+std::variant<CycleJob, MessageError> Session::prepareCycle(const v1::CycleRequest& request,
+                                                           std::uint64_t sequence,
+                                                           SteadyClock::time_point rpc_deadline) {
+  const auto missing = [](const char* what) {
+    return MessageError{grpc::StatusCode::FAILED_PRECONDITION, "cycle",
+                        std::string("a cycle before any ") + what + " was sent"};
+  };
+  if (!map_) return missing("map");
+  if (!state_) return missing("state");
+  if (!goal_) return missing("goal");
+  try {
+    api::requireOnMap(state_->pose, *map_, "state.pose");
+    api::requireOnMap(*goal_, *map_, "goal.pose");
+  } catch (const api::WireError& e) {
+    return MessageError{grpc::StatusCode::INVALID_ARGUMENT, e.field(), e.what()};
+  }
+  if (!std::isfinite(request.deadline_ms()) || request.deadline_ms() < 0.0) {
+    return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "cycle.deadline_ms",
+                        "must be a finite number >= 0"};
+  }
+  CycleJob job;
+  job.requested = SteadyClock::now();
+  job.sequence = sequence;
+  job.deadline = rpc_deadline;
+  if (request.deadline_ms() > 0.0) {
+    const auto d = job.requested + std::chrono::duration_cast<SteadyClock::duration>(
+                                       std::chrono::duration<double, std::milli>(request.deadline_ms()));
+    job.deadline = std::min(job.deadline, d);
+  }
+  job.max_expansions = request.max_expansions();
+  job.map_version = map_version_;
+  job.input.map = map_;
+  job.input.state = *state_;
+  job.input.goal = *goal_;
+  job.input.goal_id = goal_serial_;
+  job.input.cycle = ++cycle_;
+  job.input.record_search_sets = request.record_search_sets();
+  return job;
+}
+
+std::optional<MessageError> Session::run(const CycleJob& job, const std::atomic<bool>& cancel,
+                                         std::chrono::duration<double, std::milli> grace,
+                                         v1::CycleResult& out, std::string& route) {
+  StopCondition stop;
+  stop.deadline = job.deadline;
+  stop.cancel = &cancel;
+  if (job.max_expansions > 0) stop.max_expansions = job.max_expansions;
+  const auto started = SteadyClock::now();
+  plugin::CycleResult result;
+  const plugin::Status st = arbiter_->runCycle(job.input, *search_, stop, result);
+  const auto finished = SteadyClock::now();
+  const std::string where = "profile '" + profile_.name + "' (" + profile_.search_space_id + " + " +
+                            profile_.arbiter_id + "), cycle " + std::to_string(job.input.cycle);
+  if (!st.ok()) {
+    // The arbiter's t_prev is no longer trustworthy after a failure inside a cycle.
+    arbiter_->reset();
+    return MessageError{toGrpcCode(st.code), "cycle", where + ": " + st.message};
+  }
+  if (job.deadline != SteadyClock::time_point::max() && finished > job.deadline + grace) {
+    arbiter_->reset();
+    const double over = std::chrono::duration<double, std::milli>(finished - job.deadline).count();
+    return MessageError{
+        grpc::StatusCode::DEADLINE_EXCEEDED, "cycle",
+        where + ": the plugins overran the cycle's deadline by " + std::to_string(over) + " ms"};
+  }
+  out.set_cycle(job.input.cycle);
+  api::toMessage(result.selected, *out.mutable_selected());
+  api::toMessage(result.t_now, *out.mutable_t_now());
+  toMessage(result.decision, *out.mutable_decision());
+  toMessage(result.plan, *out.mutable_search());
+  out.set_cycle_ms(std::chrono::duration<double, std::milli>(finished - started).count());
+  out.set_queue_ms(std::chrono::duration<double, std::milli>(started - job.requested).count());
+  out.set_map_version(job.map_version);
+  route = plugin::toString(result.decision.route);
+  return std::nullopt;
+}
+
+void toMessage(const plugin::PlanResult& plan, v1::SearchStats& out) {
+  const auto bound = [](double eps) { return std::isfinite(eps) ? eps : 0.0; };
+  out.set_found(plan.found);
+  out.set_no_path(plan.no_path);
+  out.set_stop_reason(toString(plan.stop));
+  out.set_final_eps(bound(plan.final_eps));
+  out.set_expansions(plan.expansions);
+  out.set_first_solution_ms(plan.first_solution_ms);
+  out.set_planning_ms(plan.planning_ms);
+  out.set_heuristic_ms(plan.heuristic_ms);
+  for (const auto& s : plan.solutions) {
+    auto* m = out.add_solutions();
+    m->set_eps(bound(s.eps));
+    m->set_cost(s.cost);
+    m->set_expansions(s.expansions);
+    m->set_time_ms(s.time_ms);
+  }
+  for (const auto& p : plan.open_nodes) {
+    out.add_open_nodes(p.x());
+    out.add_open_nodes(p.y());
+  }
+  for (const auto& p : plan.closed_nodes) {
+    out.add_closed_nodes(p.x());
+    out.add_closed_nodes(p.y());
+  }
+}
+
+void toMessage(const plugin::Decision& d, v1::Decision& out) {
+  out.set_route(static_cast<v1::Route>(static_cast<int>(d.route)));
+  out.set_cost_now(d.cost_now);
+  out.set_cost_prev_updated(d.cost_prev_updated);
+  out.set_cost_prev_repaired(d.cost_prev_repaired);
+  out.set_alpha(d.alpha);
+  out.set_distance_to_prev(d.distance_to_prev);
+  out.set_prev_collided(d.prev_collided);
+  out.set_mhd(d.mhd);
+  out.set_mhd_defined(d.mhd_defined);
+  out.set_plan_ms(d.plan_ms);
+  out.set_update_ms(d.update_ms);
+  out.set_repair_ms(d.repair_ms);
+}
+
+}  // namespace tseasl::server

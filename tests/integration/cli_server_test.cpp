@@ -1,0 +1,116 @@
+// The CLI against a real server: `tseasl profiles --server` and `tseasl plan --server` give what
+// offline planning gives; the Prometheus page counts what the server did.
+
+#include "integration_support.hpp"
+
+#include "tseasl/core/map_io.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <nlohmann/json.hpp>
+
+namespace tseasl::test {
+namespace {
+
+std::string cli(const std::string& args) {
+  return binary("tseasl").string() + " " + args;
+}
+
+TEST(CliServer, ProfilesListsTheServersProfilesAndParameters) {
+  ServerProcess server(defaultConfig());
+  ASSERT_TRUE(server.running()) << server.startError();
+  const auto out = run(cli("profiles --server " + server.address()));
+  ASSERT_EQ(out.exit_code, 0) << out.output;
+  for (const char* needle : {"default: search space keasl, arbiter tseasl, robot warthog", "lattice_baseline",
+                             "tseasl_distance_threshold", "alpha = 0.95", "tseasl_keasl.so"}) {
+    EXPECT_NE(out.output.find(needle), std::string::npos) << needle << " in\n" << out.output;
+  }
+  const auto refused = run(cli("profiles --server 127.0.0.1:1"));
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.output.find("UNAVAILABLE"), std::string::npos) << refused.output;
+}
+
+TEST(CliServer, PlanThroughTheServerGivesTheOfflinePlan) {
+  ServerProcess server(defaultConfig());
+  ASSERT_TRUE(server.running()) << server.startError();
+  const auto dir = scratchDir("cli-server");
+  saveRosMap(smallForest(21), (dir / "forest.yaml").string());
+  const std::string query =
+      " --map " + (dir / "forest.yaml").string() + " --start 4,20,0 --goal 36,20,0 --json";
+  const auto offline =
+      run(cli("plan --config " + defaultConfig().string() + " --search-space keasl" + query));
+  const auto remote = run(cli("plan --server " + server.address() + " --profile default" + query));
+  ASSERT_EQ(offline.exit_code, 0) << offline.output;
+  ASSERT_EQ(remote.exit_code, 0) << remote.output;
+  const auto a = nlohmann::json::parse(lastLine(offline.output));
+  const auto b = nlohmann::json::parse(lastLine(remote.output));
+  EXPECT_EQ(b["status"], "ok");
+  EXPECT_EQ(b["search_space"], "keasl");
+  EXPECT_EQ(b["plugin"], "keasl");
+  EXPECT_EQ(b["collision_free"], true);
+  // The searches ran to completion, so they are the same search.
+  EXPECT_EQ(a["final_eps"], 1.0);
+  EXPECT_EQ(b["final_eps"], 1.0);
+  EXPECT_DOUBLE_EQ(a["duration_s"].get<double>(), b["duration_s"].get<double>());
+  EXPECT_DOUBLE_EQ(a["length_m"].get<double>(), b["length_m"].get<double>());
+  EXPECT_EQ(a["expansions"], b["expansions"]);
+  const auto unknown = run(cli("plan --server " + server.address() + " --profile nope" + query));
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("NOT_FOUND"), std::string::npos) << unknown.output;
+  std::filesystem::remove_all(dir);
+}
+
+/// GET /metrics over a plain socket.
+std::string fetchMetrics(int port) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    ::close(fd);
+    return {};
+  }
+  const std::string request = "GET /metrics HTTP/1.0\r\nHost: localhost\r\n\r\n";
+  (void)::send(fd, request.data(), request.size(), 0);
+  std::string body;
+  char buf[4096];
+  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) body.append(buf, static_cast<std::size_t>(n));
+  ::close(fd);
+  return body;
+}
+
+int freePort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
+  socklen_t len = sizeof addr;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  ::close(fd);
+  return ntohs(addr.sin_port);
+}
+
+TEST(CliServer, PrometheusMetricsCountSessionsCyclesRoutesAndErrors) {
+  const int port = freePort();
+  ServerProcess server(defaultConfig(), {"--metrics-listen", "127.0.0.1:" + std::to_string(port)});
+  ASSERT_TRUE(server.running()) << server.startError();
+  client::Client c(server.address());
+  auto s = c.navigate("counted", "default");
+  sendWorld(*s, smallForest(8), smallForestStart(), smallForestGoal());
+  ASSERT_TRUE(s->cycle().ok());
+  ASSERT_TRUE(s->cycle().ok());
+  s->sendRaw(v1::ClientMessage{});  // an INVALID_ARGUMENT
+  ASSERT_TRUE(s->next(std::chrono::seconds(10)).has_value());
+  const std::string page = fetchMetrics(port);
+  EXPECT_NE(page.find("tseasl_sessions 1"), std::string::npos) << page;
+  EXPECT_NE(page.find("tseasl_cycles_total 2"), std::string::npos) << page;
+  EXPECT_NE(page.find("tseasl_decisions_total{route=\"first_cycle\"} 1"), std::string::npos) << page;
+  EXPECT_NE(page.find("tseasl_errors_total{code=\"INVALID_ARGUMENT\"} 1"), std::string::npos) << page;
+  EXPECT_NE(page.find("tseasl_cycle_latency_ms_count 2"), std::string::npos) << page;
+}
+
+}  // namespace
+}  // namespace tseasl::test

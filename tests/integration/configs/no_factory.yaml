@@ -1,0 +1,8 @@
+robots:
+  warthog: {}
+search_spaces:
+  broken: {plugin: no_factory}
+arbiters:
+  baseline: {plugin: passthrough}
+profiles:
+  default: {search_space: broken, arbiter: baseline, robot: warthog}
