@@ -21,3 +21,10 @@ add_dependencies(tseasl_keasl_bench tseasl_state_lattice tseasl_keasl)
 
 tseasl_add_benchmark(tseasl_arbitration_bench SOURCES arbitration_bench.cpp LIBS tseasl_plugin_host)
 add_dependencies(tseasl_arbitration_bench tseasl_keasl)
+
+tseasl_add_benchmark(tseasl_server_bench SOURCES server_bench.cpp LIBS tseasl_plugin_host tseasl_client)
+target_include_directories(tseasl_server_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(tseasl_server_bench PRIVATE TSEASL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  TSEASL_BIN_DIR="${CMAKE_BINARY_DIR}/bin" TSEASL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
+add_dependencies(tseasl_server_bench tseasl-server tseasl_keasl tseasl_tseasl_alpha tseasl_passthrough
+  tseasl_state_lattice tseasl_distance_threshold tseasl_adaptive_alpha)

@@ -177,7 +177,9 @@ std::optional<MessageError> Session::run(const CycleJob& job, const std::atomic<
   }
   out.set_cycle(job.input.cycle);
   api::toMessage(result.selected, *out.mutable_selected());
-  api::toMessage(result.t_now, *out.mutable_t_now());
+  const bool kept_previous = result.decision.route == plugin::Route::kPreviousKept ||
+                             result.decision.route == plugin::Route::kPreviousRepaired;
+  if (kept_previous) api::toMessage(result.t_now, *out.mutable_t_now());  // otherwise it is `selected`
   toMessage(result.decision, *out.mutable_decision());
   toMessage(result.plan, *out.mutable_search());
   out.set_cycle_ms(std::chrono::duration<double, std::milli>(finished - started).count());

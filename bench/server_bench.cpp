@@ -1,0 +1,233 @@
+// The planning service under gRPC. (1) Overhead: one cycle through a real tseasl-server process
+// (a 50 x 50 patch of a 500 x 500 map, the state, the cycle request, the result) against the same
+// cycle in-process (patch applied copy-on-write, the same profile's contexts). (2) Load: 1, 4, 16
+// and 64 robots, each on its own 500 x 500 forest, each asking for one cycle per second:
+// cycles served per second, p50 / p99 latency, server memory.
+//
+//   tseasl_server_bench --benchmark_out=server.json --benchmark_out_format=json
+//   tseasl_server_bench --benchmark_filter=Load --load_seconds=30
+
+#include "server_process.hpp"
+
+#include "tseasl/client/client.hpp"
+#include "tseasl/core/forest.hpp"
+#include "tseasl/host/registry.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <thread>
+
+namespace tseasl::bench {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+double g_load_seconds = 20.0;
+
+std::filesystem::path defaultConfig() {
+  return std::filesystem::path(TSEASL_SOURCE_DIR) / "deploy/config/default.yaml";
+}
+
+/// A 100 m x 100 m forest at 0.2 m (500 x 500 cells), start (5, 50) and goal (95, 50) clear.
+CostMap forest500(std::uint64_t seed) {
+  ForestOptions o;
+  o.width_m = 100.0;
+  o.height_m = 100.0;
+  o.resolution = 0.2;
+  o.tree_cover = 0.06;
+  o.seed = seed;
+  o.keep_clear = {{5.0, 50.0, 3.0}, {95.0, 50.0, 3.0}};
+  return generateForest(o);
+}
+const RobotState kStart{{5.0, 50.0, 0.0}, 0.0};
+const Pose2 kGoal{95.0, 50.0, 0.0};
+
+/// The k-th cycle's patch: a 50 x 50 block in a corner, away from the route, alternating brush.
+MapPatch patchFor(const CostMap& map, int k) {
+  MapPatch p = map.extractPatch(440, 440, 50, 50);
+  for (auto& c : p.cells) c = static_cast<std::uint8_t>(k % 2 == 0 ? 0 : 60);
+  return p;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto i = static_cast<std::size_t>(
+      std::min<double>(static_cast<double>(v.size() - 1), std::round(q * static_cast<double>(v.size() - 1))));
+  return v[i];
+}
+
+double ms(Clock::duration d) {
+  return std::chrono::duration<double, std::milli>(d).count();
+}
+
+void BM_CycleOverhead(benchmark::State& state) {
+  constexpr int kCycles = 40;
+  const CostMap base = forest500(42);
+
+  // In-process: the default profile's plugins, as the server configures them.
+  std::vector<std::string> errors;
+  const auto config = host::loadConfigFile(defaultConfig(), errors);
+  const auto registry = host::Registry::build(config, {TSEASL_PLUGIN_DIR}, errors);
+  if (!errors.empty()) {
+    state.SkipWithError(errors.front().c_str());
+    return;
+  }
+  const host::ResolvedProfile& profile = *registry->profile("default");
+  auto search = host::makeContext(profile.search_space);
+  auto arbiter = host::makeContext(profile.arbiter);
+
+  test::ServerProcess server(defaultConfig());
+  if (!server.running()) {
+    state.SkipWithError(server.startError().c_str());
+    return;
+  }
+  client::Client c(server.address());
+  auto session = c.navigate("bench", "default");
+  session->sendMap(base);
+  session->sendState(kStart);
+  session->sendGoal(kGoal, 1);
+
+  std::vector<double> inprocess, through_server, overhead;
+  for (auto _ : state) {
+    auto map = std::make_shared<const CostMap>(base);
+    for (int k = 0; k < kCycles; ++k) {
+      const auto t0 = Clock::now();
+      auto next = std::make_shared<CostMap>(*map);
+      next->applyPatch(patchFor(*next, k));
+      map = next;
+      plugin::CycleInput in{map, kStart, kGoal, 1, static_cast<std::uint64_t>(k + 1), false};
+      plugin::CycleResult out;
+      if (!arbiter->runCycle(in, *search, StopCondition{}, out).ok())
+        state.SkipWithError("in-process cycle failed");
+      inprocess.push_back(ms(Clock::now() - t0));
+
+      const auto t1 = Clock::now();
+      session->sendPatch(patchFor(base, k));
+      session->sendState(kStart);
+      auto r = session->cycle();
+      const double wall = ms(Clock::now() - t1);
+      if (!r.ok()) {
+        state.SkipWithError(r.status.toString().c_str());
+        return;
+      }
+      through_server.push_back(wall);
+      overhead.push_back(wall - r.result.cycle_ms());
+    }
+  }
+  state.counters["inprocess_ms_p50"] = percentile(inprocess, 0.5);
+  state.counters["server_ms_p50"] = percentile(through_server, 0.5);
+  state.counters["overhead_vs_inprocess_ms_p50"] =
+      percentile(through_server, 0.5) - percentile(inprocess, 0.5);
+  state.counters["overhead_ms_p50"] = percentile(overhead, 0.5);
+  state.counters["overhead_ms_p99"] = percentile(overhead, 0.99);
+  state.counters["cycles"] = static_cast<double>(overhead.size());
+}
+BENCHMARK(BM_CycleOverhead)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_Load(benchmark::State& state) {
+  const int robots = static_cast<int>(state.range(0));
+  std::vector<CostMap> maps;
+  for (int r = 0; r < robots; ++r) maps.push_back(forest500(1000 + static_cast<std::uint64_t>(r)));
+  test::ServerProcess server(defaultConfig(), {"--log-level", "warn"});
+  if (!server.running()) {
+    state.SkipWithError(server.startError().c_str());
+    return;
+  }
+  std::this_thread::sleep_for(300ms);
+  const double rss_before = static_cast<double>(server.residentBytes());
+  client::Client c(server.address());
+
+  std::mutex mutex;
+  std::vector<double> latencies;
+  std::atomic<int> failures{0};
+  std::atomic<double> rss_peak{rss_before};
+  for (auto _ : state) {
+    std::vector<std::thread> threads;
+    const auto start = Clock::now();
+    const auto end =
+        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(g_load_seconds));
+    for (int r = 0; r < robots; ++r) {
+      threads.emplace_back([&, r] {
+        auto s = c.navigate("load-" + std::to_string(r), "default");
+        s->sendMap(maps[static_cast<std::size_t>(r)]);
+        s->sendState(kStart);
+        s->sendGoal(kGoal, 1);
+        RobotState robot = kStart;
+        // Robots start spread over the first second, then ask once per second.
+        auto next = start + std::chrono::milliseconds(1000 * r / robots);
+        for (int k = 0; next < end; ++k) {
+          std::this_thread::sleep_until(next);
+          next += 1s;
+          s->sendPatch(patchFor(maps[static_cast<std::size_t>(r)], k));
+          s->sendState(robot);
+          const auto t0 = Clock::now();
+          auto out = s->cycle({}, 30s);
+          const double latency = ms(Clock::now() - t0);
+          if (!out.ok()) {
+            ++failures;
+            continue;
+          }
+          {
+            std::lock_guard lock(mutex);
+            latencies.push_back(latency);
+          }
+          // The robot drives one second along what it was sent (until close to the goal).
+          const auto& t = out.result.selected();
+          if (t.points_size() > 1 && t.points(t.points_size() - 1).s() > 10.0) {
+            const v1::TrajectoryPoint* p = &t.points(0);
+            for (const auto& q : t.points()) {
+              if (q.t() > 1.0) break;
+              p = &q;
+            }
+            robot = {{p->x(), p->y(), p->yaw()}, p->v()};
+          }
+        }
+        rss_peak = std::max(rss_peak.load(), static_cast<double>(server.residentBytes()));
+        s->close();
+      });
+    }
+    for (auto& t : threads) t.join();
+    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    state.counters["robots"] = robots;
+    state.counters["cycles_per_s"] = static_cast<double>(latencies.size()) / elapsed;
+    state.counters["requested_per_s"] = robots;
+    state.counters["latency_ms_p50"] = percentile(latencies, 0.5);
+    state.counters["latency_ms_p99"] = percentile(latencies, 0.99);
+    state.counters["failures"] = failures.load();
+    state.counters["server_rss_mb"] = rss_peak.load() / 1e6;
+    state.counters["rss_per_session_mb"] = (rss_peak.load() - rss_before) / 1e6 / robots;
+  }
+}
+BENCHMARK(BM_Load)
+    ->Arg(1)
+    ->Arg(4)
+    ->Arg(16)
+    ->Arg(64)
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace tseasl::bench
+
+int main(int argc, char** argv) {
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--load_seconds=", 0) == 0) {
+      tseasl::bench::g_load_seconds = std::stod(a.substr(15));
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
