@@ -58,6 +58,7 @@ if(TSEASL_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+add_subdirectory(bench/stability)
 
 # Installed SDK: headers, libraries and a package config for plugins built out of tree.
 include(CMakePackageConfigHelpers)

@@ -28,3 +28,4 @@ target_compile_definitions(tseasl_server_bench PRIVATE TSEASL_SOURCE_DIR="${CMAK
   TSEASL_BIN_DIR="${CMAKE_BINARY_DIR}/bin" TSEASL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
 add_dependencies(tseasl_server_bench tseasl-server tseasl_keasl tseasl_tseasl_alpha tseasl_passthrough
   tseasl_state_lattice tseasl_distance_threshold tseasl_adaptive_alpha)
+

@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/install-deps.sh
-args=("$@")
+args=(-DTSEASL_BUILD_TESTS=ON "$@")
 build_dir=${BUILD_DIR:-build}
 if [ "${TSEASL_SANITIZE:-OFF}" = "ON" ]; then
   build_dir=${BUILD_DIR:-build-asan}

@@ -1,0 +1,107 @@
+#pragma once
+// One simulated robot in closed loop with the planning server: every cycle (1 s of simulated
+// time by default) it senses, sends the changed block of its map and its state, asks for a
+// cycle, and follows the answer with a pure-pursuit tracker within the robot's limits.
+// Simulated time waits for the answer, so results do not depend on the machine's speed.
+
+#include "tseasl/client/client.hpp"
+#include "tseasl/sim/world.hpp"
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace tseasl::sim {
+
+/// Pure pursuit on a timed trajectory, with the robot's speed, acceleration, curvature and
+/// yaw-rate limits.
+class PurePursuit {
+ public:
+  explicit PurePursuit(RobotModel robot) : robot_(std::move(robot)) {}
+  /// Starts following `t` (empty: brake to a stop).
+  void follow(Trajectory t);
+  /// One step of `dt` seconds from `s`.
+  [[nodiscard]] RobotState step(const RobotState& s, double dt);
+  /// Distance (m) from the robot to the trajectory at the last step (0 without one).
+  [[nodiscard]] double offTrack() const { return off_track_; }
+  [[nodiscard]] const Trajectory& trajectory() const { return traj_; }
+  /// True when the robot is within `tolerance` of the trajectory's end and has stopped.
+  [[nodiscard]] bool finished(const RobotState& s, double tolerance) const;
+
+ private:
+  RobotModel robot_;
+  Trajectory traj_;
+  std::size_t segment_ = 0;
+  double off_track_ = 0.0;
+};
+
+struct RunOptions {
+  std::string robot_id = "sim";
+  std::string profile = "default";
+  double cycle_period_s = 1.0;
+  double step_s = 0.05;
+  int max_cycles = 400;
+  double goal_tolerance_m = 1.5;
+  std::uint64_t max_expansions = 0;  ///< per cycle; 0 = none (the experiment sets a cap)
+  double deadline_ms = 0.0;          ///< per cycle; 0 = the search space's own budget
+  double off_track_limit_m = 2.0;    ///< farther than this from its trajectory: an intervention
+  double near_miss_m = 0.3;          ///< closer than this to a true obstacle: a near miss
+  int give_up_after_no_path = 15;    ///< consecutive cycles without a path before giving up
+  std::string render_dir;            ///< a PNG per cycle when set
+  bool render_search = false;        ///< draw open and closed nodes too
+};
+
+struct CycleRecord {
+  std::string robot_id;
+  std::string profile;
+  int cycle = 0;
+  double sim_time_s = 0.0;
+  Pose2 pose;
+  double speed = 0.0;
+  std::string route;
+  double cost_now = -1.0;
+  double cost_prev_updated = -1.0;
+  double cost_prev_repaired = -1.0;
+  double alpha = 0.0;
+  double distance_to_prev = -1.0;
+  bool prev_collided = false;
+  double mhd = 0.0;
+  bool mhd_defined = false;
+  double plan_ms = 0.0;
+  double cycle_ms = 0.0;
+  double round_trip_ms = 0.0;
+  std::uint64_t expansions = 0;
+  int patch_cells = 0;
+  int interventions = 0;  ///< so far in the run
+  int near_misses = 0;    ///< so far in the run
+  std::string error;      ///< a failed cycle's status
+};
+
+struct RunSummary {
+  std::string robot_id;
+  std::string profile;
+  bool reached_goal = false;
+  std::string outcome;  ///< "reached the goal", "gave up: ...", "cycle limit"
+  int cycles = 0;
+  int interventions = 0;
+  int collisions = 0;
+  int off_track = 0;
+  int near_misses = 0;
+  double distance_m = 0.0;
+  double time_s = 0.0;
+  std::vector<CycleRecord> records;
+};
+
+/// Drives one robot from `start` to `goal` through `world`, over its own session on `client`.
+/// `on_cycle` (optional) sees every record as it is made.
+[[nodiscard]] RunSummary runRobot(client::Client& client, World& world, const RobotModel& robot,
+                                  const RobotState& start, const Pose2& goal, const RunOptions& options,
+                                  const std::function<void(const CycleRecord&)>& on_cycle = {});
+
+/// The picture of one cycle in the paper's style (see the sim's README).
+void renderCycle(const World& world, const RobotModel& robot, const RobotState& state, const Pose2& goal,
+                 const Trajectory& selected, const Trajectory& t_now, const v1::SearchStats* search,
+                 const std::string& label, const std::filesystem::path& png);
+
+}  // namespace tseasl::sim

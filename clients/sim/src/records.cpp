@@ -1,0 +1,38 @@
+#include "tseasl/sim/records.hpp"
+
+#include "tseasl/core/forest.hpp"
+
+namespace tseasl::sim {
+
+void writeCsvHeader(std::ostream& out) {
+  out << "robot,profile,cycle,sim_time_s,x,y,yaw,speed,route,cost_now,cost_prev_updated,cost_prev_repaired,"
+         "alpha,"
+         "distance_to_prev,prev_collided,mhd,mhd_defined,plan_ms,cycle_ms,round_trip_ms,expansions,patch_"
+         "cells,"
+         "interventions,near_misses,error\n";
+}
+
+void writeCsvRow(std::ostream& out, const CycleRecord& r) {
+  out << r.robot_id << ',' << r.profile << ',' << r.cycle << ',' << r.sim_time_s << ',' << r.pose.x << ','
+      << r.pose.y << ',' << r.pose.yaw << ',' << r.speed << ',' << r.route << ',' << r.cost_now << ','
+      << r.cost_prev_updated << ',' << r.cost_prev_repaired << ',' << r.alpha << ',' << r.distance_to_prev
+      << ',' << (r.prev_collided ? 1 : 0) << ',' << r.mhd << ',' << (r.mhd_defined ? 1 : 0) << ','
+      << r.plan_ms << ',' << r.cycle_ms << ',' << r.round_trip_ms << ',' << r.expansions << ','
+      << r.patch_cells << ',' << r.interventions << ',' << r.near_misses << ',' << '"' << r.error << '"'
+      << '\n';
+}
+
+Scenario forestScenario(std::uint64_t seed, double size_m, double tree_cover, int brush_max_cost) {
+  ForestOptions o;
+  o.width_m = size_m;
+  o.height_m = size_m;
+  o.resolution = 0.2;
+  o.tree_cover = tree_cover;
+  o.brush_max_cost = brush_max_cost;
+  o.seed = seed;
+  const double mid = size_m / 2.0;
+  o.keep_clear = {{5.0, mid, 3.5}, {size_m - 5.0, mid, 3.5}};
+  return {generateForest(o), {{5.0, mid, 0.0}, 0.0}, {size_m - 5.0, mid, 0.0}};
+}
+
+}  // namespace tseasl::sim

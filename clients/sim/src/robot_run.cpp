@@ -1,0 +1,264 @@
+#include "tseasl/sim/robot_run.hpp"
+
+#include "tseasl/core/render.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace tseasl::sim {
+
+// ---- PurePursuit ------------------------------------------------------------------------------
+
+void PurePursuit::follow(Trajectory t) {
+  traj_ = std::move(t);
+  segment_ = 0;
+  off_track_ = 0.0;
+}
+
+bool PurePursuit::finished(const RobotState& s, double tolerance) const {
+  if (traj_.empty()) return false;
+  const double d = std::hypot(s.pose.x - traj_.back().x, s.pose.y - traj_.back().y);
+  return d <= tolerance && s.speed < 0.05;
+}
+
+RobotState PurePursuit::step(const RobotState& s, double dt) {
+  double v_ref = 0.0;
+  double kappa = 0.0;
+  if (traj_.size() >= 2) {
+    const auto proj = traj_.project(s.pose.position(), segment_);
+    segment_ = proj.segment;
+    off_track_ = proj.distance;
+    const TrajectoryPoint here = traj_.interpolateAtArcLength(proj.s);
+    const double remaining = traj_.length() - proj.s;
+    const double lookahead = std::max(1.5, 0.8 * s.speed);
+    const TrajectoryPoint target = traj_.interpolateAtArcLength(proj.s + lookahead);
+    const double dx = target.x - s.pose.x, dy = target.y - s.pose.y;
+    const double dist = std::max(0.3, std::hypot(dx, dy));
+    const double alpha = std::remainder(std::atan2(dy, dx) - s.pose.yaw, 2.0 * M_PI);
+    kappa = std::clamp(2.0 * std::sin(alpha) / dist, -robot_.maxCurvature(), robot_.maxCurvature());
+    // The planned speed here, but never faster than stopping at the end allows.
+    v_ref =
+        std::min(here.v, std::sqrt(std::max(0.0, 2.0 * robot_.max_decel * std::max(0.0, remaining - 0.1))));
+    if (remaining < 0.15) v_ref = 0.0;
+    v_ref = std::max(v_ref, remaining > 0.5 ? 0.2 : 0.0);  // never stall short of the end
+  }
+  v_ref = std::min(v_ref, robot_.curvatureSpeedCap(kappa));
+  const double dv = std::clamp(v_ref - s.speed, -robot_.max_decel * dt, robot_.max_accel * dt);
+  RobotState n = s;
+  n.speed = std::max(0.0, s.speed + dv);
+  const double yaw_rate = std::clamp(n.speed * kappa, -robot_.max_yaw_rate, robot_.max_yaw_rate);
+  const double mid_yaw = s.pose.yaw + 0.5 * yaw_rate * dt;
+  n.pose.x += n.speed * std::cos(mid_yaw) * dt;
+  n.pose.y += n.speed * std::sin(mid_yaw) * dt;
+  n.pose.yaw = std::remainder(s.pose.yaw + yaw_rate * dt, 2.0 * M_PI);
+  return n;
+}
+
+// ---- the closed loop --------------------------------------------------------------------------
+
+namespace {
+
+std::vector<Vec2> footprintAt(const RobotModel& robot, const Pose2& p) {
+  std::vector<Vec2> out;
+  for (const auto& v : robot.footprint) {
+    out.emplace_back(p.x + std::cos(p.yaw) * v.x() - std::sin(p.yaw) * v.y(),
+                     p.y + std::sin(p.yaw) * v.x() + std::cos(p.yaw) * v.y());
+  }
+  return out;
+}
+
+/// The nearest pose of `t` (by distance to `p`) where the robot is clear of true obstacles.
+std::optional<RobotState> nearestSafePose(const World& world, const RobotModel& robot, const Trajectory& t,
+                                          const Vec2& p, double clearance) {
+  std::vector<std::pair<double, std::size_t>> order;
+  for (std::size_t k = 0; k < t.size(); ++k) order.emplace_back((t.points[k].position() - p).norm(), k);
+  std::sort(order.begin(), order.end());
+  for (const auto& [d, k] : order) {
+    const Pose2 pose = t.points[k].pose();
+    if (world.truth().containsWorld(pose.x, pose.y) && world.clearance(robot, pose) >= clearance) {
+      return RobotState{pose, 0.0};
+    }
+  }
+  return std::nullopt;
+}
+
+const char* routeName(v1::Route r) {
+  switch (r) {
+    case v1::ROUTE_FIRST_CYCLE: return "first_cycle";
+    case v1::ROUTE_NEW_CHEAPER: return "new_cheaper";
+    case v1::ROUTE_PREVIOUS_KEPT: return "previous_kept";
+    case v1::ROUTE_PREVIOUS_REPAIRED: return "previous_repaired";
+    case v1::ROUTE_NEW_AFTER_FAILED_REPAIR: return "new_after_failed_repair";
+    case v1::ROUTE_NEW_BEYOND_DISTANCE: return "new_beyond_distance";
+    case v1::ROUTE_NO_PATH: return "no_path";
+    default: return "?";
+  }
+}
+
+}  // namespace
+
+RunSummary runRobot(client::Client& client, World& world, const RobotModel& robot, const RobotState& start,
+                    const Pose2& goal, const RunOptions& o,
+                    const std::function<void(const CycleRecord&)>& on_cycle) {
+  RunSummary sum;
+  sum.robot_id = o.robot_id;
+  sum.profile = o.profile;
+  std::unique_ptr<client::Session> session;
+  if (auto st = client.tryNavigate(o.robot_id, o.profile, session); !st.ok()) {
+    sum.outcome = "gave up: the server refused the session: " + st.toString();
+    return sum;
+  }
+  RobotState state = start;
+  (void)world.observe(state.pose.position());
+  session->sendMap(world.known());
+  session->sendGoal(goal, 1);
+  PurePursuit tracker(robot);
+  int no_path_run = 0;
+  bool near = false;
+  const int steps = std::max(1, static_cast<int>(std::lround(o.cycle_period_s / o.step_s)));
+  for (int cycle = 1; cycle <= o.max_cycles; ++cycle) {
+    CycleRecord rec;
+    rec.robot_id = o.robot_id;
+    rec.profile = o.profile;
+    rec.cycle = cycle;
+    rec.sim_time_s = sum.time_s;
+    rec.pose = state.pose;
+    rec.speed = state.speed;
+    if (auto patch = world.observe(state.pose.position())) {
+      rec.patch_cells = patch->width * patch->height;
+      session->sendPatch(*patch);
+    }
+    session->sendState(state);
+    client::CycleOptions co;
+    co.max_expansions = o.max_expansions;
+    co.deadline_ms = o.deadline_ms;
+    co.record_search_sets = o.render_search && !o.render_dir.empty();
+    const auto t0 = std::chrono::steady_clock::now();
+    auto out = session->cycle(co, std::chrono::minutes(10));
+    rec.round_trip_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    Trajectory t_now;
+    if (!out.ok()) {
+      rec.error = out.status.toString();
+      rec.route = "error";
+      if (session->ended()) {
+        sum.outcome = "gave up: the stream ended: " + rec.error;
+        sum.records.push_back(rec);
+        break;
+      }
+      tracker.follow({});
+    } else {
+      const auto& r = out.result;
+      const auto& d = r.decision();
+      rec.route = routeName(d.route());
+      rec.cost_now = d.cost_now();
+      rec.cost_prev_updated = d.cost_prev_updated();
+      rec.cost_prev_repaired = d.cost_prev_repaired();
+      rec.alpha = d.alpha();
+      rec.distance_to_prev = d.distance_to_prev();
+      rec.prev_collided = d.prev_collided();
+      rec.mhd = d.mhd();
+      rec.mhd_defined = d.mhd_defined();
+      rec.plan_ms = d.plan_ms();
+      rec.cycle_ms = r.cycle_ms();
+      rec.expansions = r.search().expansions();
+      tracker.follow(api::fromMessage(r.selected()));
+      t_now = api::fromMessage(r.t_now());
+      no_path_run = r.selected().points_size() == 0 ? no_path_run + 1 : 0;
+    }
+    if (!o.render_dir.empty()) {
+      char name[64];
+      std::snprintf(name, sizeof name, "%s_%04d.png", o.robot_id.c_str(), cycle);
+      char label[160];
+      std::snprintf(label, sizeof label, "%s cycle %d  %s  mhd %.2f m", o.profile.c_str(), cycle,
+                    rec.route.c_str(), rec.mhd);
+      renderCycle(world, robot, state, goal, tracker.trajectory(), t_now,
+                  out.ok() ? &out.result.search() : nullptr, label,
+                  std::filesystem::path(o.render_dir) / name);
+    }
+    if (no_path_run >= o.give_up_after_no_path) {
+      sum.outcome = "gave up: no path for " + std::to_string(no_path_run) + " cycles";
+      rec.interventions = sum.interventions;
+      rec.near_misses = sum.near_misses;
+      sum.records.push_back(rec);
+      if (on_cycle) on_cycle(rec);
+      break;
+    }
+    // Follow the answer for one period of simulated time.
+    for (int k = 0; k < steps; ++k) {
+      const RobotState next = tracker.step(state, o.step_s);
+      sum.distance_m += std::hypot(next.pose.x - state.pose.x, next.pose.y - state.pose.y);
+      state = next;
+      sum.time_s += o.step_s;
+      const bool collided = world.collides(robot, state.pose);
+      const bool lost = tracker.trajectory().size() >= 2 && tracker.offTrack() > o.off_track_limit_m;
+      if (collided || lost) {
+        // The safety driver puts the robot back on the nearest safe pose of its trajectory.
+        ++sum.interventions;
+        collided ? ++sum.collisions : ++sum.off_track;
+        if (auto safe =
+                nearestSafePose(world, robot, tracker.trajectory(), state.pose.position(), o.near_miss_m)) {
+          state = *safe;
+        } else {
+          state.speed = 0.0;
+        }
+        tracker.follow({});
+        near = false;
+        break;
+      }
+      const bool now_near = world.clearance(robot, state.pose) < o.near_miss_m;
+      if (now_near && !near) ++sum.near_misses;
+      near = now_near;
+    }
+    rec.interventions = sum.interventions;
+    rec.near_misses = sum.near_misses;
+    sum.records.push_back(rec);
+    if (on_cycle) on_cycle(rec);
+    sum.cycles = cycle;
+    if (std::hypot(state.pose.x - goal.x, state.pose.y - goal.y) <= o.goal_tolerance_m) {
+      sum.reached_goal = true;
+      sum.outcome = "reached the goal";
+      break;
+    }
+  }
+  sum.cycles = static_cast<int>(sum.records.size());
+  if (sum.outcome.empty()) sum.outcome = "cycle limit";
+  session->close();
+  return sum;
+}
+
+void renderCycle(const World& world, const RobotModel& robot, const RobotState& state, const Pose2& goal,
+                 const Trajectory& selected, const Trajectory& t_now, const v1::SearchStats* search,
+                 const std::string& label, const std::filesystem::path& png) {
+  const CostMap& known = world.known();
+  const int scale = std::max(1, 800 / std::max(known.width(), known.height()));
+  MapCanvas canvas(known, robot.inscribedRadius(), scale);
+  // The true obstacles the robot has not seen yet, faint.
+  std::vector<Vec2> hidden;
+  for (int j = 0; j < known.height(); ++j) {
+    for (int i = 0; i < known.width(); ++i) {
+      if (known.at(i, j) == cost::kUnknown && world.truth().at(i, j) == cost::kLethal) {
+        hidden.push_back(known.cellCenter(i, j));
+      }
+    }
+  }
+  canvas.drawPoints(hidden, Rgb{185, 185, 200}, 0);
+  if (search != nullptr) {
+    std::vector<Vec2> closed, open;
+    for (int k = 0; k + 1 < search->closed_nodes_size(); k += 2)
+      closed.emplace_back(search->closed_nodes(k), search->closed_nodes(k + 1));
+    for (int k = 0; k + 1 < search->open_nodes_size(); k += 2)
+      open.emplace_back(search->open_nodes(k), search->open_nodes(k + 1));
+    canvas.drawPoints(closed, colors::kBlue, 1);
+    canvas.drawPoints(open, colors::kRed, 1);
+  }
+  if (!t_now.empty()) canvas.drawTrajectory(t_now, colors::kGreen, 2);
+  if (!selected.empty()) canvas.drawTrajectory(selected, colors::kBlack, 2);
+  canvas.drawCircle(state.pose.position(), world.sensorRange(), Rgb{120, 120, 220}, 1);
+  canvas.drawPolygon(footprintAt(robot, state.pose), colors::kGreen, 2);
+  canvas.drawPolygon(footprintAt(robot, goal), colors::kOrange, 2);
+  canvas.drawText(label, 8, 18, colors::kBlack, 0.5);
+  canvas.save(png);
+}
+
+}  // namespace tseasl::sim

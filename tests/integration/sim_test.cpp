@@ -1,0 +1,142 @@
+// The simulated robot: deterministic worlds and sensing, occlusion, exact patches, and short
+// closed-loop runs through a real server (the sim, and the stability experiment's outputs).
+
+#include "integration_support.hpp"
+
+#include "tseasl/sim/records.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <sstream>
+
+namespace tseasl::test {
+namespace {
+
+TEST(SimWorld, GenerationAndSensingAreDeterministicForASeed) {
+  auto a = sim::forestScenario(17, 60.0, 0.06, 140);
+  auto b = sim::forestScenario(17, 60.0, 0.06, 140);
+  ASSERT_EQ(a.world.cells(), b.world.cells());
+  EXPECT_NE(a.world.cells(), sim::forestScenario(18, 60.0, 0.06, 140).world.cells());
+  sim::World wa(a.world, 20.0), wb(b.world, 20.0);
+  for (const Vec2& p : {Vec2{5.0, 30.0}, Vec2{12.0, 31.0}, Vec2{20.0, 28.0}}) {
+    auto pa = wa.observe(p);
+    auto pb = wb.observe(p);
+    ASSERT_EQ(pa.has_value(), pb.has_value());
+    if (pa) {
+      EXPECT_EQ(pa->x, pb->x);
+      EXPECT_EQ(pa->cells, pb->cells);
+    }
+  }
+  EXPECT_EQ(wa.known().cells(), wb.known().cells());
+}
+
+TEST(SimWorld, ATreeHidesWhatIsBehindIt) {
+  CostMap truth = emptyMap(150, 100, 0.2);
+  fillBox(truth, 9.0, 9.0, 11.0, 11.0, cost::kLethal);    // a 2 m trunk
+  fillBox(truth, 14.0, 9.8, 14.4, 10.2, cost::kLethal);   // a sapling behind it
+  fillBox(truth, 14.0, 15.8, 14.4, 16.2, cost::kLethal);  // one in plain view
+  sim::World world(truth, 20.0);
+  ASSERT_TRUE(world.observe({5.0, 10.0}).has_value());
+  const auto known = [&](double x, double y) {
+    const auto c = world.known().worldToCell(x, y);
+    return world.known().at(c.i, c.j);
+  };
+  EXPECT_EQ(known(9.1, 10.0), cost::kLethal) << "the trunk's near face is seen";
+  EXPECT_EQ(known(12.5, 10.0), cost::kUnknown) << "the shadow behind the trunk";
+  EXPECT_EQ(known(14.2, 10.0), cost::kUnknown) << "the sapling behind the trunk";
+  EXPECT_EQ(known(14.2, 16.0), cost::kLethal) << "the sapling in view";
+  EXPECT_EQ(known(8.0, 16.0), cost::kFree);
+  EXPECT_EQ(known(26.0, 10.0), cost::kUnknown) << "beyond the range";
+}
+
+TEST(SimWorld, APatchCarriesExactlyTheChangedCells) {
+  auto sc = sim::forestScenario(5, 80.0, 0.08, 140);
+  sim::World world(sc.world, 20.0);
+  (void)world.observe({5.0, 40.0});
+  for (const Vec2& p : {Vec2{9.0, 40.0}, Vec2{14.0, 42.0}, Vec2{30.0, 40.0}}) {
+    const CostMap before = world.known();
+    const auto patch = world.observe(p);
+    ASSERT_TRUE(patch.has_value());
+    CostMap replay = before;
+    replay.applyPatch(*patch);
+    EXPECT_EQ(replay.cells(), world.known().cells()) << "the patch brings the old map to the new one";
+    // Minimal: every edge row and column of the patch holds a changed cell.
+    const auto changed = [&](int i, int j) { return before.at(i, j) != world.known().at(i, j); };
+    bool left = false, right = false, bottom = false, top = false;
+    for (int j = patch->y; j < patch->y + patch->height; ++j) {
+      left |= changed(patch->x, j);
+      right |= changed(patch->x + patch->width - 1, j);
+    }
+    for (int i = patch->x; i < patch->x + patch->width; ++i) {
+      bottom |= changed(i, patch->y);
+      top |= changed(i, patch->y + patch->height - 1);
+    }
+    EXPECT_TRUE(left && right && bottom && top);
+  }
+  EXPECT_FALSE(world.observe({30.0, 40.0}).has_value()) << "nothing new from the same place";
+}
+
+TEST(SimClosedLoop, ARobotReachesItsGoalThroughTheServerAndRendersItsCycles) {
+  ServerProcess server(defaultConfig());
+  ASSERT_TRUE(server.running()) << server.startError();
+  const auto dir = scratchDir("sim-run");
+  const auto out = run(binary("tseasl-sim").string() + " --server " + server.address() +
+                       " --profile default --seed 3 --size 60 --tree-cover 0.05 --render " +
+                       (dir / "png").string() + " --csv " + (dir / "cycles.csv").string());
+  EXPECT_EQ(out.exit_code, 0) << out.output;
+  EXPECT_NE(out.output.find("reached the goal"), std::string::npos) << out.output;
+  std::ifstream csv(dir / "cycles.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_GT(rows, 10);
+  int pngs = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "png"))
+    pngs += e.path().extension() == ".png";
+  EXPECT_EQ(pngs, rows) << "one picture per cycle";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SimClosedLoop, AShortStabilityExperimentWritesTableCsvAndPlotsWhoseCountsAddUp) {
+  const auto dir = scratchDir("stability");
+  const auto out =
+      run(binary("tseasl_stability").string() + " --profiles keasl_baseline,tseasl_0.95 --worlds 2 " +
+          "--size 100 --min-cycles 90 --out " + dir.string());
+  ASSERT_EQ(out.exit_code, 0) << out.output;
+  for (const char* f : {"table.md", "table.json", "cycles.csv", "mhd_all_log.png", "mhd_above_0.2.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  const auto table = nlohmann::json::parse(std::ifstream(dir / "table.json"));
+  std::map<std::string, int> rows;
+  std::ifstream csv(dir / "cycles.csv");
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) {
+    const auto a = line.find(',');
+    ++rows[line.substr(a + 1, line.find(',', a + 1) - a - 1)];
+  }
+  ASSERT_EQ(table["profiles"].size(), 2u);
+  for (const auto& p : table["profiles"]) {
+    SCOPED_TRACE(p["profile"].get<std::string>());
+    const int cycles = p["cycles"];
+    EXPECT_GE(cycles, 90) << "about 100 cycles per profile";
+    EXPECT_EQ(cycles + p["errors"].get<int>(), rows[p["profile"]]) << "the CSV has a row per cycle";
+    int by_route = 0;
+    for (const auto& [route, n] : p["routes"].items()) by_route += n.get<int>();
+    EXPECT_EQ(by_route, cycles);
+    EXPECT_LE(p["mhd_zero"].get<int>() + p["mhd_above_0_2"].get<int>(), p["mhd_defined"].get<int>());
+    EXPECT_EQ(p["mhd_defined"].get<int>(), cycles - p["runs"].get<int>())
+        << "every cycle but the first of a run";
+    EXPECT_EQ(p["reached"], 2);
+  }
+  const auto& base = table["profiles"][0];
+  const auto& tseasl = table["profiles"][1];
+  EXPECT_EQ(base["routes"].value("previous_kept", 0), 0) << "the baseline always publishes t_now";
+  EXPECT_GT(tseasl["mhd_zero"].get<int>(), base["mhd_zero"].get<int>())
+      << "TSEASL keeps its guidance more often";
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace tseasl::test
