@@ -131,6 +131,8 @@ BENCHMARK(BM_CycleOverhead)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRe
 
 void BM_Load(benchmark::State& state) {
   const int robots = static_cast<int>(state.range(0));
+  // The robot's planning budget per cycle, counted from its request (0: the plugin's own 1 s).
+  const double deadline_ms = static_cast<double>(state.range(1));
   std::vector<CostMap> maps;
   for (int r = 0; r < robots; ++r) maps.push_back(forest500(1000 + static_cast<std::uint64_t>(r)));
   test::ServerProcess server(defaultConfig(), {"--log-level", "warn"});
@@ -145,6 +147,8 @@ void BM_Load(benchmark::State& state) {
   std::mutex mutex;
   std::vector<double> latencies;
   std::atomic<int> failures{0};
+  int optimal = 0;    // cycles whose search reached eps = 1
+  int unplanned = 0;  // cycles whose search found nothing in time (the arbiter kept t_prev' or had no path)
   std::atomic<double> rss_peak{rss_before};
   for (auto _ : state) {
     std::vector<std::thread> threads;
@@ -166,7 +170,9 @@ void BM_Load(benchmark::State& state) {
           s->sendPatch(patchFor(maps[static_cast<std::size_t>(r)], k));
           s->sendState(robot);
           const auto t0 = Clock::now();
-          auto out = s->cycle({}, 30s);
+          client::CycleOptions co;
+          co.deadline_ms = deadline_ms;
+          auto out = s->cycle(co, 30s);
           const double latency = ms(Clock::now() - t0);
           if (!out.ok()) {
             ++failures;
@@ -175,6 +181,9 @@ void BM_Load(benchmark::State& state) {
           {
             std::lock_guard lock(mutex);
             latencies.push_back(latency);
+            const auto& search = out.result.search();
+            if (search.found() && search.final_eps() == 1.0) ++optimal;
+            if (!search.found()) ++unplanned;
           }
           // The robot drives one second along what it was sent (until close to the goal).
           const auto& t = out.result.selected();
@@ -199,15 +208,24 @@ void BM_Load(benchmark::State& state) {
     state.counters["latency_ms_p50"] = percentile(latencies, 0.5);
     state.counters["latency_ms_p99"] = percentile(latencies, 0.99);
     state.counters["failures"] = failures.load();
+    state.counters["deadline_ms"] = deadline_ms;
+    state.counters["share_eps1"] = latencies.empty() ? 0.0 : static_cast<double>(optimal) / static_cast<double>(latencies.size());
+    state.counters["share_unplanned"] = latencies.empty() ? 0.0 : static_cast<double>(unplanned) / static_cast<double>(latencies.size());
     state.counters["server_rss_mb"] = rss_peak.load() / 1e6;
     state.counters["rss_per_session_mb"] = (rss_peak.load() - rss_before) / 1e6 / robots;
   }
 }
+// Robots that give each cycle a 150 ms budget, counted from the request (ARA* is anytime: it
+// publishes the best solution found by then); for reference, 16 robots at 200 ms and 16 that let
+// every search run to its own 1 s budget.
 BENCHMARK(BM_Load)
-    ->Arg(1)
-    ->Arg(4)
-    ->Arg(16)
-    ->Arg(64)
+    ->ArgNames({"robots", "deadline_ms"})
+    ->Args({1, 150})
+    ->Args({4, 150})
+    ->Args({16, 150})
+    ->Args({64, 150})
+    ->Args({16, 200})
+    ->Args({16, 0})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -1,2 +1,5 @@
 add_subdirectory(cli)
 add_subdirectory(sim)
+if(TSEASL_WITH_ROS)
+  add_subdirectory(warthog_adapter)
+endif()

@@ -35,3 +35,8 @@ add_subdirectory(integration)
 add_test(NAME Sdk.OutOfTreePluginIsServedByTheInstalledServer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/out_of_tree_plugin.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(Sdk.OutOfTreePluginIsServedByTheInstalledServer PROPERTIES TIMEOUT 600)
+
+# The Warthog adapter (ROS 1), when it is built.
+if(TSEASL_WITH_ROS)
+  add_subdirectory(e2e)
+endif()

@@ -1,6 +1,7 @@
 # tseasl::core: types and algorithms (cost maps, robot model, trajectories, lattice and control
 # sets, swaths, heuristics, ARA*, velocity profiles, MHD, map I/O, pictures).
 add_library(tseasl_core SHARED
+  src/pure_pursuit.cpp
   src/ara_star.cpp
   src/costmap.cpp
   src/evaluation.cpp

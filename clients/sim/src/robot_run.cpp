@@ -7,53 +7,6 @@
 
 namespace tseasl::sim {
 
-// ---- PurePursuit ------------------------------------------------------------------------------
-
-void PurePursuit::follow(Trajectory t) {
-  traj_ = std::move(t);
-  segment_ = 0;
-  off_track_ = 0.0;
-}
-
-bool PurePursuit::finished(const RobotState& s, double tolerance) const {
-  if (traj_.empty()) return false;
-  const double d = std::hypot(s.pose.x - traj_.back().x, s.pose.y - traj_.back().y);
-  return d <= tolerance && s.speed < 0.05;
-}
-
-RobotState PurePursuit::step(const RobotState& s, double dt) {
-  double v_ref = 0.0;
-  double kappa = 0.0;
-  if (traj_.size() >= 2) {
-    const auto proj = traj_.project(s.pose.position(), segment_);
-    segment_ = proj.segment;
-    off_track_ = proj.distance;
-    const TrajectoryPoint here = traj_.interpolateAtArcLength(proj.s);
-    const double remaining = traj_.length() - proj.s;
-    const double lookahead = std::max(1.5, 0.8 * s.speed);
-    const TrajectoryPoint target = traj_.interpolateAtArcLength(proj.s + lookahead);
-    const double dx = target.x - s.pose.x, dy = target.y - s.pose.y;
-    const double dist = std::max(0.3, std::hypot(dx, dy));
-    const double alpha = std::remainder(std::atan2(dy, dx) - s.pose.yaw, 2.0 * M_PI);
-    kappa = std::clamp(2.0 * std::sin(alpha) / dist, -robot_.maxCurvature(), robot_.maxCurvature());
-    // The planned speed here, but never faster than stopping at the end allows.
-    v_ref =
-        std::min(here.v, std::sqrt(std::max(0.0, 2.0 * robot_.max_decel * std::max(0.0, remaining - 0.1))));
-    if (remaining < 0.15) v_ref = 0.0;
-    v_ref = std::max(v_ref, remaining > 0.5 ? 0.2 : 0.0);  // never stall short of the end
-  }
-  v_ref = std::min(v_ref, robot_.curvatureSpeedCap(kappa));
-  const double dv = std::clamp(v_ref - s.speed, -robot_.max_decel * dt, robot_.max_accel * dt);
-  RobotState n = s;
-  n.speed = std::max(0.0, s.speed + dv);
-  const double yaw_rate = std::clamp(n.speed * kappa, -robot_.max_yaw_rate, robot_.max_yaw_rate);
-  const double mid_yaw = s.pose.yaw + 0.5 * yaw_rate * dt;
-  n.pose.x += n.speed * std::cos(mid_yaw) * dt;
-  n.pose.y += n.speed * std::sin(mid_yaw) * dt;
-  n.pose.yaw = std::remainder(s.pose.yaw + yaw_rate * dt, 2.0 * M_PI);
-  return n;
-}
-
 // ---- the closed loop --------------------------------------------------------------------------
 
 namespace {

@@ -5,6 +5,7 @@
 // Simulated time waits for the answer, so results do not depend on the machine's speed.
 
 #include "tseasl/client/client.hpp"
+#include "tseasl/core/pure_pursuit.hpp"
 #include "tseasl/sim/world.hpp"
 
 #include <filesystem>
@@ -13,28 +14,6 @@
 #include <vector>
 
 namespace tseasl::sim {
-
-/// Pure pursuit on a timed trajectory, with the robot's speed, acceleration, curvature and
-/// yaw-rate limits.
-class PurePursuit {
- public:
-  explicit PurePursuit(RobotModel robot) : robot_(std::move(robot)) {}
-  /// Starts following `t` (empty: brake to a stop).
-  void follow(Trajectory t);
-  /// One step of `dt` seconds from `s`.
-  [[nodiscard]] RobotState step(const RobotState& s, double dt);
-  /// Distance (m) from the robot to the trajectory at the last step (0 without one).
-  [[nodiscard]] double offTrack() const { return off_track_; }
-  [[nodiscard]] const Trajectory& trajectory() const { return traj_; }
-  /// True when the robot is within `tolerance` of the trajectory's end and has stopped.
-  [[nodiscard]] bool finished(const RobotState& s, double tolerance) const;
-
- private:
-  RobotModel robot_;
-  Trajectory traj_;
-  std::size_t segment_ = 0;
-  double off_track_ = 0.0;
-};
 
 struct RunOptions {
   std::string robot_id = "sim";

@@ -1,0 +1,92 @@
+#pragma once
+// The Warthog adapter: a ROS 1 node on the robot that streams its local cost map, odometry and
+// goals to the planning server and publishes each selected trajectory (nav_msgs/Path and
+// trajectory_msgs/MultiDOFJointTrajectory), optionally tracking it itself on cmd_vel.
+
+#include "tseasl/client/client.hpp"
+#include "tseasl/core/pure_pursuit.hpp"
+#include "tseasl/warthog/grid_conversion.hpp"
+#include "tseasl/warthog/ros_io.hpp"
+
+#include <filesystem>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace tseasl::warthog {
+
+struct AdapterConfig {
+  std::string server = "127.0.0.1:50051";
+  std::string robot_id = "warthog";
+  std::string profile = "default";
+  // Topics.
+  std::string odometry_topic = "/odometry/filtered";
+  std::string costmap_topic = "/move_base/local_costmap/costmap";
+  std::string costmap_updates_topic = "/move_base/local_costmap/costmap_updates";
+  std::string goal_topic = "/move_base_simple/goal";
+  std::string estop_topic = "/estop";  ///< std_msgs/Bool, true = engaged
+  std::string path_topic = "/tseasl/path";
+  std::string trajectory_topic = "/tseasl/trajectory";
+  std::string cmd_vel_topic = "/cmd_vel";
+  // Frames: odometry, cost map and goals must all be in `odom_frame`.
+  std::string odom_frame = "odom";
+  std::string base_frame = "base_link";
+  // Rates and limits.
+  double state_rate_hz = 10.0;
+  double planning_rate_hz = 1.0;
+  double control_rate_hz = 20.0;
+  double cycle_deadline_ms = 800.0;
+  double staleness_s = 3.0;  ///< no fresh trajectory for this long: publish an empty path, stop
+  double reconnect_initial_s = 0.5;
+  double reconnect_max_s = 8.0;
+  bool track = false;  ///< publish cmd_vel from pure pursuit on the selected trajectory
+  RobotModel robot = RobotModel::warthog();
+};
+
+/// Reads a config file (every key optional; unknown keys are errors naming them).
+[[nodiscard]] AdapterConfig loadAdapterConfig(const std::filesystem::path& file);
+
+class Adapter {
+ public:
+  explicit Adapter(AdapterConfig config);
+  /// Runs until ROS shuts down.
+  void run();
+
+ private:
+  void onOdometry(const OdometryData& msg);
+  void onCostmap(const GridData& msg);
+  void onCostmapUpdate(const GridUpdateData& msg);
+  void onGoal(const GoalData& msg);
+  void onEstop(bool engaged);
+
+  bool ensureSession(double now);
+  void drainResults(double now);
+  void publishTrajectory(const Trajectory& t, double start);
+
+  AdapterConfig config_;
+  client::Client client_;
+  std::unique_ptr<RosIo> ros_;
+
+  std::mutex mutex_;  // guards everything below (ROS callbacks run on the spinner's threads)
+  std::unique_ptr<client::Session> session_;
+  std::optional<RobotState> state_;
+  std::optional<GridInfo> grid_;
+  std::optional<Pose2> goal_;
+  std::uint64_t goal_id_ = 0;
+  bool goal_dirty_ = false;
+  bool estop_ = false;
+  std::optional<CostMap> pending_window_;  ///< the latest local grid, not yet pasted
+  std::vector<MapPatch> pending_updates_;   ///< updates of grid_, not yet pasted
+  RegionalMap region_;
+  bool region_sent_ = false;
+
+  PurePursuit tracker_;
+  double last_result_ = 0.0;  ///< ROS time of the last fresh trajectory (0: none yet)
+  double next_reconnect_ = 0.0;
+  double backoff_s_;
+  bool stale_published_ = false;
+  std::uint64_t outstanding_ = 0;  ///< sequence of the cycle request awaiting its answer
+  double outstanding_since_ = 0.0;
+};
+
+}  // namespace tseasl::warthog

@@ -1,0 +1,258 @@
+#include "tseasl/warthog/adapter.hpp"
+
+#include "tseasl/core/error.hpp"
+
+#include "tseasl/warthog/grid_conversion.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+
+namespace tseasl::warthog {
+
+AdapterConfig loadAdapterConfig(const std::filesystem::path& file) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const YAML::Exception& e) {
+    throw Error(file.string() + ": " + e.what());
+  }
+  AdapterConfig c;
+  if (!root || root.IsNull()) return c;
+  if (!root.IsMap()) throw Error(file.string() + ": must be a mapping");
+  const std::map<std::string, std::string*> strings = {
+      {"server", &c.server},
+      {"robot_id", &c.robot_id},
+      {"profile", &c.profile},
+      {"odometry_topic", &c.odometry_topic},
+      {"costmap_topic", &c.costmap_topic},
+      {"costmap_updates_topic", &c.costmap_updates_topic},
+      {"goal_topic", &c.goal_topic},
+      {"estop_topic", &c.estop_topic},
+      {"path_topic", &c.path_topic},
+      {"trajectory_topic", &c.trajectory_topic},
+      {"cmd_vel_topic", &c.cmd_vel_topic},
+      {"odom_frame", &c.odom_frame},
+      {"base_frame", &c.base_frame}};
+  const std::map<std::string, std::pair<double*, std::pair<double, double>>> numbers = {
+      {"state_rate_hz", {&c.state_rate_hz, {0.1, 100.0}}},
+      {"planning_rate_hz", {&c.planning_rate_hz, {0.05, 20.0}}},
+      {"control_rate_hz", {&c.control_rate_hz, {1.0, 200.0}}},
+      {"cycle_deadline_ms", {&c.cycle_deadline_ms, {0.0, 60000.0}}},
+      {"staleness_s", {&c.staleness_s, {0.1, 60.0}}},
+      {"reconnect_initial_s", {&c.reconnect_initial_s, {0.05, 60.0}}},
+      {"reconnect_max_s", {&c.reconnect_max_s, {0.05, 600.0}}},
+      {"max_speed", {&c.robot.max_speed, {0.01, 5.0}}},
+      {"max_accel", {&c.robot.max_accel, {0.01, 10.0}}},
+      {"max_decel", {&c.robot.max_decel, {0.01, 10.0}}},
+      {"max_lateral_accel", {&c.robot.max_lateral_accel, {0.01, 10.0}}},
+      {"max_yaw_rate", {&c.robot.max_yaw_rate, {0.01, 4.0}}},
+      {"min_turning_radius", {&c.robot.min_turning_radius, {0.0, 50.0}}}};
+  for (const auto& kv : root) {
+    const auto key = kv.first.as<std::string>();
+    const std::string where = file.string() + ": " + key;
+    try {
+      if (auto s = strings.find(key); s != strings.end()) {
+        *s->second = kv.second.as<std::string>();
+      } else if (auto n = numbers.find(key); n != numbers.end()) {
+        const double v = kv.second.as<double>();
+        const auto [lo, hi] = n->second.second;
+        if (!(v >= lo && v <= hi)) {
+          throw Error(where + ": " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " +
+                      std::to_string(hi) + "]");
+        }
+        *n->second.first = v;
+      } else if (key == "track") {
+        c.track = kv.second.as<bool>();
+      } else {
+        throw Error(where + ": unknown key");
+      }
+    } catch (const YAML::Exception&) {
+      throw Error(where + ": wrong type");
+    }
+  }
+  return c;
+}
+
+Adapter::Adapter(AdapterConfig config)
+    : config_(std::move(config)), client_(config_.server), tracker_(config_.robot), backoff_s_(config_.reconnect_initial_s) {
+  RosTopics t{config_.odometry_topic, config_.costmap_topic, config_.costmap_updates_topic, config_.goal_topic,
+              config_.estop_topic,    config_.path_topic,    config_.trajectory_topic,      config_.cmd_vel_topic,
+              config_.track};
+  RosCallbacks cb{[this](const OdometryData& m) { onOdometry(m); }, [this](const GridData& m) { onCostmap(m); },
+                  [this](const GridUpdateData& m) { onCostmapUpdate(m); }, [this](const GoalData& m) { onGoal(m); },
+                  [this](bool e) { onEstop(e); }};
+  ros_ = std::make_unique<RosIo>(t, std::move(cb));
+}
+
+void Adapter::onOdometry(const OdometryData& m) {
+  if (m.frame != config_.odom_frame) {
+    RosIo::warn("odometry in frame '" + m.frame + "', expected '" + config_.odom_frame + "': ignored");
+    return;
+  }
+  std::lock_guard lock(mutex_);
+  state_ = RobotState{{m.x, m.y, m.yaw}, std::max(0.0, m.v)};
+}
+
+void Adapter::onCostmap(const GridData& m) {
+  if (m.frame != config_.odom_frame) {
+    RosIo::warn("cost map in frame '" + m.frame + "', but odometry is in '" + config_.odom_frame + "': ignored");
+    return;
+  }
+  try {
+    CostMap map = fromGrid(m);
+    std::lock_guard lock(mutex_);
+    grid_ = map.info();
+    pending_window_ = std::move(map);  // a rolling window moves: each grid replaces the last
+    pending_updates_.clear();
+  } catch (const Error& e) {
+    RosIo::warn(std::string("cost map ignored: ") + e.what());
+  }
+}
+
+void Adapter::onCostmapUpdate(const GridUpdateData& m) {
+  std::lock_guard lock(mutex_);
+  if (!grid_) return;
+  if (m.frame != grid_->frame_id) {
+    RosIo::warn("cost map update in frame '" + m.frame + "', grid in '" + grid_->frame_id + "': ignored");
+    return;
+  }
+  try {
+    pending_updates_.push_back(fromGridUpdate(m, *grid_));
+  } catch (const Error& e) {
+    RosIo::warn(std::string("cost map update ignored: ") + e.what());
+  }
+}
+
+void Adapter::onGoal(const GoalData& m) {
+  if (m.frame != config_.odom_frame) {
+    RosIo::warn("goal in frame '" + m.frame + "', expected '" + config_.odom_frame + "' (no TF lookup): ignored");
+    return;
+  }
+  std::lock_guard lock(mutex_);
+  goal_ = Pose2{m.x, m.y, m.yaw};
+  ++goal_id_;
+  goal_dirty_ = true;
+  RosIo::info("new goal (" + std::to_string(m.x) + ", " + std::to_string(m.y) + ")");
+}
+
+void Adapter::onEstop(bool engaged) {
+  std::lock_guard lock(mutex_);
+  if (engaged != estop_) RosIo::warn(engaged ? "e-stop ENGAGED: no commands" : "e-stop released");
+  estop_ = engaged;
+}
+
+bool Adapter::ensureSession(double now) {
+  if (session_ && !session_->ended()) return true;
+  if (now < next_reconnect_) return false;
+  // A restarted server gets the same robot id; reconnect() resends the map, state and goal.
+  const client::CallStatus st = session_ ? session_->reconnect(std::chrono::seconds(2))
+                                         : client_.tryNavigate(config_.robot_id, config_.profile, session_,
+                                                               std::chrono::seconds(2));
+  if (st.ok() && session_) {
+    RosIo::info("connected to " + config_.server + " as '" + config_.robot_id + "' (profile " + config_.profile + ")");
+    backoff_s_ = config_.reconnect_initial_s;
+    outstanding_ = 0;
+    region_sent_ = false;  // a new session starts without a map
+    return true;
+  }
+  RosIo::warn("server " + config_.server + " unavailable (" + st.toString() + "); retrying in " +
+              std::to_string(backoff_s_) + " s");
+  next_reconnect_ = now + backoff_s_;
+  backoff_s_ = std::min(config_.reconnect_max_s, backoff_s_ * 2.0);
+  return false;
+}
+
+void Adapter::publishTrajectory(const Trajectory& t, double start) {
+  ros_->publishTrajectory(toPathPoints(t), config_.odom_frame, config_.base_frame, start);
+}
+
+void Adapter::drainResults(double now) {
+  while (auto m = session_->next(std::chrono::milliseconds(0))) {
+    if (m->has_error()) {
+      RosIo::warn("server: " + m->error().field() + ": " + m->error().message());
+      if (m->sequence() == outstanding_) outstanding_ = 0;
+      continue;
+    }
+    if (!m->has_cycle()) continue;
+    if (m->sequence() >= outstanding_) outstanding_ = 0;
+    const Trajectory t = api::fromMessage(m->cycle().selected());
+    if (t.empty()) continue;  // no path: the staleness limit stops the robot if this goes on
+    last_result_ = now;
+    stale_published_ = false;
+    publishTrajectory(t, outstanding_since_);
+    tracker_.follow(t);
+  }
+}
+
+void Adapter::run() {
+  const double period = 1.0 / config_.control_rate_hz;
+  double next_state = 0.0, next_plan = 0.0;
+  while (RosIo::ok()) {
+    const double now = RosIo::now();
+    {
+      std::lock_guard lock(mutex_);
+      if (ensureSession(now)) {
+        // Maps first, then state and goal, then the cycle: the server applies them in order. The
+        // windows are pasted into the regional map, which covers the robot and the goal.
+        if (goal_ && state_ && grid_) {
+          try {
+            if (region_.cover({state_->pose.position(), Vec2{goal_->x, goal_->y}}, *grid_)) region_sent_ = false;
+            std::vector<MapPatch> changed;
+            if (pending_window_) {
+              if (auto p = region_.paste(*pending_window_)) changed.push_back(std::move(*p));
+              pending_window_.reset();
+            }
+            for (const auto& u : pending_updates_) {
+              if (auto p = region_.pastePatch(*grid_, u)) changed.push_back(std::move(*p));
+            }
+            pending_updates_.clear();
+            if (!region_sent_) {
+              session_->sendMap(*region_.map());
+              region_sent_ = true;
+            } else {
+              for (const auto& p : changed) session_->sendPatch(p);
+            }
+          } catch (const Error& e) {
+            RosIo::warn(std::string("cost map not used: ") + e.what());
+          }
+        }
+        if (state_ && now >= next_state) {
+          session_->sendState(*state_);
+          next_state = now + 1.0 / config_.state_rate_hz;
+        }
+        if (goal_ && goal_dirty_) {
+          session_->sendGoal(*goal_, goal_id_);
+          goal_dirty_ = false;
+        }
+        const bool waiting = outstanding_ != 0 && now - outstanding_since_ < config_.staleness_s;
+        if (goal_ && state_ && grid_ && now >= next_plan && !waiting) {
+          client::CycleOptions o;
+          o.deadline_ms = config_.cycle_deadline_ms;
+          session_->sendState(*state_);
+          outstanding_ = session_->requestCycle(o);
+          outstanding_since_ = now;
+          next_plan = now + 1.0 / config_.planning_rate_hz;
+        }
+        drainResults(now);
+      }
+      // Safe when things go wrong: no fresh trajectory -> an empty path and, tracking, a stop.
+      const bool stale = last_result_ == 0.0 || now - last_result_ > config_.staleness_s;
+      if (stale && last_result_ != 0.0 && !stale_published_) {
+        RosIo::warn("no fresh trajectory for " + std::to_string(config_.staleness_s) + " s: publishing an empty path" +
+                    (config_.track ? " and stopping" : ""));
+        publishTrajectory({}, now);
+        tracker_.follow({});
+        stale_published_ = true;
+      }
+      if (config_.track && !estop_ && state_) {
+        VelocityCommand v;
+        if (!stale) v = tracker_.command(*state_, period);
+        ros_->publishTwist(v.v, v.omega);
+      }
+    }
+    RosIo::sleepFor(period);
+  }
+}
+
+}  // namespace tseasl::warthog

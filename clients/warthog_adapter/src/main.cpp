@@ -1,0 +1,38 @@
+// tseasl-warthog-adapter: the ROS 1 bridge between a Clearpath Warthog and the planning service.
+//
+//   tseasl-warthog-adapter --config warthog_adapter.yaml [ROS remappings...]
+
+#include "tseasl/warthog/adapter.hpp"
+
+#include "tseasl/core/error.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  // ROS takes its own arguments (remappings, __name:=...) out of argv first.
+  tseasl::warthog::initRos(argc, argv, "tseasl_warthog_adapter");
+  CLI::App app{"tseasl-warthog-adapter: streams a Warthog's cost map, odometry and goals to a tseasl-server and "
+               "publishes the selected trajectories (nav_msgs/Path, MultiDOFJointTrajectory, optionally cmd_vel)"};
+  std::string config_file;
+  std::string server;
+  app.add_option("--config", config_file, "Adapter configuration (YAML; see the README for every key)");
+  app.add_option("--server", server, "Override the configuration's server address");
+  app.allow_extras();
+  CLI11_PARSE(app, argc, argv);
+  tseasl::warthog::AdapterConfig config;
+  try {
+    if (!config_file.empty()) config = tseasl::warthog::loadAdapterConfig(config_file);
+  } catch (const tseasl::Error& e) {
+    std::cerr << "tseasl-warthog-adapter: " << e.what() << "\n";
+    return 2;
+  }
+  if (!server.empty()) config.server = server;
+  tseasl::warthog::Adapter adapter(config);
+  tseasl::warthog::RosIo::info("tseasl-warthog-adapter: server " + config.server + ", robot '" + config.robot_id +
+                               "', profile '" + config.profile + "', " +
+                               (config.track ? "tracking on cmd_vel" : "publishing paths"));
+  adapter.run();
+  return 0;
+}

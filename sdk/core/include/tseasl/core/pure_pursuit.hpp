@@ -1,0 +1,40 @@
+#pragma once
+// Pure pursuit on a timed trajectory, within a robot's speed, acceleration, curvature and yaw-rate
+// limits: the path tracker of the simulated robot and of the Warthog adapter's tracking mode.
+
+#include "tseasl/core/robot_model.hpp"
+#include "tseasl/core/trajectory.hpp"
+
+namespace tseasl {
+
+struct VelocityCommand {
+  double v = 0.0;      ///< m/s
+  double omega = 0.0;  ///< rad/s, positive turning left
+};
+
+class PurePursuit {
+ public:
+  explicit PurePursuit(RobotModel robot) : robot_(std::move(robot)) {}
+  /// Starts following `t` (empty: brake to a stop).
+  void follow(Trajectory t);
+  /// The command for the next `dt` seconds from state `s`: the trajectory's speed at the robot
+  /// (never faster than stopping at its end allows), reached within the acceleration limits,
+  /// steering towards a point ahead (lookahead grows with speed).
+  [[nodiscard]] VelocityCommand command(const RobotState& s, double dt);
+  /// Integrates one step of `dt` with command(): the unicycle model.
+  [[nodiscard]] RobotState step(const RobotState& s, double dt);
+  /// Distance (m) from the robot to the trajectory at the last command (0 without one).
+  [[nodiscard]] double offTrack() const { return off_track_; }
+  [[nodiscard]] const Trajectory& trajectory() const { return traj_; }
+
+ private:
+  RobotModel robot_;
+  Trajectory traj_;
+  std::size_t segment_ = 0;
+  double off_track_ = 0.0;
+};
+
+/// The unicycle model: `s` driven by `cmd` for `dt` seconds (midpoint heading).
+[[nodiscard]] RobotState integrateUnicycle(const RobotState& s, const VelocityCommand& cmd, double dt);
+
+}  // namespace tseasl
