@@ -68,6 +68,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
   PurePursuit tracker(robot);
   int no_path_run = 0;
   bool near = false;
+  RobotState last_safe = start;  // where the safety driver puts the robot when its trajectory offers no safe pose
   const int steps = std::max(1, static_cast<int>(std::lround(o.cycle_period_s / o.step_s)));
   for (int cycle = 1; cycle <= o.max_cycles; ++cycle) {
     CycleRecord rec;
@@ -153,13 +154,14 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
                 nearestSafePose(world, robot, tracker.trajectory(), state.pose.position(), o.near_miss_m)) {
           state = *safe;
         } else {
-          state.speed = 0.0;
+          state = {last_safe.pose, 0.0};
         }
         tracker.follow({});
         near = false;
         break;
       }
       const bool now_near = world.clearance(robot, state.pose) < o.near_miss_m;
+      if (!now_near) last_safe = state;
       if (now_near && !near) ++sum.near_misses;
       near = now_near;
     }

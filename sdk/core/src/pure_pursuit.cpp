@@ -20,7 +20,7 @@ VelocityCommand PurePursuit::command(const RobotState& s, double dt) {
     off_track_ = proj.distance;
     const TrajectoryPoint here = traj_.interpolateAtArcLength(proj.s);
     const double remaining = traj_.length() - proj.s;
-    const double lookahead = std::max(1.5, 0.8 * s.speed);
+    const double lookahead = std::max(0.8, 0.4 * s.speed);
     const TrajectoryPoint target = traj_.interpolateAtArcLength(proj.s + lookahead);
     const double dx = target.x - s.pose.x;
     const double dy = target.y - s.pose.y;
