@@ -39,7 +39,8 @@ TEST(AdapterRos, OccupancyGridAndItsUpdateBecomePlainData) {
 }
 
 TEST(AdapterRos, PathStampsAreTheStartPlusTheTrajectorysTimes) {
-  const std::vector<PathPoint> pts = {{0, 0, 0, 0, 0.0, 0.0}, {1, 0, 0, 0.1, 1.0, 1.5}, {2, 0.1, 0.2, 0.2, 2.0, 2.25}};
+  const std::vector<PathPoint> pts = {
+      {0, 0, 0, 0, 0.0, 0.0}, {1, 0, 0, 0.1, 1.0, 1.5}, {2, 0.1, 0.2, 0.2, 2.0, 2.25}};
   const ros::Time start(1000.0);
   const nav_msgs::Path path = toPath(pts, "odom", start);
   ASSERT_EQ(path.poses.size(), 3u);

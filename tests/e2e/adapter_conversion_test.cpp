@@ -84,7 +84,8 @@ TEST(AdapterConversion, UpdatesBecomePatchesOfTheLastGrid) {
   const MapPatch p = fromGridUpdate(u, base.info());
   EXPECT_EQ(p.x, 1);
   EXPECT_EQ(p.y, 1);
-  EXPECT_EQ(p.cells, (std::vector<std::uint8_t>{cost::kLethal, cost::kUnknown, cost::kInscribed, occupancyToCost(10)}));
+  EXPECT_EQ(p.cells, (std::vector<std::uint8_t>{cost::kLethal, cost::kUnknown, cost::kInscribed,
+                                                occupancyToCost(10)}));
   CostMap applied = base;
   applied.applyPatch(p);
   EXPECT_EQ(applied.at(1, 1), cost::kLethal);

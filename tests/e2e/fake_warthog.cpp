@@ -92,7 +92,8 @@ int main(int argc, char** argv) {
   const World world = loadRaw(sarg(argc, argv, "--world"), arg(argc, argv, "--resolution", 0.2));
   double x = arg(argc, argv, "--x", 4.0), y = arg(argc, argv, "--y", 20.0), yaw = 0.0, v = 0.0, w = 0.0;
   const double gx = arg(argc, argv, "--goal-x", 36.0), gy = arg(argc, argv, "--goal-y", 20.0);
-  const double estop_at = arg(argc, argv, "--estop-at", -1.0), estop_for = arg(argc, argv, "--estop-for", 0.0);
+  const double estop_at = arg(argc, argv, "--estop-at", -1.0),
+               estop_for = arg(argc, argv, "--estop-for", 0.0);
   const double max_speed = 2.0, max_accel = 1.0, max_decel = 2.0, max_yaw_rate = 4.0;
 
   ros::NodeHandle nh;
@@ -106,12 +107,13 @@ int main(int argc, char** argv) {
   double cmd_v = 0.0, cmd_w = 0.0, cmd_stamp = -1.0;
   const ros::Time t0 = ros::Time::now();
   const auto since = [&t0] { return (ros::Time::now() - t0).toSec(); };
-  auto cmd_sub = nh.subscribe<geometry_msgs::Twist>("/cmd_vel", 10, [&](const geometry_msgs::Twist::ConstPtr& m) {
-    std::lock_guard<std::mutex> lock(mutex);
-    cmd_v = m->linear.x;
-    cmd_w = m->angular.z;
-    cmd_stamp = since();
-  });
+  auto cmd_sub =
+      nh.subscribe<geometry_msgs::Twist>("/cmd_vel", 10, [&](const geometry_msgs::Twist::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(mutex);
+        cmd_v = m->linear.x;
+        cmd_w = m->angular.z;
+        cmd_stamp = since();
+      });
   auto path_sub = nh.subscribe<nav_msgs::Path>("/tseasl/path", 10, [&](const nav_msgs::Path::ConstPtr& m) {
     std::string why;
     if (m->header.frame_id != "odom") why = "frame_" + m->header.frame_id;
@@ -121,7 +123,8 @@ int main(int argc, char** argv) {
     }
     if (!m->poses.empty() && m->poses.front().header.stamp != m->header.stamp) why = "first_stamp";
     std::ostringstream s;
-    s << "path " << since() << " " << m->poses.size() << " " << (why.empty() ? 1 : 0) << " " << (why.empty() ? "-" : why);
+    s << "path " << since() << " " << m->poses.size() << " " << (why.empty() ? 1 : 0) << " "
+      << (why.empty() ? "-" : why);
     emit(s.str());
   });
   auto traj_sub = nh.subscribe<trajectory_msgs::MultiDOFJointTrajectory>(
@@ -130,8 +133,10 @@ int main(int argc, char** argv) {
         if (m->header.frame_id != "odom") why = "frame";
         double vmax = 0.0;
         for (const auto& p : m->points) {
-          if (p.velocities.size() != 1 || p.transforms.size() != 1) why = "shape";
-          else vmax = std::max(vmax, p.velocities[0].linear.x);
+          if (p.velocities.size() != 1 || p.transforms.size() != 1)
+            why = "shape";
+          else
+            vmax = std::max(vmax, p.velocities[0].linear.x);
         }
         if (vmax > max_speed + 1e-6) why = "too_fast";
         std::ostringstream s;
@@ -216,7 +221,8 @@ int main(int argc, char** argv) {
       grid.info.origin.orientation = quat(0.0);
       grid.data.assign(static_cast<std::size_t>(n * n), 0);
       for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i) grid.data[static_cast<std::size_t>(j * n + i)] = static_cast<std::int8_t>(world.at(i0 + i, j0 + j));
+        for (int i = 0; i < n; ++i)
+          grid.data[static_cast<std::size_t>(j * n + i)] = static_cast<std::int8_t>(world.at(i0 + i, j0 + j));
       map_pub.publish(grid);
     } else if (tick % 50 == 25 && grid.info.width > 0) {
       // An update of the grid's lowest rows (unchanged values: exercises the patch path).

@@ -4,15 +4,13 @@
 // starts, it stops.
 
 #include "child_process.hpp"
+#include "net.hpp"
 #include "server_process.hpp"
 
 #include "tseasl/core/forest.hpp"
 #include "tseasl/core/map_io.hpp"
 
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 
 #include <sstream>
 
@@ -20,29 +18,6 @@ namespace tseasl::test {
 namespace {
 
 using namespace std::chrono_literals;
-
-int freePort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t len = sizeof addr;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
-
-bool accepts(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<std::uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  const bool ok = ::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
-  ::close(fd);
-  return ok;
-}
 
 struct Event {
   std::string kind;
@@ -84,8 +59,8 @@ class WarthogE2E : public ::testing::Test {
             {"ROS_LOG_DIR", (dir_ / "log").string()}};
     roscore_ = std::make_unique<ChildProcess>(
         std::vector<std::string>{"roscore", "-p", std::to_string(ros_port_)}, env_, dir_ / "roscore.log");
-    for (int k = 0; k < 300 && !accepts(ros_port_); ++k) std::this_thread::sleep_for(50ms);
-    ASSERT_TRUE(accepts(ros_port_)) << roscore_->output();
+    for (int k = 0; k < 300 && !acceptsConnections(ros_port_); ++k) std::this_thread::sleep_for(50ms);
+    ASSERT_TRUE(acceptsConnections(ros_port_)) << roscore_->output();
 
     server_port_ = freePort();
     startServer();
@@ -115,13 +90,15 @@ class WarthogE2E : public ::testing::Test {
   }
   void startRobot(double estop_at, double estop_for) {
     fake_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{binary("tseasl_fake_warthog").string(), "--world", (dir_ / "world.pgm").string(),
-                                 "--x", "4", "--y", "20", "--goal-x", "36", "--goal-y", "20", "--estop-at",
-                                 std::to_string(estop_at), "--estop-for", std::to_string(estop_for)},
+        std::vector<std::string>{binary("tseasl_fake_warthog").string(), "--world",
+                                 (dir_ / "world.pgm").string(), "--x", "4", "--y", "20", "--goal-x", "36",
+                                 "--goal-y", "20", "--estop-at", std::to_string(estop_at), "--estop-for",
+                                 std::to_string(estop_for)},
         env_, dir_ / "fake.log");
-    adapter_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{binary("tseasl-warthog-adapter").string(), "--config", (dir_ / "adapter.yaml").string()},
-        env_, dir_ / "adapter.log");
+    adapter_ =
+        std::make_unique<ChildProcess>(std::vector<std::string>{binary("tseasl-warthog-adapter").string(),
+                                                                "--config", (dir_ / "adapter.yaml").string()},
+                                       env_, dir_ / "adapter.log");
   }
   /// Waits until `pred(events)` holds or the timeout passes.
   template <class Pred>
@@ -182,9 +159,11 @@ TEST_F(WarthogE2E, TheRobotStopsWhileTheServerIsGoneAndGoesOnWhenItIsBack) {
   ASSERT_TRUE(waitFor([](const std::vector<Event>& ev) { return speedAt(ev, 1e9) > 0.8; }, 60s)) << logs();
   server_.reset();  // SIGKILL: the server is gone without a goodbye
   const double killed = events(*fake_).back().t;
-  ASSERT_TRUE(waitFor([&](const std::vector<Event>& ev) { return !ev.empty() && ev.back().t > killed + 5.0; }, 30s));
+  ASSERT_TRUE(
+      waitFor([&](const std::vector<Event>& ev) { return !ev.empty() && ev.back().t > killed + 5.0; }, 30s));
   auto ev = events(*fake_);
-  EXPECT_LT(speedAt(ev, killed + 5.0), 0.01) << "stopped within the staleness limit and the braking\n" << logs();
+  EXPECT_LT(speedAt(ev, killed + 5.0), 0.01) << "stopped within the staleness limit and the braking\n"
+                                             << logs();
   EXPECT_TRUE(std::any_of(ev.begin(), ev.end(), [&](const Event& e) {
     return e.kind == "path" && e.t > killed && e.fields.at(0) == "0";
   })) << "an empty path is published when the trajectory goes stale";

@@ -2,6 +2,7 @@
 // offline planning gives; the Prometheus page counts what the server did.
 
 #include "integration_support.hpp"
+#include "net.hpp"
 
 #include "tseasl/core/map_io.hpp"
 
@@ -79,18 +80,6 @@ std::string fetchMetrics(int port) {
   for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) body.append(buf, static_cast<std::size_t>(n));
   ::close(fd);
   return body;
-}
-
-int freePort() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr);
-  socklen_t len = sizeof addr;
-  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  ::close(fd);
-  return ntohs(addr.sin_port);
 }
 
 TEST(CliServer, PrometheusMetricsCountSessionsCyclesRoutesAndErrors) {

@@ -3,6 +3,7 @@
 // a configuration file, found through its --port-file, stopped with SIGTERM (or killed) at the end.
 // Used by the integration tests and the server benchmarks.
 
+#include "child_process.hpp"
 #include "test_support.hpp"
 
 #include <fcntl.h>
@@ -48,26 +49,14 @@ class ServerProcess {
                                      "--plugin-dir",
                                      testPluginDir().string()};
     args.insert(args.end(), extra.begin(), extra.end());
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      const int fd = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      ::dup2(fd, 1);
-      ::dup2(fd, 2);
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
+    child_ = std::make_unique<ChildProcess>(args, std::map<std::string, std::string>{}, log_);
     const auto until = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < until) {
       if (std::filesystem::exists(port_file)) {
         std::ifstream(port_file) >> port_;
         if (port_ > 0) return;
       }
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
+      if (!child_->alive()) {
         start_error_ = "tseasl-server exited at start:\n" + log();
         return;
       }
@@ -76,19 +65,16 @@ class ServerProcess {
     start_error_ = "tseasl-server did not start within the timeout:\n" + log();
   }
   ~ServerProcess() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
+    child_->stop(SIGKILL, std::chrono::seconds(5));
     std::filesystem::remove_all(dir_);
   }
   ServerProcess(const ServerProcess&) = delete;
   ServerProcess& operator=(const ServerProcess&) = delete;
 
-  [[nodiscard]] bool running() const { return pid_ > 0 && port_ > 0; }
+  [[nodiscard]] bool running() const { return child_->pid() > 0 && port_ > 0; }
   [[nodiscard]] const std::string& startError() const { return start_error_; }
   [[nodiscard]] int port() const { return port_; }
-  [[nodiscard]] pid_t pid() const { return pid_; }
+  [[nodiscard]] pid_t pid() const { return child_->pid(); }
   [[nodiscard]] std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
   [[nodiscard]] std::string log() const {
     std::ifstream in(log_);
@@ -97,23 +83,12 @@ class ServerProcess {
 
   /// Sends SIGTERM and waits; the exit code, or nullopt if it did not exit within `timeout`.
   std::optional<int> terminate(std::chrono::seconds timeout = std::chrono::seconds(30)) {
-    if (pid_ <= 0) return std::nullopt;
-    ::kill(pid_, SIGTERM);
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return std::nullopt;
+    return child_->terminate(SIGTERM, timeout);
   }
 
   /// Resident memory of the server process, bytes (VmRSS).
   [[nodiscard]] std::size_t residentBytes() const {
-    std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+    std::ifstream in("/proc/" + std::to_string(child_->pid()) + "/status");
     std::string key;
     while (in >> key) {
       if (key == "VmRSS:") {
@@ -133,7 +108,7 @@ class ServerProcess {
   }
   std::filesystem::path dir_;
   std::filesystem::path log_;
-  pid_t pid_ = -1;
+  std::unique_ptr<ChildProcess> child_;
   int port_ = 0;
   std::string start_error_;
 };

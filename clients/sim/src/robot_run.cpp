@@ -68,7 +68,8 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
   PurePursuit tracker(robot);
   int no_path_run = 0;
   bool near = false;
-  RobotState last_safe = start;  // where the safety driver puts the robot when its trajectory offers no safe pose
+  RobotState last_safe =
+      start;  // where the safety driver puts the robot when its trajectory offers no safe pose
   const int steps = std::max(1, static_cast<int>(std::lround(o.cycle_period_s / o.step_s)));
   for (int cycle = 1; cycle <= o.max_cycles; ++cycle) {
     CycleRecord rec;

@@ -20,20 +20,19 @@ AdapterConfig loadAdapterConfig(const std::filesystem::path& file) {
   AdapterConfig c;
   if (!root || root.IsNull()) return c;
   if (!root.IsMap()) throw Error(file.string() + ": must be a mapping");
-  const std::map<std::string, std::string*> strings = {
-      {"server", &c.server},
-      {"robot_id", &c.robot_id},
-      {"profile", &c.profile},
-      {"odometry_topic", &c.odometry_topic},
-      {"costmap_topic", &c.costmap_topic},
-      {"costmap_updates_topic", &c.costmap_updates_topic},
-      {"goal_topic", &c.goal_topic},
-      {"estop_topic", &c.estop_topic},
-      {"path_topic", &c.path_topic},
-      {"trajectory_topic", &c.trajectory_topic},
-      {"cmd_vel_topic", &c.cmd_vel_topic},
-      {"odom_frame", &c.odom_frame},
-      {"base_frame", &c.base_frame}};
+  const std::map<std::string, std::string*> strings = {{"server", &c.server},
+                                                       {"robot_id", &c.robot_id},
+                                                       {"profile", &c.profile},
+                                                       {"odometry_topic", &c.odometry_topic},
+                                                       {"costmap_topic", &c.costmap_topic},
+                                                       {"costmap_updates_topic", &c.costmap_updates_topic},
+                                                       {"goal_topic", &c.goal_topic},
+                                                       {"estop_topic", &c.estop_topic},
+                                                       {"path_topic", &c.path_topic},
+                                                       {"trajectory_topic", &c.trajectory_topic},
+                                                       {"cmd_vel_topic", &c.cmd_vel_topic},
+                                                       {"odom_frame", &c.odom_frame},
+                                                       {"base_frame", &c.base_frame}};
   const std::map<std::string, std::pair<double*, std::pair<double, double>>> numbers = {
       {"state_rate_hz", {&c.state_rate_hz, {0.1, 100.0}}},
       {"planning_rate_hz", {&c.planning_rate_hz, {0.05, 20.0}}},
@@ -75,13 +74,17 @@ AdapterConfig loadAdapterConfig(const std::filesystem::path& file) {
 }
 
 Adapter::Adapter(AdapterConfig config)
-    : config_(std::move(config)), client_(config_.server), tracker_(config_.robot), backoff_s_(config_.reconnect_initial_s) {
-  RosTopics t{config_.odometry_topic, config_.costmap_topic, config_.costmap_updates_topic, config_.goal_topic,
-              config_.estop_topic,    config_.path_topic,    config_.trajectory_topic,      config_.cmd_vel_topic,
-              config_.track};
-  RosCallbacks cb{[this](const OdometryData& m) { onOdometry(m); }, [this](const GridData& m) { onCostmap(m); },
-                  [this](const GridUpdateData& m) { onCostmapUpdate(m); }, [this](const GoalData& m) { onGoal(m); },
-                  [this](bool e) { onEstop(e); }};
+    : config_(std::move(config)),
+      client_(config_.server),
+      tracker_(config_.robot),
+      backoff_s_(config_.reconnect_initial_s) {
+  RosTopics t{config_.odometry_topic,   config_.costmap_topic, config_.costmap_updates_topic,
+              config_.goal_topic,       config_.estop_topic,   config_.path_topic,
+              config_.trajectory_topic, config_.cmd_vel_topic, config_.track};
+  RosCallbacks cb{[this](const OdometryData& m) { onOdometry(m); },
+                  [this](const GridData& m) { onCostmap(m); },
+                  [this](const GridUpdateData& m) { onCostmapUpdate(m); },
+                  [this](const GoalData& m) { onGoal(m); }, [this](bool e) { onEstop(e); }};
   ros_ = std::make_unique<RosIo>(t, std::move(cb));
 }
 
@@ -96,7 +99,8 @@ void Adapter::onOdometry(const OdometryData& m) {
 
 void Adapter::onCostmap(const GridData& m) {
   if (m.frame != config_.odom_frame) {
-    RosIo::warn("cost map in frame '" + m.frame + "', but odometry is in '" + config_.odom_frame + "': ignored");
+    RosIo::warn("cost map in frame '" + m.frame + "', but odometry is in '" + config_.odom_frame +
+                "': ignored");
     return;
   }
   try {
@@ -126,7 +130,8 @@ void Adapter::onCostmapUpdate(const GridUpdateData& m) {
 
 void Adapter::onGoal(const GoalData& m) {
   if (m.frame != config_.odom_frame) {
-    RosIo::warn("goal in frame '" + m.frame + "', expected '" + config_.odom_frame + "' (no TF lookup): ignored");
+    RosIo::warn("goal in frame '" + m.frame + "', expected '" + config_.odom_frame +
+                "' (no TF lookup): ignored");
     return;
   }
   std::lock_guard lock(mutex_);
@@ -146,11 +151,12 @@ bool Adapter::ensureSession(double now) {
   if (session_ && !session_->ended()) return true;
   if (now < next_reconnect_) return false;
   // A restarted server gets the same robot id; reconnect() resends the map, state and goal.
-  const client::CallStatus st = session_ ? session_->reconnect(std::chrono::seconds(2))
-                                         : client_.tryNavigate(config_.robot_id, config_.profile, session_,
-                                                               std::chrono::seconds(2));
+  const client::CallStatus st =
+      session_ ? session_->reconnect(std::chrono::seconds(2))
+               : client_.tryNavigate(config_.robot_id, config_.profile, session_, std::chrono::seconds(2));
   if (st.ok() && session_) {
-    RosIo::info("connected to " + config_.server + " as '" + config_.robot_id + "' (profile " + config_.profile + ")");
+    RosIo::info("connected to " + config_.server + " as '" + config_.robot_id + "' (profile " +
+                config_.profile + ")");
     backoff_s_ = config_.reconnect_initial_s;
     outstanding_ = 0;
     region_sent_ = false;  // a new session starts without a map
@@ -197,7 +203,8 @@ void Adapter::run() {
         // windows are pasted into the regional map, which covers the robot and the goal.
         if (goal_ && state_ && grid_) {
           try {
-            if (region_.cover({state_->pose.position(), Vec2{goal_->x, goal_->y}}, *grid_)) region_sent_ = false;
+            if (region_.cover({state_->pose.position(), Vec2{goal_->x, goal_->y}}, *grid_))
+              region_sent_ = false;
             std::vector<MapPatch> changed;
             if (pending_window_) {
               if (auto p = region_.paste(*pending_window_)) changed.push_back(std::move(*p));
@@ -239,8 +246,8 @@ void Adapter::run() {
       // Safe when things go wrong: no fresh trajectory -> an empty path and, tracking, a stop.
       const bool stale = last_result_ == 0.0 || now - last_result_ > config_.staleness_s;
       if (stale && last_result_ != 0.0 && !stale_published_) {
-        RosIo::warn("no fresh trajectory for " + std::to_string(config_.staleness_s) + " s: publishing an empty path" +
-                    (config_.track ? " and stopping" : ""));
+        RosIo::warn("no fresh trajectory for " + std::to_string(config_.staleness_s) +
+                    " s: publishing an empty path" + (config_.track ? " and stopping" : ""));
         publishTrajectory({}, now);
         tracker_.follow({});
         stale_published_ = true;

@@ -8,7 +8,8 @@ namespace tseasl::warthog {
 
 std::uint8_t occupancyToCost(std::int8_t value) {
   if (value == -1) return cost::kUnknown;
-  if (value < 0 || value > 100) throw Error("data: occupancy " + std::to_string(value) + " is outside -1..100");
+  if (value < 0 || value > 100)
+    throw Error("data: occupancy " + std::to_string(value) + " is outside -1..100");
   if (value == 0) return cost::kFree;
   if (value == 100) return cost::kLethal;
   if (value == 99) return cost::kInscribed;
@@ -17,8 +18,8 @@ std::uint8_t occupancyToCost(std::int8_t value) {
 
 CostMap fromGrid(const GridData& g) {
   if (std::abs(g.origin_yaw) > 1e-6) {
-    throw Error("info.origin.orientation: a rotated grid origin is not supported (yaw " + std::to_string(g.origin_yaw) +
-                " rad)");
+    throw Error("info.origin.orientation: a rotated grid origin is not supported (yaw " +
+                std::to_string(g.origin_yaw) + " rad)");
   }
   GridInfo info;
   info.resolution = g.resolution;
@@ -29,7 +30,8 @@ CostMap fromGrid(const GridData& g) {
   info.frame_id = g.frame;
   if (const std::string problem = info.validate(); !problem.empty()) throw Error("info: " + problem);
   if (g.data.size() != info.cellCount()) {
-    throw Error("data: " + std::to_string(g.data.size()) + " cells, width * height = " + std::to_string(info.cellCount()));
+    throw Error("data: " + std::to_string(g.data.size()) +
+                " cells, width * height = " + std::to_string(info.cellCount()));
   }
   std::vector<std::uint8_t> cells(g.data.size());
   for (std::size_t k = 0; k < cells.size(); ++k) cells[k] = occupancyToCost(g.data[k]);
@@ -37,7 +39,8 @@ CostMap fromGrid(const GridData& g) {
 }
 
 MapPatch fromGridUpdate(const GridUpdateData& u, const GridInfo& info) {
-  if (u.x < 0 || u.y < 0 || u.width == 0 || u.height == 0 || static_cast<std::int64_t>(u.x) + u.width > info.width ||
+  if (u.x < 0 || u.y < 0 || u.width == 0 || u.height == 0 ||
+      static_cast<std::int64_t>(u.x) + u.width > info.width ||
       static_cast<std::int64_t>(u.y) + u.height > info.height) {
     throw Error("update: block at (" + std::to_string(u.x) + ", " + std::to_string(u.y) + ") of " +
                 std::to_string(u.width) + " x " + std::to_string(u.height) + " does not fit the " +
@@ -45,7 +48,8 @@ MapPatch fromGridUpdate(const GridUpdateData& u, const GridInfo& info) {
   }
   const std::size_t n = std::size_t{u.width} * u.height;
   if (u.data.size() != n) {
-    throw Error("update.data: " + std::to_string(u.data.size()) + " cells, width * height = " + std::to_string(n));
+    throw Error("update.data: " + std::to_string(u.data.size()) +
+                " cells, width * height = " + std::to_string(n));
   }
   MapPatch p;
   p.x = u.x;
@@ -117,7 +121,8 @@ std::optional<MapPatch> RegionalMap::write(const GridInfo& local, int x0, int y0
                                            const std::function<std::uint8_t(int, int)>& value) {
   if (!map_) return std::nullopt;
   const double r = map_->resolution();
-  if (std::abs(local.resolution - r) > 1e-9) throw Error("info.resolution: the cost map's resolution changed");
+  if (std::abs(local.resolution - r) > 1e-9)
+    throw Error("info.resolution: the cost map's resolution changed");
   const int di = static_cast<int>(std::lround((local.origin_x - map_->info().origin_x) / r));
   const int dj = static_cast<int>(std::lround((local.origin_y - map_->info().origin_y) / r));
   int lo_i = map_->width(), lo_j = map_->height(), hi_i = -1, hi_j = -1;
@@ -138,12 +143,14 @@ std::optional<MapPatch> RegionalMap::write(const GridInfo& local, int x0, int y0
 }
 
 std::optional<MapPatch> RegionalMap::paste(const CostMap& local) {
-  return write(local.info(), 0, 0, local.width(), local.height(), [&](int i, int j) { return local.at(i, j); });
+  return write(local.info(), 0, 0, local.width(), local.height(),
+               [&](int i, int j) { return local.at(i, j); });
 }
 
 std::optional<MapPatch> RegionalMap::pastePatch(const GridInfo& local, const MapPatch& p) {
   return write(local, p.x, p.y, p.width, p.height, [&](int i, int j) {
-    return p.cells[static_cast<std::size_t>(j) * static_cast<std::size_t>(p.width) + static_cast<std::size_t>(i)];
+    return p
+        .cells[static_cast<std::size_t>(j) * static_cast<std::size_t>(p.width) + static_cast<std::size_t>(i)];
   });
 }
 

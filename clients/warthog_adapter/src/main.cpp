@@ -13,8 +13,9 @@
 int main(int argc, char** argv) {
   // ROS takes its own arguments (remappings, __name:=...) out of argv first.
   tseasl::warthog::initRos(argc, argv, "tseasl_warthog_adapter");
-  CLI::App app{"tseasl-warthog-adapter: streams a Warthog's cost map, odometry and goals to a tseasl-server and "
-               "publishes the selected trajectories (nav_msgs/Path, MultiDOFJointTrajectory, optionally cmd_vel)"};
+  CLI::App app{
+      "tseasl-warthog-adapter: streams a Warthog's cost map, odometry and goals to a tseasl-server and "
+      "publishes the selected trajectories (nav_msgs/Path, MultiDOFJointTrajectory, optionally cmd_vel)"};
   std::string config_file;
   std::string server;
   app.add_option("--config", config_file, "Adapter configuration (YAML; see the README for every key)");
@@ -30,8 +31,8 @@ int main(int argc, char** argv) {
   }
   if (!server.empty()) config.server = server;
   tseasl::warthog::Adapter adapter(config);
-  tseasl::warthog::RosIo::info("tseasl-warthog-adapter: server " + config.server + ", robot '" + config.robot_id +
-                               "', profile '" + config.profile + "', " +
+  tseasl::warthog::RosIo::info("tseasl-warthog-adapter: server " + config.server + ", robot '" +
+                               config.robot_id + "', profile '" + config.profile + "', " +
                                (config.track ? "tracking on cmd_vel" : "publishing paths"));
   adapter.run();
   return 0;

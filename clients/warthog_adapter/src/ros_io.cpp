@@ -21,17 +21,18 @@ RosIo::RosIo(const RosTopics& t, RosCallbacks callbacks) : impl_(std::make_uniqu
   i.odom = i.nh.subscribe<nav_msgs::Odometry>(t.odometry, 10, [this](const nav_msgs::Odometry::ConstPtr& m) {
     impl_->callbacks.odometry(fromRos(*m));
   });
-  i.costmap = i.nh.subscribe<nav_msgs::OccupancyGrid>(t.costmap, 2, [this](const nav_msgs::OccupancyGrid::ConstPtr& m) {
-    impl_->callbacks.costmap(fromRos(*m));
-  });
+  i.costmap = i.nh.subscribe<nav_msgs::OccupancyGrid>(
+      t.costmap, 2,
+      [this](const nav_msgs::OccupancyGrid::ConstPtr& m) { impl_->callbacks.costmap(fromRos(*m)); });
   i.updates = i.nh.subscribe<map_msgs::OccupancyGridUpdate>(
-      t.costmap_updates, 10,
-      [this](const map_msgs::OccupancyGridUpdate::ConstPtr& m) { impl_->callbacks.costmap_update(fromRos(*m)); });
-  i.goal = i.nh.subscribe<geometry_msgs::PoseStamped>(t.goal, 2, [this](const geometry_msgs::PoseStamped::ConstPtr& m) {
-    impl_->callbacks.goal(fromRos(*m));
-  });
-  i.estop = i.nh.subscribe<std_msgs::Bool>(t.estop, 2,
-                                          [this](const std_msgs::Bool::ConstPtr& m) { impl_->callbacks.estop(m->data); });
+      t.costmap_updates, 10, [this](const map_msgs::OccupancyGridUpdate::ConstPtr& m) {
+        impl_->callbacks.costmap_update(fromRos(*m));
+      });
+  i.goal = i.nh.subscribe<geometry_msgs::PoseStamped>(
+      t.goal, 2,
+      [this](const geometry_msgs::PoseStamped::ConstPtr& m) { impl_->callbacks.goal(fromRos(*m)); });
+  i.estop = i.nh.subscribe<std_msgs::Bool>(
+      t.estop, 2, [this](const std_msgs::Bool::ConstPtr& m) { impl_->callbacks.estop(m->data); });
   i.path = i.nh.advertise<nav_msgs::Path>(t.path, 2, true);
   i.trajectory = i.nh.advertise<trajectory_msgs::MultiDOFJointTrajectory>(t.trajectory, 2, true);
   if (t.publish_cmd_vel) i.cmd_vel = i.nh.advertise<geometry_msgs::Twist>(t.cmd_vel, 2);

@@ -76,7 +76,7 @@ class Adapter {
   bool goal_dirty_ = false;
   bool estop_ = false;
   std::optional<CostMap> pending_window_;  ///< the latest local grid, not yet pasted
-  std::vector<MapPatch> pending_updates_;   ///< updates of grid_, not yet pasted
+  std::vector<MapPatch> pending_updates_;  ///< updates of grid_, not yet pasted
   RegionalMap region_;
   bool region_sent_ = false;
 

@@ -61,8 +61,8 @@ class RosIo {
 
   /// nav_msgs/Path (stamps = start + t) and trajectory_msgs/MultiDOFJointTrajectory (one
   /// transform and one twist (v, v * kappa) per point), both latched.
-  void publishTrajectory(const std::vector<PathPoint>& points, const std::string& frame, const std::string& joint,
-                         double start_time);
+  void publishTrajectory(const std::vector<PathPoint>& points, const std::string& frame,
+                         const std::string& joint, double start_time);
   void publishTwist(double v, double omega);
   [[nodiscard]] static double now();
   [[nodiscard]] static bool ok();

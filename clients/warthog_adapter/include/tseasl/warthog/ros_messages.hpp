@@ -57,7 +57,8 @@ inline GoalData fromRos(const geometry_msgs::PoseStamped& p) {
   return {p.header.frame_id, p.pose.position.x, p.pose.position.y, yawOf(p.pose.orientation)};
 }
 
-inline nav_msgs::Path toPath(const std::vector<PathPoint>& points, const std::string& frame, const ros::Time& start) {
+inline nav_msgs::Path toPath(const std::vector<PathPoint>& points, const std::string& frame,
+                             const ros::Time& start) {
   nav_msgs::Path path;
   path.header.frame_id = frame;
   path.header.stamp = start;
@@ -74,8 +75,8 @@ inline nav_msgs::Path toPath(const std::vector<PathPoint>& points, const std::st
 }
 
 inline trajectory_msgs::MultiDOFJointTrajectory toMultiDof(const std::vector<PathPoint>& points,
-                                                          const std::string& frame, const std::string& joint,
-                                                          const ros::Time& start) {
+                                                           const std::string& frame, const std::string& joint,
+                                                           const ros::Time& start) {
   trajectory_msgs::MultiDOFJointTrajectory out;
   out.header.frame_id = frame;
   out.header.stamp = start;
