@@ -107,9 +107,8 @@ void BM_CycleOverhead(benchmark::State& state) {
       inprocess.push_back(ms(Clock::now() - t0));
 
       const auto t1 = Clock::now();
-      session->sendPatch(patchFor(base, k));
-      session->sendState(kStart);
-      auto r = session->cycle();
+      const MapPatch patch = patchFor(base, k);
+      auto r = session->cycleWith(&patch, kStart);
       const double wall = ms(Clock::now() - t1);
       if (!r.ok()) {
         state.SkipWithError(r.status.toString().c_str());
@@ -209,8 +208,10 @@ void BM_Load(benchmark::State& state) {
     state.counters["latency_ms_p99"] = percentile(latencies, 0.99);
     state.counters["failures"] = failures.load();
     state.counters["deadline_ms"] = deadline_ms;
-    state.counters["share_eps1"] = latencies.empty() ? 0.0 : static_cast<double>(optimal) / static_cast<double>(latencies.size());
-    state.counters["share_unplanned"] = latencies.empty() ? 0.0 : static_cast<double>(unplanned) / static_cast<double>(latencies.size());
+    state.counters["share_eps1"] =
+        latencies.empty() ? 0.0 : static_cast<double>(optimal) / static_cast<double>(latencies.size());
+    state.counters["share_unplanned"] =
+        latencies.empty() ? 0.0 : static_cast<double>(unplanned) / static_cast<double>(latencies.size());
     state.counters["server_rss_mb"] = rss_peak.load() / 1e6;
     state.counters["rss_per_session_mb"] = (rss_peak.load() - rss_before) / 1e6 / robots;
   }

@@ -153,6 +153,16 @@ std::variant<CycleJob, MessageError> Session::prepareCycle(const v1::CycleReques
 std::optional<MessageError> Session::run(const CycleJob& job, const std::atomic<bool>& cancel,
                                          std::chrono::duration<double, std::milli> grace,
                                          v1::CycleResult& out, std::string& route) {
+  const std::string where = "profile '" + profile_.name + "' (" + profile_.search_space_id + " + " +
+                            profile_.arbiter_id + "), cycle " + std::to_string(job.input.cycle);
+  if (const auto now = SteadyClock::now(); now >= job.deadline) {
+    // Expired while queued (an overloaded server): fail at once instead of planning for nobody,
+    // so that the queue drains and the cycles still in time are served.
+    const double waited = std::chrono::duration<double, std::milli>(now - job.requested).count();
+    return MessageError{grpc::StatusCode::DEADLINE_EXCEEDED, "cycle",
+                        where + ": waited " + std::to_string(waited) +
+                            " ms for a planning thread, past its deadline (the server is overloaded)"};
+  }
   StopCondition stop;
   stop.deadline = job.deadline;
   stop.cancel = &cancel;
@@ -161,8 +171,6 @@ std::optional<MessageError> Session::run(const CycleJob& job, const std::atomic<
   plugin::CycleResult result;
   const plugin::Status st = arbiter_->runCycle(job.input, *search_, stop, result);
   const auto finished = SteadyClock::now();
-  const std::string where = "profile '" + profile_.name + "' (" + profile_.search_space_id + " + " +
-                            profile_.arbiter_id + "), cycle " + std::to_string(job.input.cycle);
   if (!st.ok()) {
     // The arbiter's t_prev is no longer trustworthy after a failure inside a cycle.
     arbiter_->reset();

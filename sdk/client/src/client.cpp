@@ -104,14 +104,16 @@ void Session::readLoop() {
   changed_.notify_all();
 }
 
-CallStatus Session::write(v1::ClientMessage& message) {
+CallStatus Session::write(v1::ClientMessage& message, bool more_follow) {
   std::lock_guard lock(write_mutex_);
   {
     std::lock_guard state(mutex_);
     if (ended_) return {grpc::StatusCode::UNAVAILABLE, {}, "the stream has ended: " + ended_->toString()};
     message.set_sequence(++sequence_);
   }
-  if (writes_done_ || !stream_->Write(message)) {
+  grpc::WriteOptions options;
+  if (more_follow) options.set_buffer_hint();  // sent with the next message, in one flush
+  if (writes_done_ || !stream_->Write(message, options)) {
     return {grpc::StatusCode::UNAVAILABLE, {}, "the stream is closed"};
   }
   return {};
@@ -173,6 +175,38 @@ std::uint64_t Session::requestCycle(const CycleOptions& options) {
   c->set_record_search_sets(options.record_search_sets);
   if (!write(m).ok()) return 0;
   return m.sequence();
+}
+
+CycleOutcome Session::cycleWith(const MapPatch* patch, const RobotState& state, const CycleOptions& options,
+                                std::chrono::milliseconds timeout) {
+  CycleOutcome out;
+  if (patch != nullptr) {
+    v1::ClientMessage m;
+    api::toMessage(*patch, *m.mutable_patch());
+    if (auto st = write(m, true); !st.ok()) {
+      out.status = st;
+      return out;
+    }
+    std::lock_guard lock(mutex_);
+    if (map_) {
+      try {
+        map_->applyPatch(*patch);
+      } catch (const std::exception&) {
+        // The server reports the bad patch.
+      }
+    }
+  }
+  {
+    v1::ClientMessage m;
+    api::toMessage(state, *m.mutable_state());
+    if (auto st = write(m, true); !st.ok()) {
+      out.status = st;
+      return out;
+    }
+    std::lock_guard lock(mutex_);
+    state_ = state;
+  }
+  return cycle(options, timeout);
 }
 
 CycleOutcome Session::cycle(const CycleOptions& options, std::chrono::milliseconds timeout) {

@@ -71,6 +71,10 @@ class Session {
                      std::chrono::milliseconds timeout = std::chrono::seconds(60));
   /// Requests a cycle without waiting; returns its sequence number (0 when the stream ended).
   std::uint64_t requestCycle(const CycleOptions& options = {});
+  /// One planning cycle's messages in one go: the patch (if any) and the state are sent with the
+  /// cycle request in one flush (gRPC's buffer hint), then the result is awaited.
+  CycleOutcome cycleWith(const MapPatch* patch, const RobotState& state, const CycleOptions& options = {},
+                         std::chrono::milliseconds timeout = std::chrono::seconds(60));
   /// The next server message (result or error) after the hello, or nullopt at the timeout or the
   /// end of the stream.
   std::optional<v1::ServerMessage> next(std::chrono::milliseconds timeout);
@@ -91,7 +95,7 @@ class Session {
   Session(std::shared_ptr<v1::Planner::Stub> stub, std::string robot_id, std::string profile);
   CallStatus open(std::chrono::milliseconds timeout);
   void readLoop();
-  CallStatus write(v1::ClientMessage& message);
+  CallStatus write(v1::ClientMessage& message, bool more_follow = false);
   void shutdownStream();
 
   std::shared_ptr<v1::Planner::Stub> stub_;
