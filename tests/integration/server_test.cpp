@@ -313,3 +313,31 @@ TEST(Server, SigtermDrainsOpenStreamsAndExitsZero) {
 
 }  // namespace
 }  // namespace tseasl::test
+
+namespace tseasl::test {
+namespace {
+
+TEST(Server, ACycleWhoseDeadlinePassesInTheQueueFailsWithoutPlanning) {
+  ServerProcess server(testConfig("faulty.yaml"), {"--planning-threads", "1"});
+  ASSERT_TRUE(server.running()) << server.startError();
+  client::Client c(server.address());
+  auto first = c.navigate("first", "slow");    // holds the only planning thread for 700 ms
+  auto second = c.navigate("second", "slow");  // waits behind it
+  for (auto* s : {first.get(), second.get()})
+    sendWorld(*s, smallForest(5), smallForestStart(), smallForestGoal());
+  const auto a = first->requestCycle();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  client::CycleOptions o;
+  o.deadline_ms = 200.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto late = second->waitFor(second->requestCycle(o), std::chrono::seconds(10));
+  const double waited =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(late.status.code, grpc::StatusCode::DEADLINE_EXCEEDED) << late.status.toString();
+  EXPECT_NE(late.status.message.find("overloaded"), std::string::npos) << late.status.message;
+  EXPECT_LT(waited, 1200.0) << "answered when the thread came free, not after a 700 ms plan of its own";
+  EXPECT_TRUE(first->waitFor(a, std::chrono::seconds(10)).ok());
+}
+
+}  // namespace
+}  // namespace tseasl::test
