@@ -8,7 +8,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -171,10 +170,7 @@ grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* cont
       response->set_collision_free(collision_free);
       toMessage(res, *response->mutable_search());
       response->set_search_space(profile->search_space_id);
-      const auto decl =
-          std::find_if(registry_->searchSpaces().begin(), registry_->searchSpaces().end(),
-                       [&](const host::LoadedPlugin& p) { return p.id == profile->search_space_id; });
-      if (decl != registry_->searchSpaces().end()) response->set_plugin(decl->type);
+      response->set_plugin(profile->search_space_type);
     } catch (const std::exception& e) {
       return fail(grpc::StatusCode::INTERNAL, std::string("plan: ") + e.what());
     }

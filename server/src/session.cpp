@@ -27,29 +27,6 @@ grpc::StatusCode toGrpcCode(plugin::StatusCode code) {
   return grpc::StatusCode::UNKNOWN;
 }
 
-const char* codeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK: return "OK";
-    case grpc::StatusCode::CANCELLED: return "CANCELLED";
-    case grpc::StatusCode::UNKNOWN: return "UNKNOWN";
-    case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
-    case grpc::StatusCode::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
-    case grpc::StatusCode::ALREADY_EXISTS: return "ALREADY_EXISTS";
-    case grpc::StatusCode::PERMISSION_DENIED: return "PERMISSION_DENIED";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
-    case grpc::StatusCode::ABORTED: return "ABORTED";
-    case grpc::StatusCode::OUT_OF_RANGE: return "OUT_OF_RANGE";
-    case grpc::StatusCode::UNIMPLEMENTED: return "UNIMPLEMENTED";
-    case grpc::StatusCode::INTERNAL: return "INTERNAL";
-    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
-    case grpc::StatusCode::DATA_LOSS: return "DATA_LOSS";
-    case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
-    default: return "UNKNOWN";
-  }
-}
-
 Session::Session(std::string robot_id, const host::ResolvedProfile& profile, api::MapLimits limits)
     : robot_id_(std::move(robot_id)),
       profile_(profile),
@@ -153,14 +130,17 @@ std::variant<CycleJob, MessageError> Session::prepareCycle(const v1::CycleReques
 std::optional<MessageError> Session::run(const CycleJob& job, const std::atomic<bool>& cancel,
                                          std::chrono::duration<double, std::milli> grace,
                                          v1::CycleResult& out, std::string& route) {
-  const std::string where = "profile '" + profile_.name + "' (" + profile_.search_space_id + " + " +
-                            profile_.arbiter_id + "), cycle " + std::to_string(job.input.cycle);
+  // Only failures say where they happened: no string is built on a cycle that succeeds.
+  const auto where = [&] {
+    return "profile '" + profile_.name + "' (" + profile_.search_space_id + " + " + profile_.arbiter_id +
+           "), cycle " + std::to_string(job.input.cycle);
+  };
   if (const auto now = SteadyClock::now(); now >= job.deadline) {
     // Expired while queued (an overloaded server): fail at once instead of planning for nobody,
     // so that the queue drains and the cycles still in time are served.
     const double waited = std::chrono::duration<double, std::milli>(now - job.requested).count();
     return MessageError{grpc::StatusCode::DEADLINE_EXCEEDED, "cycle",
-                        where + ": waited " + std::to_string(waited) +
+                        where() + ": waited " + std::to_string(waited) +
                             " ms for a planning thread, past its deadline (the server is overloaded)"};
   }
   StopCondition stop;
@@ -174,14 +154,14 @@ std::optional<MessageError> Session::run(const CycleJob& job, const std::atomic<
   if (!st.ok()) {
     // The arbiter's t_prev is no longer trustworthy after a failure inside a cycle.
     arbiter_->reset();
-    return MessageError{toGrpcCode(st.code), "cycle", where + ": " + st.message};
+    return MessageError{toGrpcCode(st.code), "cycle", where() + ": " + st.message};
   }
   if (job.deadline != SteadyClock::time_point::max() && finished > job.deadline + grace) {
     arbiter_->reset();
     const double over = std::chrono::duration<double, std::milli>(finished - job.deadline).count();
     return MessageError{
         grpc::StatusCode::DEADLINE_EXCEEDED, "cycle",
-        where + ": the plugins overran the cycle's deadline by " + std::to_string(over) + " ms"};
+        where() + ": the plugins overran the cycle's deadline by " + std::to_string(over) + " ms"};
   }
   out.set_cycle(job.input.cycle);
   api::toMessage(result.selected, *out.mutable_selected());

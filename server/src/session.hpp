@@ -27,7 +27,7 @@ struct MessageError {
 
 /// The gRPC code of a plugin status.
 [[nodiscard]] grpc::StatusCode toGrpcCode(plugin::StatusCode code);
-[[nodiscard]] const char* codeName(grpc::StatusCode code);
+using api::codeName;
 
 /// Everything a cycle needs, snapshot under the stream's lock.
 struct CycleJob {

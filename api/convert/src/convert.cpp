@@ -149,6 +149,42 @@ Trajectory fromMessage(const v1::Trajectory& msg) {
   return t;
 }
 
+const char* codeName(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK: return "OK";
+    case grpc::StatusCode::CANCELLED: return "CANCELLED";
+    case grpc::StatusCode::UNKNOWN: return "UNKNOWN";
+    case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
+    case grpc::StatusCode::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
+    case grpc::StatusCode::ALREADY_EXISTS: return "ALREADY_EXISTS";
+    case grpc::StatusCode::PERMISSION_DENIED: return "PERMISSION_DENIED";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
+    case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
+    case grpc::StatusCode::ABORTED: return "ABORTED";
+    case grpc::StatusCode::OUT_OF_RANGE: return "OUT_OF_RANGE";
+    case grpc::StatusCode::UNIMPLEMENTED: return "UNIMPLEMENTED";
+    case grpc::StatusCode::INTERNAL: return "INTERNAL";
+    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
+    case grpc::StatusCode::DATA_LOSS: return "DATA_LOSS";
+    case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
+    default: return "UNKNOWN";
+  }
+}
+
+const char* routeName(v1::Route r) {
+  switch (r) {
+    case v1::ROUTE_FIRST_CYCLE: return "first_cycle";
+    case v1::ROUTE_NEW_CHEAPER: return "new_cheaper";
+    case v1::ROUTE_PREVIOUS_KEPT: return "previous_kept";
+    case v1::ROUTE_PREVIOUS_REPAIRED: return "previous_repaired";
+    case v1::ROUTE_NEW_AFTER_FAILED_REPAIR: return "new_after_failed_repair";
+    case v1::ROUTE_NEW_BEYOND_DISTANCE: return "new_beyond_distance";
+    case v1::ROUTE_NO_PATH: return "no_path";
+    default: return "?";
+  }
+}
+
 void requireOnMap(const Pose2& pose, const CostMap& map, const std::string& field) {
   if (!map.containsWorld(pose.x, pose.y)) {
     const auto& g = map.info();

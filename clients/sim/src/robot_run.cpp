@@ -35,19 +35,6 @@ std::optional<RobotState> nearestSafePose(const World& world, const RobotModel& 
   return std::nullopt;
 }
 
-const char* routeName(v1::Route r) {
-  switch (r) {
-    case v1::ROUTE_FIRST_CYCLE: return "first_cycle";
-    case v1::ROUTE_NEW_CHEAPER: return "new_cheaper";
-    case v1::ROUTE_PREVIOUS_KEPT: return "previous_kept";
-    case v1::ROUTE_PREVIOUS_REPAIRED: return "previous_repaired";
-    case v1::ROUTE_NEW_AFTER_FAILED_REPAIR: return "new_after_failed_repair";
-    case v1::ROUTE_NEW_BEYOND_DISTANCE: return "new_beyond_distance";
-    case v1::ROUTE_NO_PATH: return "no_path";
-    default: return "?";
-  }
-}
-
 }  // namespace
 
 RunSummary runRobot(client::Client& client, World& world, const RobotModel& robot, const RobotState& start,
@@ -105,7 +92,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
     } else {
       const auto& r = out.result;
       const auto& d = r.decision();
-      rec.route = routeName(d.route());
+      rec.route = api::routeName(d.route());
       rec.cost_now = d.cost_now();
       rec.cost_prev_updated = d.cost_prev_updated();
       rec.cost_prev_repaired = d.cost_prev_repaired();

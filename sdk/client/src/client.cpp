@@ -10,23 +10,6 @@ CallStatus fromGrpc(const grpc::Status& s) {
   return {s.error_code(), {}, s.error_message()};
 }
 
-const char* codeName(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::OK: return "OK";
-    case grpc::StatusCode::CANCELLED: return "CANCELLED";
-    case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
-    case grpc::StatusCode::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
-    case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
-    case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
-    case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
-    case grpc::StatusCode::ABORTED: return "ABORTED";
-    case grpc::StatusCode::UNIMPLEMENTED: return "UNIMPLEMENTED";
-    case grpc::StatusCode::INTERNAL: return "INTERNAL";
-    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
-    default: return "UNKNOWN";
-  }
-}
-
 std::chrono::system_clock::time_point after(std::chrono::milliseconds timeout) {
   return std::chrono::system_clock::now() + timeout;
 }
@@ -34,7 +17,7 @@ std::chrono::system_clock::time_point after(std::chrono::milliseconds timeout) {
 }  // namespace
 
 std::string CallStatus::toString() const {
-  std::string s = codeName(code);
+  std::string s = api::codeName(code);
   if (!message.empty()) s += ": " + message;
   return s;
 }
@@ -128,10 +111,10 @@ CallStatus Session::sendMap(const CostMap& map) {
   return st;
 }
 
-CallStatus Session::sendPatch(const MapPatch& patch) {
+CallStatus Session::sendPatch(const MapPatch& patch, bool more_follow) {
   v1::ClientMessage m;
   api::toMessage(patch, *m.mutable_patch());
-  auto st = write(m);
+  auto st = write(m, more_follow);
   std::lock_guard lock(mutex_);
   if (map_) {
     try {
@@ -143,10 +126,10 @@ CallStatus Session::sendPatch(const MapPatch& patch) {
   return st;
 }
 
-CallStatus Session::sendState(const RobotState& state) {
+CallStatus Session::sendState(const RobotState& state, bool more_follow) {
   v1::ClientMessage m;
   api::toMessage(state, *m.mutable_state());
-  auto st = write(m);
+  auto st = write(m, more_follow);
   std::lock_guard lock(mutex_);
   state_ = state;
   return st;
@@ -180,33 +163,9 @@ std::uint64_t Session::requestCycle(const CycleOptions& options) {
 CycleOutcome Session::cycleWith(const MapPatch* patch, const RobotState& state, const CycleOptions& options,
                                 std::chrono::milliseconds timeout) {
   CycleOutcome out;
-  if (patch != nullptr) {
-    v1::ClientMessage m;
-    api::toMessage(*patch, *m.mutable_patch());
-    if (auto st = write(m, true); !st.ok()) {
-      out.status = st;
-      return out;
-    }
-    std::lock_guard lock(mutex_);
-    if (map_) {
-      try {
-        map_->applyPatch(*patch);
-      } catch (const std::exception&) {
-        // The server reports the bad patch.
-      }
-    }
-  }
-  {
-    v1::ClientMessage m;
-    api::toMessage(state, *m.mutable_state());
-    if (auto st = write(m, true); !st.ok()) {
-      out.status = st;
-      return out;
-    }
-    std::lock_guard lock(mutex_);
-    state_ = state;
-  }
-  return cycle(options, timeout);
+  if (patch != nullptr) out.status = sendPatch(*patch, true);
+  if (out.ok()) out.status = sendState(state, true);
+  return out.ok() ? cycle(options, timeout) : out;
 }
 
 CycleOutcome Session::cycle(const CycleOptions& options, std::chrono::milliseconds timeout) {

@@ -101,7 +101,8 @@ std::shared_ptr<Registry> Registry::build(const Config& config,
     const auto space = spaces.find({p.search_space, p.robot});
     const auto arbiter = arbiters.find(p.arbiter);
     if (space == spaces.end() || arbiter == arbiters.end()) continue;  // already reported
-    reg->profiles_[name] = {name,          p.search_space, p.arbiter, p.robot, config.robots.at(p.robot),
+    reg->profiles_[name] = {name,          p.search_space, config.search_spaces.at(p.search_space).type,
+                            p.arbiter,     p.robot,        config.robots.at(p.robot),
                             space->second, arbiter->second};
   }
   return reg;

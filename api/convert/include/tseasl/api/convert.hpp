@@ -9,6 +9,8 @@
 #include "tseasl/v1/planning.pb.h"
 #include "tseasl/v1/types.pb.h"
 
+#include <grpcpp/support/status.h>
+
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -55,6 +57,11 @@ void toMessage(const Trajectory& trajectory, v1::Trajectory& out);
 /// Checks the patch against the map it will be written into.
 [[nodiscard]] MapPatch fromMessage(const v1::MapPatch& msg, const std::string& field, const GridInfo& map);
 [[nodiscard]] Trajectory fromMessage(const v1::Trajectory& msg);
+
+/// "INVALID_ARGUMENT", "NOT_FOUND", ...: the name of a gRPC status code (logs, metrics, messages).
+[[nodiscard]] const char* codeName(grpc::StatusCode code);
+/// "first_cycle", "new_cheaper", ...: the name of a route (as the plugins' toString(Route) names it).
+[[nodiscard]] const char* routeName(v1::Route route);
 
 /// Throws WireError(field) unless the pose lies inside the map.
 void requireOnMap(const Pose2& pose, const CostMap& map, const std::string& field);

@@ -59,8 +59,9 @@ class Session {
   /// Sending fails (UNAVAILABLE) once the stream has ended; see ended() and reconnect().
   CallStatus sendMap(const CostMap& map);
   /// Writes the patch into the client's copy of the map and sends it.
-  CallStatus sendPatch(const MapPatch& patch);
-  CallStatus sendState(const RobotState& state);
+  /// `more_follow`: let gRPC hold the message until the next write (one flush for several).
+  CallStatus sendPatch(const MapPatch& patch, bool more_follow = false);
+  CallStatus sendState(const RobotState& state, bool more_follow = false);
   CallStatus sendGoal(const Pose2& goal, std::uint64_t goal_id = 0);
   /// Sends a raw message (for tests of malformed input); returns its sequence number.
   std::uint64_t sendRaw(v1::ClientMessage message);

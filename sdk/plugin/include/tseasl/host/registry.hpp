@@ -26,6 +26,7 @@ struct LoadedPlugin {
 struct ResolvedProfile {
   std::string name;
   std::string search_space_id;
+  std::string search_space_type;  ///< its `plugin:` value
   std::string arbiter_id;
   std::string robot_id;
   RobotModel robot;
