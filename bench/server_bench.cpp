@@ -66,7 +66,7 @@ double ms(Clock::duration d) {
 }
 
 void BM_CycleOverhead(benchmark::State& state) {
-  constexpr int kCycles = 40;
+  constexpr int kCycles = 100;
   const CostMap base = forest500(42);
 
   // In-process: the default profile's plugins, as the server configures them.

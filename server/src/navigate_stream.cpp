@@ -62,7 +62,11 @@ void NavigateStream::OnReadDone(bool ok) {
     if (finish_) return;
     const std::uint64_t seq = incoming_.sequence();
     if (incoming_.has_cycle()) {
-      handleCycleLocked(incoming_.cycle(), seq);
+      if (auto err = session_->applyCycleInputs(incoming_.cycle())) {
+        sendErrorLocked(seq, *err);
+      } else {
+        handleCycleLocked(incoming_.cycle(), seq);
+      }
     } else if (auto err = session_->apply(incoming_)) {
       sendErrorLocked(seq, *err);
     }

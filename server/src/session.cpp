@@ -34,31 +34,48 @@ Session::Session(std::string robot_id, const host::ResolvedProfile& profile, api
       search_(host::makeContext(profile.search_space)),
       arbiter_(host::makeContext(profile.arbiter)) {}
 
-std::optional<MessageError> Session::apply(const v1::ClientMessage& message) {
+namespace {
+/// Runs `f`, turning the conversion layer's exceptions into the error they name.
+template <class F>
+std::optional<MessageError> guarded(F&& f) {
   try {
+    return f();
+  } catch (const api::LimitError& e) {
+    return MessageError{grpc::StatusCode::RESOURCE_EXHAUSTED, e.field(), e.what()};
+  } catch (const api::WireError& e) {
+    return MessageError{grpc::StatusCode::INVALID_ARGUMENT, e.field(), e.what()};
+  } catch (const Error& e) {
+    return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "payload", e.what()};
+  }
+}
+}  // namespace
+
+std::optional<MessageError> Session::applyPatch(const v1::MapPatch& message, const std::string& field) {
+  if (!map_) return MessageError{grpc::StatusCode::FAILED_PRECONDITION, field, "a patch before any map"};
+  const MapPatch patch = api::fromMessage(message, field, map_->info());
+  // Copy on write: a running cycle may still read the current map.
+  auto next = std::make_shared<CostMap>(*map_);
+  next->applyPatch(patch);
+  map_ = std::move(next);
+  ++map_version_;
+  return std::nullopt;
+}
+
+std::optional<MessageError> Session::applyState(const v1::RobotState& message, const std::string& field) {
+  if (!message.has_pose()) return MessageError{grpc::StatusCode::INVALID_ARGUMENT, field + ".pose", "is missing"};
+  state_ = api::fromMessage(message, field);
+  return std::nullopt;
+}
+
+std::optional<MessageError> Session::apply(const v1::ClientMessage& message) {
+  return guarded([&]() -> std::optional<MessageError> {
     switch (message.payload_case()) {
-      case v1::ClientMessage::kMap: {
+      case v1::ClientMessage::kMap:
         map_ = std::make_shared<const CostMap>(api::fromMessage(message.map(), "map", limits_));
         ++map_version_;
         return std::nullopt;
-      }
-      case v1::ClientMessage::kPatch: {
-        if (!map_)
-          return MessageError{grpc::StatusCode::FAILED_PRECONDITION, "patch", "a patch before any map"};
-        const MapPatch patch = api::fromMessage(message.patch(), "patch", map_->info());
-        // Copy on write: a running cycle may still read the current map.
-        auto next = std::make_shared<CostMap>(*map_);
-        next->applyPatch(patch);
-        map_ = std::move(next);
-        ++map_version_;
-        return std::nullopt;
-      }
-      case v1::ClientMessage::kState: {
-        if (!message.state().has_pose())
-          return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "state.pose", "is missing"};
-        state_ = api::fromMessage(message.state(), "state");
-        return std::nullopt;
-      }
+      case v1::ClientMessage::kPatch: return applyPatch(message.patch(), "patch");
+      case v1::ClientMessage::kState: return applyState(message.state(), "state");
       case v1::ClientMessage::kGoal: {
         if (!message.goal().has_pose())
           return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "goal.pose", "is missing"};
@@ -77,14 +94,25 @@ std::optional<MessageError> Session::apply(const v1::ClientMessage& message) {
       case v1::ClientMessage::PAYLOAD_NOT_SET:
         return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "payload", "the message carries nothing"};
     }
-  } catch (const api::LimitError& e) {
-    return MessageError{grpc::StatusCode::RESOURCE_EXHAUSTED, e.field(), e.what()};
-  } catch (const api::WireError& e) {
-    return MessageError{grpc::StatusCode::INVALID_ARGUMENT, e.field(), e.what()};
-  } catch (const Error& e) {
-    return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "payload", e.what()};
-  }
-  return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "payload", "unknown payload"};
+    return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "payload", "unknown payload"};
+  });
+}
+
+std::optional<MessageError> Session::applyCycleInputs(const v1::CycleRequest& request) {
+  return guarded([&]() -> std::optional<MessageError> {
+    // The state is checked before the patch changes anything, so an error changes nothing.
+    std::optional<RobotState> state;
+    if (request.has_state()) {
+      if (!request.state().has_pose())
+        return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "cycle.state.pose", "is missing"};
+      state = api::fromMessage(request.state(), "cycle.state");
+    }
+    if (request.has_patch()) {
+      if (auto err = applyPatch(request.patch(), "cycle.patch")) return err;
+    }
+    if (state) state_ = *state;
+    return std::nullopt;
+  });
 }
 
 std::variant<CycleJob, MessageError> Session::prepareCycle(const v1::CycleRequest& request,

@@ -51,6 +51,9 @@ class Session {
 
   /// Applies a map, patch, state or goal message; an error leaves the session as it was.
   [[nodiscard]] std::optional<MessageError> apply(const v1::ClientMessage& message);
+  /// Applies the patch and state a cycle request carries (before its cycle); an error changes
+  /// nothing.
+  [[nodiscard]] std::optional<MessageError> applyCycleInputs(const v1::CycleRequest& request);
 
   /// Checks that a cycle can run (map, state and goal present and on the map) and snapshots it.
   [[nodiscard]] std::variant<CycleJob, MessageError> prepareCycle(const v1::CycleRequest& request,
@@ -65,6 +68,9 @@ class Session {
                                                 v1::CycleResult& out, std::string& route);
 
  private:
+  std::optional<MessageError> applyPatch(const v1::MapPatch& message, const std::string& field);
+  std::optional<MessageError> applyState(const v1::RobotState& message, const std::string& field);
+
   std::string robot_id_;
   host::ResolvedProfile profile_;
   api::MapLimits limits_;

@@ -93,6 +93,22 @@ std::vector<BadMessage> badMessages() {
     m.mutable_hello()->set_robot_id("again");
     cases.push_back({"second hello", m, grpc::StatusCode::FAILED_PRECONDITION, "hello"});
   }
+  {
+    // What a cycle request carries is checked as the separate messages are, and the cycle does
+    // not run.
+    v1::ClientMessage m;
+    *m.mutable_cycle()->mutable_state() = stateMessage(nan, 1, 0, 0).state();
+    cases.push_back({"cycle with a NaN state", m, grpc::StatusCode::INVALID_ARGUMENT, "cycle.state.pose.x"});
+  }
+  {
+    v1::ClientMessage m;
+    m.mutable_cycle()->mutable_patch()->set_x(190);
+    m.mutable_cycle()->mutable_patch()->set_width(20);
+    m.mutable_cycle()->mutable_patch()->set_height(2);
+    m.mutable_cycle()->mutable_patch()->set_cells(std::string(40, '\0'));
+    *m.mutable_cycle()->mutable_state() = stateMessage(4, 4, 0, 0).state();
+    cases.push_back({"cycle with a patch off the map", m, grpc::StatusCode::INVALID_ARGUMENT, "cycle.patch.width"});
+  }
   cases.push_back({"empty message", v1::ClientMessage{}, grpc::StatusCode::INVALID_ARGUMENT, "payload"});
   return cases;
 }

@@ -44,9 +44,16 @@ TEST(Server, FullSessionOverSeveralCyclesWithPatches) {
         for (int i = 0; i < 5; ++i) patch.cells[static_cast<std::size_t>(j * 50 + i)] = cost::kLethal;
     }
     map.applyPatch(patch);
-    ASSERT_TRUE(s->sendPatch(patch).ok());
-    ASSERT_TRUE(s->sendState(state).ok());
-    auto out = s->cycle();
+    client::CycleOutcome out;
+    if (k % 2 == 0) {
+      // Patch and state as messages of their own ...
+      ASSERT_TRUE(s->sendPatch(patch).ok());
+      ASSERT_TRUE(s->sendState(state).ok());
+      out = s->cycle();
+    } else {
+      // ... or carried by the cycle request: the same session state either way.
+      out = s->cycleWith(&patch, state);
+    }
     ASSERT_TRUE(out.ok()) << "cycle " << k << ": " << out.status.toString();
     EXPECT_EQ(out.result.cycle(), static_cast<std::uint64_t>(k));
     EXPECT_EQ(out.result.map_version(), static_cast<std::uint64_t>(k));

@@ -66,17 +66,14 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
     rec.sim_time_s = sum.time_s;
     rec.pose = state.pose;
     rec.speed = state.speed;
-    if (auto patch = world.observe(state.pose.position())) {
-      rec.patch_cells = patch->width * patch->height;
-      session->sendPatch(*patch);
-    }
-    session->sendState(state);
+    const auto patch = world.observe(state.pose.position());
+    if (patch) rec.patch_cells = patch->width * patch->height;
     client::CycleOptions co;
     co.max_expansions = o.max_expansions;
     co.deadline_ms = o.deadline_ms;
     co.record_search_sets = o.render_search && !o.render_dir.empty();
     const auto t0 = std::chrono::steady_clock::now();
-    auto out = session->cycle(co, std::chrono::minutes(10));
+    auto out = session->cycleWith(patch ? &*patch : nullptr, state, co, std::chrono::minutes(10));
     rec.round_trip_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     Trajectory t_now;

@@ -111,18 +111,21 @@ CallStatus Session::sendMap(const CostMap& map) {
   return st;
 }
 
+void Session::rememberPatchLocked(const MapPatch& patch) {
+  if (!map_) return;
+  try {
+    map_->applyPatch(patch);
+  } catch (const std::exception&) {
+    // The server reports the bad patch; the client's copy stays as the server's does.
+  }
+}
+
 CallStatus Session::sendPatch(const MapPatch& patch, bool more_follow) {
   v1::ClientMessage m;
   api::toMessage(patch, *m.mutable_patch());
   auto st = write(m, more_follow);
   std::lock_guard lock(mutex_);
-  if (map_) {
-    try {
-      map_->applyPatch(patch);
-    } catch (const std::exception&) {
-      // The server reports the bad patch; the client's copy stays as the server's does.
-    }
-  }
+  rememberPatchLocked(patch);
   return st;
 }
 
@@ -150,32 +153,46 @@ std::uint64_t Session::sendRaw(v1::ClientMessage message) {
   return message.sequence();
 }
 
+void Session::fillCycleRequest(const CycleOptions& options, v1::CycleRequest& request) {
+  request.set_deadline_ms(options.deadline_ms);
+  request.set_max_expansions(options.max_expansions);
+  request.set_record_search_sets(options.record_search_sets);
+}
+
 std::uint64_t Session::requestCycle(const CycleOptions& options) {
   v1::ClientMessage m;
-  auto* c = m.mutable_cycle();
-  c->set_deadline_ms(options.deadline_ms);
-  c->set_max_expansions(options.max_expansions);
-  c->set_record_search_sets(options.record_search_sets);
+  fillCycleRequest(options, *m.mutable_cycle());
   if (!write(m).ok()) return 0;
   return m.sequence();
 }
 
+CycleOutcome Session::endedOutcome() {
+  CycleOutcome out;
+  out.status = {grpc::StatusCode::UNAVAILABLE, {}, "the stream has ended"};
+  if (auto end = ended()) out.status.message += ": " + end->toString();
+  return out;
+}
+
 CycleOutcome Session::cycleWith(const MapPatch* patch, const RobotState& state, const CycleOptions& options,
                                 std::chrono::milliseconds timeout) {
-  CycleOutcome out;
-  if (patch != nullptr) out.status = sendPatch(*patch, true);
-  if (out.ok()) out.status = sendState(state, true);
-  return out.ok() ? cycle(options, timeout) : out;
+  v1::ClientMessage m;
+  fillCycleRequest(options, *m.mutable_cycle());
+  if (patch != nullptr) api::toMessage(*patch, *m.mutable_cycle()->mutable_patch());
+  api::toMessage(state, *m.mutable_cycle()->mutable_state());
+  const CallStatus sent = write(m);
+  {
+    // What a reconnect resends: the same bookkeeping as sendPatch and sendState.
+    std::lock_guard lock(mutex_);
+    if (patch != nullptr) rememberPatchLocked(*patch);
+    state_ = state;
+  }
+  if (!sent.ok()) return endedOutcome();
+  return waitFor(m.sequence(), timeout);
 }
 
 CycleOutcome Session::cycle(const CycleOptions& options, std::chrono::milliseconds timeout) {
   const std::uint64_t seq = requestCycle(options);
-  if (seq == 0) {
-    CycleOutcome out;
-    out.status = {grpc::StatusCode::UNAVAILABLE, {}, "the stream has ended"};
-    if (auto end = ended()) out.status.message += ": " + end->toString();
-    return out;
-  }
+  if (seq == 0) return endedOutcome();
   return waitFor(seq, timeout);
 }
 

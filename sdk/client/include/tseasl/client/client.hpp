@@ -72,8 +72,8 @@ class Session {
                      std::chrono::milliseconds timeout = std::chrono::seconds(60));
   /// Requests a cycle without waiting; returns its sequence number (0 when the stream ended).
   std::uint64_t requestCycle(const CycleOptions& options = {});
-  /// One planning cycle's messages in one go: the patch (if any) and the state are sent with the
-  /// cycle request in one flush (gRPC's buffer hint), then the result is awaited.
+  /// One planning cycle in one message: the patch (if any) and the state travel inside the cycle
+  /// request (CycleRequest.patch / .state), then the result is awaited.
   CycleOutcome cycleWith(const MapPatch* patch, const RobotState& state, const CycleOptions& options = {},
                          std::chrono::milliseconds timeout = std::chrono::seconds(60));
   /// The next server message (result or error) after the hello, or nullopt at the timeout or the
@@ -98,6 +98,10 @@ class Session {
   void readLoop();
   CallStatus write(v1::ClientMessage& message, bool more_follow = false);
   void shutdownStream();
+  static void fillCycleRequest(const CycleOptions& options, v1::CycleRequest& request);
+  /// Keeps the client's copy of the map (resent on reconnect) as the server's; mutex_ held.
+  void rememberPatchLocked(const MapPatch& patch);
+  CycleOutcome endedOutcome();
 
   std::shared_ptr<v1::Planner::Stub> stub_;
   std::string robot_id_;
