@@ -47,11 +47,12 @@ void BM_RepairVersusPlan(benchmark::State& state) {
       scenarios.push_back({q, r.trajectory, withTree(*base, r.trajectory, 0.5, 0.5)});
     }
   }
-  std::vector<double> plan_ms, repair_ms, duration_ratio;
+  std::vector<double> plan_ms, repair_ms, duration_ratio, repair_expansions;
   std::size_t repaired = 0, repaired_free = 0, blocked = 0;
   for (auto _ : state) {
     plan_ms.clear();
     repair_ms.clear();
+    repair_expansions.clear();
     duration_ratio.clear();
     repaired = repaired_free = blocked = 0;
     for (const auto& sc : scenarios) {
@@ -67,6 +68,7 @@ void BM_RepairVersusPlan(benchmark::State& state) {
       if (!k.context->repair({map, sc.previous, 0.0, {}}, {}, rep).ok()) continue;
       plan_ms.push_back(plan.planning_ms);
       repair_ms.push_back(rep.planning_ms);
+      repair_expansions.push_back(static_cast<double>(rep.expansions));
       if (!rep.found) continue;
       ++repaired;
       PathEvaluation check;
@@ -79,6 +81,7 @@ void BM_RepairVersusPlan(benchmark::State& state) {
   state.counters["repaired"] = static_cast<double>(repaired);
   state.counters["repaired_collision_free"] = static_cast<double>(repaired_free);
   state.counters["median_plan_ms"] = median(plan_ms);
+  state.counters["median_repair_expansions"] = median(repair_expansions);
   state.counters["median_repair_ms"] = median(repair_ms);
   state.counters["repair_over_plan_time"] = median(repair_ms) / std::max(1e-9, median(plan_ms));
   state.counters["median_repaired_over_planned_duration"] = median(duration_ratio);

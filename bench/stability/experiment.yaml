@@ -14,6 +14,7 @@ robots:
     min_turning_radius: 2.0
     max_yaw_rate: 4.0
     min_terrain_speed: 0.25
+    footprint_padding: 0.1    # m on every side, for tracking error (the sim checks the bare footprint)
 search_spaces:
   keasl:
     plugin: keasl

@@ -35,7 +35,7 @@ struct Options {
       "keasl_baseline", "tseasl_0.95", "tseasl_0.96",  "tseasl_0.97",
       "tseasl_0.98",    "tseasl_0.99", "tseasl_0.999", "tseasl_distance_threshold",
       "tseasl_adaptive"};
-  int worlds = 42;
+  int worlds = 46;
   std::uint64_t first_seed = 1;
   int min_cycles = 1747;
   std::uint64_t max_expansions = 150000;

@@ -24,6 +24,7 @@ robots:
     min_turning_radius: 2.0   # m
     max_yaw_rate: 4.0         # rad/s
     min_terrain_speed: 0.25   # m/s at the highest traversal cost
+    footprint_padding: 0.1    # m on every side, for tracking error; a robot inside it may still start
 
 search_spaces:
   keasl:

@@ -277,6 +277,28 @@ TEST_P(ArbiterConformance, RejectsUnknownParameters) {
   EXPECT_NE(st.message.find("unknown parameter 'alfa'"), std::string::npos) << st.message;
 }
 
+/// The arbiters that repair t_prev' (passthrough always publishes t_now).
+class RepairingArbiter : public ArbiterConformance {};
+
+TEST_P(RepairingArbiter, AcceptsTheRepairParametersItsReadmeLists) {
+  auto arbiter = loader_->createArbiter(GetParam());
+  const auto ok = arbiter->configure({{"repair_when_free", true},
+                                      {"repair_station_spacing", 3.0},
+                                      {"repair_lateral_range", 4.0},
+                                      {"repair_lateral_step", 0.2},
+                                      {"repair_deviation_weight", 0.2},
+                                      {"repair_approach_distance", 8.0},
+                                      {"repair_rejoin_distance", 6.0}});
+  EXPECT_TRUE(ok.ok()) << ok.toString();
+  auto again = loader_->createArbiter(GetParam());
+  const auto bad = again->configure({{"repair_lateral_range", -1.0}});
+  EXPECT_EQ(bad.code, plugin::StatusCode::kInvalidArgument);
+  EXPECT_NE(bad.message.find("repair_lateral_range"), std::string::npos) << bad.message;
+}
+
+INSTANTIATE_TEST_SUITE_P(Plugins, RepairingArbiter,
+                         ::testing::Values("tseasl_alpha", "distance_threshold", "adaptive_alpha"));
+
 INSTANTIATE_TEST_SUITE_P(Plugins, ArbiterConformance,
                          ::testing::Values("passthrough", "tseasl_alpha", "distance_threshold",
                                            "adaptive_alpha"));

@@ -1,6 +1,7 @@
 // KEASL's own properties, loaded from its .so: exact start, terrain awareness, and adaptation
 // finding a route the plain lattice at the same spacing cannot take.
 #include "test_support.hpp"
+#include "tseasl/core/evaluation.hpp"
 #include "tseasl/core/forest.hpp"
 #include "tseasl/host/plugin_loader.hpp"
 
@@ -20,9 +21,10 @@ class Keasl : public ::testing::Test {
     loader_ = std::make_unique<host::PluginLoader>(std::vector<std::filesystem::path>{test::pluginDir()});
   }
   std::shared_ptr<plugin::SearchContext> context(const std::string& type,
-                                                 const plugin::ParameterMap& params = {}) {
+                                                 const plugin::ParameterMap& params = {},
+                                                 const RobotModel& robot = RobotModel::warthog()) {
     auto space = loader_->createSearchSpace(type);
-    const auto st = space->configure(RobotModel::warthog(), params);
+    const auto st = space->configure(robot, params);
     EXPECT_TRUE(st.ok()) << st.toString();
     return host::makeContext(space);
   }
@@ -53,6 +55,34 @@ TEST_F(Keasl, TrajectoryStartsExactlyAtTheRobotsPose) {
     EXPECT_NEAR(r.trajectory.front().v, 0.7, 1e-9);
     for (const auto& p : r.trajectory.points) EXPECT_LE(std::abs(p.kappa), 0.5 + 1e-9);
   }
+}
+
+TEST_F(Keasl, ARobotInsideItsPaddingLeavesItAndKeepsThePaddingAfterwards) {
+  RobotModel padded = RobotModel::warthog();
+  padded.padFootprint(0.2);
+  auto ctx = context("keasl", {}, padded);
+  CostMap map = test::emptyMap(300, 200, 0.1);
+  test::fillBox(map, 5.8, 10.76, 6.2, 11.4, cost::kLethal);  // 0.1 m beside the body's left side
+  const RobotState start{{6.0, 10.0, 0.0}, 0.0};
+  auto shared = std::make_shared<const CostMap>(map);
+  const CollisionChecker checker(shared, padded, UnknownCellPolicy{});
+  ASSERT_TRUE(checker.inCollision(start.pose));
+  ASSERT_FALSE(checker.bodyInCollision(start.pose));
+  const PlanResult r = plan(*ctx, map, start, {25.0, 10.0, 0.0});
+  ASSERT_TRUE(r.found);
+  EXPECT_TRUE(evaluatePath(r.trajectory, 0.0, checker).collision_free);
+  bool left = false;
+  for (const auto& p : r.trajectory.points) {
+    EXPECT_FALSE(checker.bodyInCollision(p.pose()));
+    left = left || !checker.inCollision(p.pose());
+    if (left) EXPECT_FALSE(checker.inCollision(p.pose())) << "back inside the margin at x = " << p.x;
+  }
+  EXPECT_TRUE(left);
+  // A body that touches is still refused.
+  test::fillBox(map, 5.8, 10.6, 6.2, 11.4, cost::kLethal);
+  PlanResult refused;
+  const auto st = ctx->plan({std::make_shared<const CostMap>(map), start, {25.0, 10.0, 0.0}, false}, {}, refused);
+  EXPECT_EQ(st.code, plugin::StatusCode::kInvalidArgument);
 }
 
 TEST_F(Keasl, SlowTerrainAcrossTheRouteMakesItSlowerAndNeverFaster) {

@@ -71,6 +71,29 @@ TEST_P(Repair, BendsAroundANewObstacleAndLeavesTheRestInPlace) {
   EXPECT_LT(r.cost, open.duration * 1.1);
 }
 
+TEST_P(Repair, SearchesOnlyTheWindowAroundTheCollisionAndKeepsTheRest) {
+  CostMap map = test::emptyMap(200, 100, 0.2);
+  test::fillBox(map, 19.7, 9.7, 20.3, 10.3, cost::kLethal);
+  auto shared = std::make_shared<const CostMap>(map);
+  const Trajectory reference = straight(3.0, 37.0, 10.0);
+  RepairOptions near;
+  near.rejoin_distance = 4.0;
+  RepairOptions whole;
+  whole.rejoin_distance = 500.0;
+  plugin::PlanResult a, b;
+  ASSERT_TRUE(search_->repair({shared, reference, 1.0, near}, {}, a).ok());
+  ASSERT_TRUE(search_->repair({shared, reference, 1.0, whole}, {}, b).ok());
+  ASSERT_TRUE(a.found);
+  ASSERT_TRUE(b.found);
+  // The reference collides for x in ~[18.9, 21.1] (the footprint reaches 0.76 m ahead and
+  // behind): before 18.9 - 12 (approach_distance) and after 21.1 + 4 it is kept as it was.
+  for (const auto& p : a.trajectory.points) {
+    if (p.x > 25.6 || p.x < 6.6) EXPECT_NEAR(p.y, 10.0, 1e-9) << "x = " << p.x;
+  }
+  EXPECT_NEAR(a.trajectory.back().x, 37.0, 1e-6);
+  EXPECT_NEAR(a.cost, b.cost, 0.02 * b.cost);
+}
+
 TEST_P(Repair, FailsWhenNoLateralShiftGetsThrough) {
   CostMap map = test::emptyMap(200, 100, 0.2);
   test::fillBox(map, 19.0, 0.0, 21.0, 20.0, cost::kLethal);  // a wall across the map

@@ -44,6 +44,28 @@ profiles:
   EXPECT_EQ(c.profiles.at("default").search_space, "lattice");
 }
 
+TEST(Config, FootprintPaddingGrowsTheCheckedFootprintAndKeepsTheBody) {
+  std::vector<std::string> errors;
+  const Config c = parse(R"(
+robots:
+  padded: {footprint_padding: 0.1, footprint: [[0.5, 0.4], [0.5, -0.4], [-0.5, -0.4], [-0.5, 0.4]]}
+  bad: {footprint_padding: -0.2}
+)",
+                         errors);
+  ASSERT_EQ(errors.size(), 1U);
+  EXPECT_TRUE(mentions(errors, "robots.bad.footprint_padding: must be between 0 and 1 m")) << errors.front();
+  const RobotModel& r = c.robots.at("padded");
+  EXPECT_DOUBLE_EQ(r.footprint_padding, 0.1);
+  ASSERT_EQ(r.footprint.size(), 4U);
+  EXPECT_NEAR(r.footprint[0].x(), 0.6, 1e-12);
+  EXPECT_NEAR(r.footprint[0].y(), 0.5, 1e-12);
+  EXPECT_NEAR(r.footprint[2].x(), -0.6, 1e-12);
+  EXPECT_NEAR(r.footprint[2].y(), -0.5, 1e-12);
+  const auto body = r.bodyFootprint();
+  EXPECT_NEAR(body[1].x(), 0.5, 1e-12);
+  EXPECT_NEAR(body[1].y(), -0.4, 1e-12);
+}
+
 TEST(Config, NamesEveryProblemWithItsKeyPath) {
   std::vector<std::string> errors;
   (void)parse(R"(

@@ -151,6 +151,48 @@ TEST(Evaluation, FindsTheFirstCollidingSample) {
   EXPECT_TRUE(evaluatePath(Trajectory::fromPoses(clear), 0.0, checker).collision_free);
 }
 
+TEST(RobotModel, OffsetPolygonMovesEveryEdgeWhateverTheWinding) {
+  const std::vector<Vec2> ccw{{1, 0}, {0, 1}, {-1, 0}, {0, -1}};  // a diamond
+  const std::vector<Vec2> cw(ccw.rbegin(), ccw.rend());
+  for (const auto* poly : {&ccw, &cw}) {
+    const auto grown = offsetConvexPolygon(*poly, 0.1);
+    for (std::size_t k = 0; k < poly->size(); ++k) {
+      // Diamond vertices move along their diagonal by 0.1 / cos(45 deg).
+      EXPECT_NEAR((grown[k] - (*poly)[k]).norm(), 0.1 * std::numbers::sqrt2, 1e-12);
+      EXPECT_GT(grown[k].norm(), (*poly)[k].norm());
+    }
+    const auto back = offsetConvexPolygon(grown, -0.1);
+    for (std::size_t k = 0; k < poly->size(); ++k) EXPECT_NEAR((back[k] - (*poly)[k]).norm(), 0.0, 1e-12);
+  }
+}
+
+TEST(Evaluation, APathMayLeaveThePaddingItStartsInButNotReEnterIt) {
+  // A tree 0.15 m beside the body: inside the 0.2 m padding, clear of the body.
+  CostMap map = test::emptyMap(300, 200, 0.05);
+  test::fillBox(map, 4.0, 4.84, 4.4, 5.2, cost::kLethal);  // the body's left side is at y = 4.69
+  auto shared = std::make_shared<const CostMap>(map);
+  RobotModel robot = RobotModel::warthog();
+  robot.padFootprint(0.2);
+  const CollisionChecker checker(shared, robot, UnknownCellPolicy{});
+  const Pose2 start{4.2, 4.0, 0.0};
+  EXPECT_TRUE(checker.inCollision(start));
+  EXPECT_FALSE(checker.bodyInCollision(start));
+  // Driving on, the robot leaves the margin: the path is usable.
+  std::vector<Pose2> away;
+  for (int k = 0; k <= 80; ++k) away.push_back({4.2 + k * 0.1, 4.0, 0.0});
+  EXPECT_TRUE(evaluatePath(Trajectory::fromPoses(away), 0.0, checker).collision_free);
+  // Coming back past the same tree after leaving the margin is a collision.
+  std::vector<Pose2> back = away;
+  for (int k = 1; k <= 80; ++k) back.push_back({12.2 - k * 0.1, 4.0, 0.0});
+  const PathEvaluation e = evaluatePath(Trajectory::fromPoses(back), 0.0, checker);
+  EXPECT_FALSE(e.collision_free);
+  EXPECT_GT(e.first_collision, 81);
+  // Without padding the same checks are the body's.
+  const CollisionChecker bare(shared, RobotModel::warthog(), UnknownCellPolicy{});
+  EXPECT_FALSE(bare.inCollision(start));
+  EXPECT_TRUE(evaluatePath(Trajectory::fromPoses(back), 0.0, bare).collision_free);
+}
+
 TEST(Mhd, APieceOfThePreviousTrajectoryScoresExactlyZero) {
   std::vector<Pose2> poses;
   for (int k = 0; k <= 100; ++k) poses.push_back({k * 0.37, 2.0 * std::sin(k * 0.1), 0.0});

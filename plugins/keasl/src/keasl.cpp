@@ -323,10 +323,11 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
         auto poses = connect(from, to, robot.maxCurvature(), r, &length);
         if (poses.empty()) continue;
         bool clear = true;
+        MarginExit margin(data.checker());
         for (auto& p : poses) {
           p.pose.x += origin.x();
           p.pose.y += origin.y();
-          clear = clear && !data.checker().inCollision(p.pose);
+          clear = clear && !margin.blocked(p.pose);
         }
         if (!clear) continue;
         // Time it with the same forward / backward pass as library edges.

@@ -9,31 +9,93 @@ namespace tseasl {
 
 CollisionChecker::CollisionChecker(std::shared_ptr<const CostMap> map, const RobotModel& robot,
                                    UnknownCellPolicy policy)
-    : map_(std::move(map)), robot_(robot), policy_(policy), distance_(*map_, policy) {
+    : map_(std::move(map)), robot_(robot), policy_(policy), distance_(*map_, policy), body_(robot.bodyFootprint()) {
   const double r = map_->resolution();
   // Distances are measured between cell centres; a pose is anywhere inside its cell.
   surely_free_ = robot_.circumscribedRadius() + std::numbers::sqrt2 * r;
   surely_colliding_ = robot_.inscribedRadius() - std::numbers::sqrt2 * 0.5 * r;
+  RobotModel body = robot_;
+  body.footprint = body_;
+  body_surely_free_ = body.circumscribedRadius() + std::numbers::sqrt2 * r;
+  body_surely_colliding_ = body.inscribedRadius() - std::numbers::sqrt2 * 0.5 * r;
+  cover_ = coverOf(robot_.footprint);
+  body_cover_ = coverOf(body_);
+}
+
+CollisionChecker::Cover CollisionChecker::coverOf(const std::vector<Vec2>& polygon) {
+  // Split the bounding box along its longer side into near-square pieces, one circle each.
+  Cover cover;
+  if (polygon.empty()) return cover;
+  double x0 = polygon.front().x(), x1 = x0, y0 = polygon.front().y(), y1 = y0;
+  for (const auto& p : polygon) {
+    x0 = std::min(x0, p.x());
+    x1 = std::max(x1, p.x());
+    y0 = std::min(y0, p.y());
+    y1 = std::max(y1, p.y());
+  }
+  const bool along_x = x1 - x0 >= y1 - y0;
+  const double length = along_x ? x1 - x0 : y1 - y0;
+  const double width = along_x ? y1 - y0 : x1 - x0;
+  const int pieces = std::clamp(static_cast<int>(std::ceil(length / std::max(width, 1e-6))), 1, 4);
+  const double piece = length / pieces;
+  cover.radius = std::hypot(0.5 * piece, 0.5 * width);
+  for (int k = 0; k < pieces; ++k) {
+    const double along = (along_x ? x0 : y0) + (k + 0.5) * piece;
+    const double across = along_x ? 0.5 * (y0 + y1) : 0.5 * (x0 + x1);
+    cover.centres.push_back(along_x ? Vec2(along, across) : Vec2(across, along));
+  }
+  return cover;
+}
+
+bool CollisionChecker::coveredFree(const Cover& cover, const Pose2& pose) const {
+  const double r = map_->resolution();
+  const double need = cover.radius + std::numbers::sqrt2 * r;  // as surely_free_, per circle
+  const double c = std::cos(pose.yaw);
+  const double s = std::sin(pose.yaw);
+  for (const auto& o : cover.centres) {
+    const double x = pose.x + c * o.x() - s * o.y();
+    const double y = pose.y + s * o.x() + c * o.y();
+    const CellIndex cell = map_->worldToCell(x, y);
+    // The circle must lie inside the map: cells beyond it count as collisions.
+    if (cell.i * r < need || cell.j * r < need || (map_->width() - 1 - cell.i) * r < need ||
+        (map_->height() - 1 - cell.j) * r < need) {
+      return false;
+    }
+    if (distance_.at(cell.i, cell.j) < need) return false;
+  }
+  return true;
 }
 
 bool CollisionChecker::inCollision(const Pose2& pose) const {
+  return polygonInCollision(robot_.footprint, cover_, surely_free_, surely_colliding_, pose);
+}
+
+bool CollisionChecker::bodyInCollision(const Pose2& pose) const {
+  if (robot_.footprint_padding <= 0.0) return inCollision(pose);
+  return polygonInCollision(body_, body_cover_, body_surely_free_, body_surely_colliding_, pose);
+}
+
+bool CollisionChecker::polygonInCollision(const std::vector<Vec2>& polygon, const Cover& cover,
+                                          double surely_free, double surely_colliding,
+                                          const Pose2& pose) const {
   const CellIndex c = map_->worldToCell(pose.x, pose.y);
   if (!map_->inBounds(c.i, c.j)) return true;
   const double d = distance_.at(c.i, c.j);
-  if (d < surely_colliding_) return true;
-  const double rc = robot_.circumscribedRadius() + std::numbers::sqrt2 * map_->resolution();
+  if (d < surely_colliding) return true;
+  const double rc = surely_free;
   const bool near_edge = c.i * map_->resolution() < rc || c.j * map_->resolution() < rc ||
                          (map_->width() - 1 - c.i) * map_->resolution() < rc ||
                          (map_->height() - 1 - c.j) * map_->resolution() < rc;
-  if (d >= surely_free_ && !near_edge) return false;
+  if (d >= surely_free && !near_edge) return false;
+  if (cover.centres.size() > 1 && coveredFree(cover, pose)) return false;
   const Vec2 centre = map_->cellCenter(c.i, c.j);
-  for (const auto& off : footprintCells(
-           robot_.footprint, {pose.x - centre.x(), pose.y - centre.y(), pose.yaw}, map_->resolution())) {
-    const int i = c.i + off.i;
-    const int j = c.j + off.j;
-    if (!map_->inBounds(i, j) || blocking(i, j)) return true;
-  }
-  return false;
+  // Visits the cells in place (no list to build) and stops at the first blocking one.
+  return visitFootprintCells(polygon, {pose.x - centre.x(), pose.y - centre.y(), pose.yaw}, map_->resolution(),
+                             [&](int di, int dj) {
+                               const int i = c.i + di;
+                               const int j = c.j + dj;
+                               return !map_->inBounds(i, j) || blocking(i, j);
+                             });
 }
 
 double applyVelocityProfile(Trajectory& traj, const std::vector<double>& caps, double v_start, double v_end,
@@ -88,8 +150,9 @@ PathEvaluation evaluatePath(const Trajectory& path, double start_speed, const Co
     dense = path.points[k].s - path.points[k - 1].s <= max_sample_step + 1e-9;
   }
   out.trajectory = dense ? path : path.resampled(max_sample_step);
+  MarginExit margin(checker);
   for (std::size_t k = 0; k < out.trajectory.size(); ++k) {
-    if (checker.inCollision(out.trajectory.points[k].pose())) {
+    if (margin.blocked(out.trajectory.points[k].pose())) {
       out.collision_free = false;
       out.first_collision = static_cast<int>(k);
       break;

@@ -34,6 +34,9 @@ std::string RobotModel::validate() const {
   positive(min_turning_radius, "min_turning_radius");
   positive(max_yaw_rate, "max_yaw_rate");
   positive(min_terrain_speed, "min_terrain_speed");
+  if (out.str().empty() && !(footprint_padding >= 0.0 && footprint_padding <= 1.0)) {
+    out << "footprint_padding must be between 0 and 1 m, got " << footprint_padding;
+  }
   if (out.str().empty() && min_terrain_speed > max_speed) {
     out << "min_terrain_speed (" << min_terrain_speed << ") must not exceed max_speed (" << max_speed << ")";
   }
@@ -80,6 +83,49 @@ double RobotModel::curvatureSpeedCap(double kappa) const {
   const double k = std::abs(kappa);
   if (k < 1e-9) return max_speed;
   return std::min(max_speed, std::sqrt(max_lateral_accel / k));
+}
+
+std::vector<Vec2> RobotModel::bodyFootprint() const {
+  return footprint_padding > 0.0 ? offsetConvexPolygon(footprint, -footprint_padding) : footprint;
+}
+
+void RobotModel::padFootprint(double padding) {
+  footprint = offsetConvexPolygon(footprint, padding);
+  footprint_padding += padding;
+}
+
+std::vector<Vec2> offsetConvexPolygon(const std::vector<Vec2>& polygon, double distance) {
+  const std::size_t n = polygon.size();
+  if (n < 3 || distance == 0.0) return polygon;
+  double area2 = 0.0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2& a = polygon[k];
+    const Vec2& b = polygon[(k + 1) % n];
+    area2 += a.x() * b.y() - b.x() * a.y();
+  }
+  const double outward = area2 > 0.0 ? 1.0 : -1.0;  // counter-clockwise: the right-hand normal
+  // Edge k's line moved along its outward normal; vertex k joins the lines of edges k-1 and k.
+  std::vector<Vec2> point(n), dir(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec2 d = (polygon[(k + 1) % n] - polygon[k]).normalized();
+    dir[k] = d;
+    point[k] = polygon[k] + outward * distance * Vec2(d.y(), -d.x());
+  }
+  std::vector<Vec2> out(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t prev = (k + n - 1) % n;
+    const Vec2& d0 = dir[prev];
+    const Vec2& d1 = dir[k];
+    const double cross = d0.x() * d1.y() - d0.y() * d1.x();
+    if (std::abs(cross) < 1e-12) {
+      out[k] = point[k];  // collinear edges: the shifted vertex
+      continue;
+    }
+    const Vec2 w = point[k] - point[prev];
+    const double t = (w.x() * d1.y() - w.y() * d1.x()) / cross;
+    out[k] = point[prev] + t * d0;
+  }
+  return out;
 }
 
 bool pointInPolygon(const std::vector<Vec2>& polygon, const Vec2& p) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <unordered_map>
 
@@ -19,6 +20,10 @@ std::string RepairOptions::validate() const {
     out << "max_lateral_rate must be positive, got " << max_lateral_rate;
   } else if (!(deviation_weight >= 0.0)) {
     out << "deviation_weight must not be negative, got " << deviation_weight;
+  } else if (!(rejoin_distance >= 0.0)) {
+    out << "rejoin_distance must not be negative, got " << rejoin_distance;
+  } else if (!(approach_distance >= 0.0)) {
+    out << "approach_distance must not be negative, got " << approach_distance;
   }
   return out.str();
 }
@@ -34,7 +39,11 @@ struct Reference {
   double h = 0.1;
 };
 
-Reference sampleReference(const Trajectory& reference, double station_spacing, double h) {
+/// Samples the reference every ~h metres; stations every `station_spacing` over the window from
+/// `approach` metres before its first colliding sample to `rejoin` metres past its last one (the
+/// whole reference when none collides).
+Reference sampleReference(const Trajectory& reference, const CollisionChecker& checker,
+                          double station_spacing, double approach, double rejoin, double h) {
   Reference ref;
   ref.h = h;
   const double length = reference.length();
@@ -43,10 +52,24 @@ Reference sampleReference(const Trajectory& reference, double station_spacing, d
   ref.h = step;
   for (std::size_t i = 0; i <= n; ++i)
     ref.samples.push_back(reference.interpolateAtArcLength(static_cast<double>(i) * step));
+  std::size_t first_collision = n + 1;
+  std::size_t last_collision = 0;
+  MarginExit margin(checker);
+  for (std::size_t i = 0; i <= n; ++i) {
+    if (margin.blocked(ref.samples[i].pose())) {
+      first_collision = std::min(first_collision, i);
+      last_collision = i;
+    }
+  }
+  const bool collides = first_collision <= n;
+  const auto samples = [step](double metres) { return static_cast<std::size_t>(std::ceil(metres / step)); };
+  const std::size_t begin =
+      collides && first_collision > samples(approach) ? first_collision - samples(approach) : 0;
+  const std::size_t end = collides ? std::min(n, last_collision + samples(rejoin)) : n;
   const auto per_station =
       std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(station_spacing / step)));
-  for (std::size_t i = 0; i < n; i += per_station) ref.stations.push_back(i);
-  if (ref.stations.empty() || ref.stations.back() != n) ref.stations.push_back(n);
+  for (std::size_t i = begin; i < end; i += per_station) ref.stations.push_back(i);
+  if (ref.stations.empty() || ref.stations.back() != end) ref.stations.push_back(end);
   for (std::size_t k = 0; k < ref.stations.size(); ++k) {
     const std::size_t end = ref.stations[std::min(k + 2, ref.stations.size() - 1)];
     double m = 0.0;
@@ -82,8 +105,7 @@ class RepairGraph {
     return ref_.stations.size() * static_cast<std::size_t>(lateralCount());
   }
   [[nodiscard]] double heuristic(std::uint32_t s) const {
-    const double remaining =
-        static_cast<double>(ref_.samples.size() - 1 - ref_.stations[station(s)]) * ref_.h;
+    const double remaining = static_cast<double>(ref_.stations.back() - ref_.stations[station(s)]) * ref_.h;
     return remaining / checker_.robot().max_speed;
   }
   [[nodiscard]] bool isGoal(std::uint32_t s) const {
@@ -135,6 +157,10 @@ class RepairGraph {
     double prev_yaw = 0.0;
     std::vector<TrajectoryPoint> pts;
     pts.reserve(ib - ia + 1);
+    // From the robot's projection (the reference's first sample) the path may start inside the
+    // padding.
+    std::optional<MarginExit> margin;
+    if (ia == 0) margin.emplace(checker_);
     for (std::size_t i = ia; i <= ib; ++i) {
       const auto& r = ref_.samples[i];
       const double t = static_cast<double>(i - ia) / static_cast<double>(ib - ia);
@@ -150,7 +176,9 @@ class RepairGraph {
         p.kappa = normalizeAngle(p.yaw - prev_yaw) / ds;
         if (i > ia + 1 && std::abs(p.kappa) > robot.maxCurvature() * 1.05)
           return std::numeric_limits<double>::infinity();
-        if (checker_.inCollision({p.x, p.y, p.yaw})) return std::numeric_limits<double>::infinity();
+        const Pose2 pose{p.x, p.y, p.yaw};
+        if (margin ? margin->blocked(pose) : checker_.inCollision(pose))
+          return std::numeric_limits<double>::infinity();
         const CellIndex c = map.worldToCell(p.x, p.y);
         const double v = std::min(robot.curvatureSpeedCap(p.kappa),
                                   robot.terrainSpeed(map.at(c.i, c.j), checker_.policy()));
@@ -183,22 +211,26 @@ RepairOutcome repairAlongReference(const Trajectory& reference, const CollisionC
                                    const RepairOptions& options, const StopCondition& stop) {
   RepairOutcome out;
   if (reference.size() < 2 || reference.length() < 1e-6) return out;
-  const Reference ref = sampleReference(reference, options.station_spacing, checker.map().resolution() * 0.5);
+  const Reference ref = sampleReference(reference, checker, options.station_spacing, options.approach_distance,
+                                        options.rejoin_distance, checker.map().resolution() * 0.5);
   if (ref.stations.size() < 2) return out;
   RepairGraph graph(ref, checker, options);
   AraStar ara;
   out.search = ara.search(graph, graph.start(), options.search, stop);
   if (!out.search.found) return out;
-  std::vector<TrajectoryPoint> pts;
-  TrajectoryPoint first = ref.samples.front();
-  first.v = first.t = 0.0;
-  pts.push_back(first);
+  // Before the window the reference is kept as it is.
+  std::vector<TrajectoryPoint> pts(ref.samples.begin(),
+                                   ref.samples.begin() + static_cast<std::ptrdiff_t>(ref.stations.front()) + 1);
+  pts.front().v = pts.front().t = 0.0;
   for (std::size_t k = 0; k + 1 < out.search.path.size(); ++k) {
     const auto a = out.search.path[k];
     const auto b = out.search.path[k + 1];
     (void)graph.edgeCost(graph.station(a), graph.station(b), graph.offset(graph.lateral(a)),
                          graph.offset(graph.lateral(b)), &pts);
   }
+  // Past the window the reference is kept as it is.
+  pts.insert(pts.end(), ref.samples.begin() + static_cast<std::ptrdiff_t>(ref.stations.back()) + 1,
+             ref.samples.end());
   out.path = Trajectory(std::move(pts));
   out.path.recomputeArcLength();
   // Headings of the mapped samples are chord directions; recompute curvature on arc length.

@@ -173,6 +173,37 @@ std::vector<ParameterDescription> alphaParameterDescriptions() {
        0.01,
        5.0,
        {}},
+      {"repair_when_free",
+       T::kBool,
+       false,
+       "also repair a collision-free t_prev' and keep the repair when cheaper (the paper: off)",
+       {},
+       {},
+       {}},
+      {"repair_station_spacing", T::kDouble, 2.0, "metres between the repair's stations", 0.2, 50.0, {}},
+      {"repair_lateral_range", T::kDouble, 3.0, "largest lateral offset (m) either side", 0.0, 50.0, {}},
+      {"repair_lateral_step", T::kDouble, 0.25, "metres between lateral offsets", 0.02, 10.0, {}},
+      {"repair_deviation_weight",
+       T::kDouble,
+       0.1,
+       "s per m of offset per m travelled (keeps unaffected parts in place)",
+       0.0,
+       10.0,
+       {}},
+      {"repair_approach_distance",
+       T::kDouble,
+       12.0,
+       "metres before t_prev''s first collision from which the repair may leave it; what comes before is kept",
+       0.0,
+       500.0,
+       {}},
+      {"repair_rejoin_distance",
+       T::kDouble,
+       10.0,
+       "metres past the last collision by which the repair is back on t_prev'; the rest of t_prev' is kept as it is",
+       0.0,
+       500.0,
+       {}},
   };
 }
 
@@ -245,6 +276,8 @@ ArbitrationOptions parseArbitrationOptions(const ResolvedParameters& v) {
   o.repair.lateral_range = get("repair_lateral_range", o.repair.lateral_range);
   o.repair.lateral_step = get("repair_lateral_step", o.repair.lateral_step);
   o.repair.deviation_weight = get("repair_deviation_weight", o.repair.deviation_weight);
+  o.repair.rejoin_distance = get("repair_rejoin_distance", o.repair.rejoin_distance);
+  o.repair.approach_distance = get("repair_approach_distance", o.repair.approach_distance);
   if (const auto it = values.find("repair_when_free"); it != values.end())
     o.repair_when_free = std::get<bool>(it->second);
   if (values.contains("alpha_open")) {

@@ -123,7 +123,7 @@ RobotModel parseRobot(const YAML::Node& node, const std::string& path, std::vect
   }
   checkKeys(node,
             {"footprint", "max_speed", "max_accel", "max_decel", "max_lateral_accel", "min_turning_radius",
-             "max_yaw_rate", "min_terrain_speed"},
+             "max_yaw_rate", "min_terrain_speed", "footprint_padding"},
             path, errors);
   if (const auto fp = node["footprint"]) {
     std::vector<Vec2> points;
@@ -151,7 +151,15 @@ RobotModel parseRobot(const YAML::Node& node, const std::string& path, std::vect
   readDouble(node["min_turning_radius"], path + ".min_turning_radius", robot.min_turning_radius, errors);
   readDouble(node["max_yaw_rate"], path + ".max_yaw_rate", robot.max_yaw_rate, errors);
   readDouble(node["min_terrain_speed"], path + ".min_terrain_speed", robot.min_terrain_speed, errors);
-  if (auto problem = robot.validate(); !problem.empty()) errors.push_back(path + ": " + problem);
+  double padding = 0.0;
+  readDouble(node["footprint_padding"], path + ".footprint_padding", padding, errors);
+  if (!(padding >= 0.0 && padding <= 1.0)) {
+    errors.push_back(path + ".footprint_padding: must be between 0 and 1 m, got " + std::to_string(padding));
+  } else if (auto problem = robot.validate(); !problem.empty()) {
+    errors.push_back(path + ": " + problem);
+  } else {
+    robot.padFootprint(padding);  // the body is valid; every check uses it padded
+  }
   return robot;
 }
 

@@ -35,7 +35,8 @@ Status validateConfiguration(const RobotModel& robot, const std::vector<Paramete
 
 Status checkStartAndGoalFree(const CollisionChecker& checker, const PlanRequest& request,
                              const std::string& operation) {
-  if (checker.inCollision(request.start.pose)) {
+  // The robot may be inside its footprint padding (it may leave it); its body may not collide.
+  if (checker.bodyInCollision(request.start.pose)) {
     return invalidArgument(operation + ": start " + describePose(request.start.pose) + " is in collision");
   }
   if (checker.inCollision(request.goal)) {

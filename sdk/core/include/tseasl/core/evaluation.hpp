@@ -20,6 +20,8 @@ class CollisionChecker {
   CollisionChecker(std::shared_ptr<const CostMap> map, const RobotModel& robot, UnknownCellPolicy policy);
 
   [[nodiscard]] bool inCollision(const Pose2& pose) const;
+  /// The same check for the robot's body (the footprint without its padding).
+  [[nodiscard]] bool bodyInCollision(const Pose2& pose) const;
   [[nodiscard]] const CostMap& map() const { return *map_; }
   [[nodiscard]] const std::shared_ptr<const CostMap>& mapPtr() const { return map_; }
   [[nodiscard]] const DistanceField& distanceField() const { return distance_; }
@@ -35,12 +37,50 @@ class CollisionChecker {
   }
 
  private:
+  /// Circles (body frame) whose union covers a polygon: tighter than its circumscribed circle
+  /// for long footprints, so that more poses near obstacles are proven free without rasterising.
+  struct Cover {
+    std::vector<Vec2> centres;
+    double radius = 0.0;
+  };
+  [[nodiscard]] static Cover coverOf(const std::vector<Vec2>& polygon);
+  [[nodiscard]] bool coveredFree(const Cover& cover, const Pose2& pose) const;
+  [[nodiscard]] bool polygonInCollision(const std::vector<Vec2>& polygon, const Cover& cover,
+                                        double surely_free, double surely_colliding, const Pose2& pose) const;
+
   std::shared_ptr<const CostMap> map_;
   RobotModel robot_;
   UnknownCellPolicy policy_;
   DistanceField distance_;
   double surely_free_ = 0.0;
   double surely_colliding_ = 0.0;
+  std::vector<Vec2> body_;
+  Cover cover_;
+  Cover body_cover_;
+  double body_surely_free_ = 0.0;
+  double body_surely_colliding_ = 0.0;
+};
+
+/// Checks the poses of a path in order, from where the robot is: a robot that starts inside its
+/// footprint padding (a newly seen obstacle within the margin) may leave it. Poses count as
+/// blocked when the padded footprint collides, except for the leading poses still inside the
+/// margin, for which only the body counts. Once a pose is clear of the margin, the padding applies
+/// to every later pose.
+class MarginExit {
+ public:
+  explicit MarginExit(const CollisionChecker& checker) : checker_(checker) {}
+  [[nodiscard]] bool blocked(const Pose2& pose) {
+    if (!leaving_) return checker_.inCollision(pose);
+    if (!checker_.inCollision(pose)) {
+      leaving_ = false;
+      return false;
+    }
+    return checker_.bodyInCollision(pose);
+  }
+
+ private:
+  const CollisionChecker& checker_;
+  bool leaving_ = true;
 };
 
 /// Forward-backward velocity profile over samples with arc length s and caps: starts at

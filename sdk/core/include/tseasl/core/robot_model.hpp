@@ -15,8 +15,13 @@ namespace tseasl {
 
 struct RobotModel {
   std::string name = "warthog";
-  /// Footprint polygon in the body frame (x forward, y left), metres, convex, any winding.
+  /// Footprint polygon in the body frame (x forward, y left), metres, convex, any winding: the
+  /// polygon every collision check uses, padding included (see footprint_padding).
   std::vector<Vec2> footprint;
+  /// Metres by which `footprint` exceeds the robot's body on every side: a margin for tracking
+  /// error (Nav2's footprint_padding). A robot inside its margin may still start, and a path from
+  /// there only has to leave the margin without touching with the body (see MarginExit).
+  double footprint_padding = 0.0;
   double max_speed = 2.0;           ///< m/s
   double max_accel = 1.0;           ///< m/s^2
   double max_decel = 2.0;           ///< m/s^2 (positive number)
@@ -38,6 +43,10 @@ struct RobotModel {
   /// Radius of the smallest circle about the origin containing the footprint.
   [[nodiscard]] double circumscribedRadius() const;
   [[nodiscard]] double maxCurvature() const { return 1.0 / min_turning_radius; }
+  /// The body: `footprint` without its padding.
+  [[nodiscard]] std::vector<Vec2> bodyFootprint() const;
+  /// Grows the footprint by `padding` metres on every side and records it in footprint_padding.
+  void padFootprint(double padding);
 
   /// Speed limit (m/s) on a cell of the given cost: 0 for lethal, the policy decides unknown.
   [[nodiscard]] double terrainSpeed(std::uint8_t cell, const UnknownCellPolicy& policy) const;
@@ -52,6 +61,9 @@ struct RobotModel {
 /// polygon or the polygon's outline passes through it (as costmap_2d rasterises footprints).
 [[nodiscard]] std::vector<CellIndex> footprintCells(const std::vector<Vec2>& footprint, const Pose2& pose,
                                                     double resolution);
+
+/// The convex polygon with every edge moved `distance` metres outwards (inwards when negative).
+[[nodiscard]] std::vector<Vec2> offsetConvexPolygon(const std::vector<Vec2>& polygon, double distance);
 
 /// True when point p is inside (or on) the convex polygon.
 [[nodiscard]] bool pointInPolygon(const std::vector<Vec2>& polygon, const Vec2& p);

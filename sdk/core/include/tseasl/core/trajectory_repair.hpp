@@ -6,7 +6,9 @@
 // quintic lateral transition (zero slope and curvature at both ends) mapped onto the reference;
 // edges over the curvature limit or in collision are rejected. Cost = duration at the speed caps
 // plus `deviation_weight` seconds per metre of lateral offset per metre travelled, so that the
-// parts away from the collision stay where they were. Start and end are on the reference.
+// parts away from the collision stay where they were. Start and end are on the reference; only
+// the window from `approach_distance` before the first collision to `rejoin_distance` past the
+// last one is searched, the rest of the reference is kept as it is.
 
 #include "tseasl/core/ara_star.hpp"
 #include "tseasl/core/evaluation.hpp"
@@ -22,6 +24,13 @@ struct RepairOptions {
   /// s per (m offset x m travelled). 0.1 keeps a repair around a 0.6 m tree within about 7-9 m of
   /// it at 0.15 % more duration than 0 (which bends the whole reference for a marginal gain).
   double deviation_weight = 0.1;
+  /// m past the reference's last colliding sample at which the repair must be back on it; the
+  /// rest of the reference is kept as it is and not searched (a collision-free reference is
+  /// searched whole).
+  double rejoin_distance = 10.0;
+  /// m before the reference's first colliding sample from which the repair may leave it; what
+  /// comes before is kept as it is and not searched. 12 m give room for a 3 m shift.
+  double approach_distance = 12.0;
   SearchOptions search{2.0, 0.5, 1.0, true};
   /// Empty string when usable, otherwise what is wrong (names the field).
   [[nodiscard]] std::string validate() const;
