@@ -75,7 +75,9 @@ TEST_F(Keasl, ARobotInsideItsPaddingLeavesItAndKeepsThePaddingAfterwards) {
   for (const auto& p : r.trajectory.points) {
     EXPECT_FALSE(checker.bodyInCollision(p.pose()));
     left = left || !checker.inCollision(p.pose());
-    if (left) EXPECT_FALSE(checker.inCollision(p.pose())) << "back inside the margin at x = " << p.x;
+    if (left) {
+      EXPECT_FALSE(checker.inCollision(p.pose())) << "back inside the margin at x = " << p.x;
+    }
   }
   EXPECT_TRUE(left);
   // A body that touches is still refused.

@@ -88,7 +88,9 @@ TEST_P(Repair, SearchesOnlyTheWindowAroundTheCollisionAndKeepsTheRest) {
   // The reference collides for x in ~[18.9, 21.1] (the footprint reaches 0.76 m ahead and
   // behind): before 18.9 - 12 (approach_distance) and after 21.1 + 4 it is kept as it was.
   for (const auto& p : a.trajectory.points) {
-    if (p.x > 25.6 || p.x < 6.6) EXPECT_NEAR(p.y, 10.0, 1e-9) << "x = " << p.x;
+    if (p.x > 25.6 || p.x < 6.6) {
+      EXPECT_NEAR(p.y, 10.0, 1e-9) << "x = " << p.x;
+    }
   }
   EXPECT_NEAR(a.trajectory.back().x, 37.0, 1e-6);
   EXPECT_NEAR(a.cost, b.cost, 0.02 * b.cost);
