@@ -61,12 +61,6 @@ std::optional<MessageError> Session::applyPatch(const v1::MapPatch& message, con
   return std::nullopt;
 }
 
-std::optional<MessageError> Session::applyState(const v1::RobotState& message, const std::string& field) {
-  if (!message.has_pose()) return MessageError{grpc::StatusCode::INVALID_ARGUMENT, field + ".pose", "is missing"};
-  state_ = api::fromMessage(message, field);
-  return std::nullopt;
-}
-
 std::optional<MessageError> Session::apply(const v1::ClientMessage& message) {
   return guarded([&]() -> std::optional<MessageError> {
     switch (message.payload_case()) {
@@ -75,7 +69,9 @@ std::optional<MessageError> Session::apply(const v1::ClientMessage& message) {
         ++map_version_;
         return std::nullopt;
       case v1::ClientMessage::kPatch: return applyPatch(message.patch(), "patch");
-      case v1::ClientMessage::kState: return applyState(message.state(), "state");
+      case v1::ClientMessage::kState:
+        state_ = api::fromMessage(message.state(), "state");  // names a missing pose too
+        return std::nullopt;
       case v1::ClientMessage::kGoal: {
         if (!message.goal().has_pose())
           return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "goal.pose", "is missing"};
@@ -102,11 +98,7 @@ std::optional<MessageError> Session::applyCycleInputs(const v1::CycleRequest& re
   return guarded([&]() -> std::optional<MessageError> {
     // The state is checked before the patch changes anything, so an error changes nothing.
     std::optional<RobotState> state;
-    if (request.has_state()) {
-      if (!request.state().has_pose())
-        return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "cycle.state.pose", "is missing"};
-      state = api::fromMessage(request.state(), "cycle.state");
-    }
+    if (request.has_state()) state = api::fromMessage(request.state(), "cycle.state");
     if (request.has_patch()) {
       if (auto err = applyPatch(request.patch(), "cycle.patch")) return err;
     }

@@ -69,7 +69,6 @@ class Session {
 
  private:
   std::optional<MessageError> applyPatch(const v1::MapPatch& message, const std::string& field);
-  std::optional<MessageError> applyState(const v1::RobotState& message, const std::string& field);
 
   std::string robot_id_;
   host::ResolvedProfile profile_;

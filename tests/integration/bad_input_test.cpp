@@ -107,7 +107,8 @@ std::vector<BadMessage> badMessages() {
     m.mutable_cycle()->mutable_patch()->set_height(2);
     m.mutable_cycle()->mutable_patch()->set_cells(std::string(40, '\0'));
     *m.mutable_cycle()->mutable_state() = stateMessage(4, 4, 0, 0).state();
-    cases.push_back({"cycle with a patch off the map", m, grpc::StatusCode::INVALID_ARGUMENT, "cycle.patch.width"});
+    cases.push_back(
+        {"cycle with a patch off the map", m, grpc::StatusCode::INVALID_ARGUMENT, "cycle.patch.width"});
   }
   cases.push_back({"empty message", v1::ClientMessage{}, grpc::StatusCode::INVALID_ARGUMENT, "payload"});
   return cases;

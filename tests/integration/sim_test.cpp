@@ -101,9 +101,9 @@ TEST(SimClosedLoop, ARobotReachesItsGoalThroughTheServerAndRendersItsCycles) {
 TEST(SimClosedLoop, AShortStabilityExperimentWritesTableCsvAndPlotsWhoseCountsAddUp) {
   const auto dir = scratchDir("stability");
   // Seeds 14 and 15: forests both profiles get through (the forward-only lattices stall in some).
-  const auto out =
-      run(binary("tseasl_stability").string() + " --profiles keasl_baseline,tseasl_0.95 --first-seed 14 --worlds 2 " +
-          "--size 100 --min-cycles 90 --out " + dir.string());
+  const auto out = run(binary("tseasl_stability").string() +
+                       " --profiles keasl_baseline,tseasl_0.95 --first-seed 14 --worlds 2 " +
+                       "--size 100 --min-cycles 90 --out " + dir.string());
   ASSERT_EQ(out.exit_code, 0) << out.output;
   for (const char* f : {"table.md", "table.json", "cycles.csv", "mhd_all_log.png", "mhd_above_0.2.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;

@@ -83,7 +83,8 @@ TEST_F(Keasl, ARobotInsideItsPaddingLeavesItAndKeepsThePaddingAfterwards) {
   // A body that touches is still refused.
   test::fillBox(map, 5.8, 10.6, 6.2, 11.4, cost::kLethal);
   PlanResult refused;
-  const auto st = ctx->plan({std::make_shared<const CostMap>(map), start, {25.0, 10.0, 0.0}, false}, {}, refused);
+  const auto st =
+      ctx->plan({std::make_shared<const CostMap>(map), start, {25.0, 10.0, 0.0}, false}, {}, refused);
   EXPECT_EQ(st.code, plugin::StatusCode::kInvalidArgument);
 }
 

@@ -9,89 +9,82 @@ namespace tseasl {
 
 CollisionChecker::CollisionChecker(std::shared_ptr<const CostMap> map, const RobotModel& robot,
                                    UnknownCellPolicy policy)
-    : map_(std::move(map)), robot_(robot), policy_(policy), distance_(*map_, policy), body_(robot.bodyFootprint()) {
-  const double r = map_->resolution();
+    : map_(std::move(map)),
+      robot_(robot),
+      policy_(policy),
+      distance_(*map_, policy),
+      padded_(shapeOf(robot.footprint, map_->resolution())),
+      body_(robot.footprint_padding > 0.0 ? shapeOf(robot.bodyFootprint(), map_->resolution()) : padded_) {}
+
+CollisionChecker::Shape CollisionChecker::shapeOf(std::vector<Vec2> polygon, double resolution) {
+  Shape shape;
   // Distances are measured between cell centres; a pose is anywhere inside its cell.
-  surely_free_ = robot_.circumscribedRadius() + std::numbers::sqrt2 * r;
-  surely_colliding_ = robot_.inscribedRadius() - std::numbers::sqrt2 * 0.5 * r;
-  RobotModel body = robot_;
-  body.footprint = body_;
-  body_surely_free_ = body.circumscribedRadius() + std::numbers::sqrt2 * r;
-  body_surely_colliding_ = body.inscribedRadius() - std::numbers::sqrt2 * 0.5 * r;
-  cover_ = coverOf(robot_.footprint);
-  body_cover_ = coverOf(body_);
+  RobotModel model;
+  model.footprint = polygon;
+  shape.surely_free = model.circumscribedRadius() + std::numbers::sqrt2 * resolution;
+  shape.surely_colliding = model.inscribedRadius() - std::numbers::sqrt2 * 0.5 * resolution;
+  // The cover: the bounding box split along its longer side into near-square pieces.
+  if (!polygon.empty()) {
+    double x0 = polygon.front().x(), x1 = x0, y0 = polygon.front().y(), y1 = y0;
+    for (const auto& p : polygon) {
+      x0 = std::min(x0, p.x());
+      x1 = std::max(x1, p.x());
+      y0 = std::min(y0, p.y());
+      y1 = std::max(y1, p.y());
+    }
+    const bool along_x = x1 - x0 >= y1 - y0;
+    const double length = along_x ? x1 - x0 : y1 - y0;
+    const double width = along_x ? y1 - y0 : x1 - x0;
+    const int pieces = std::clamp(static_cast<int>(std::ceil(length / std::max(width, 1e-6))), 1, 4);
+    const double piece = length / pieces;
+    shape.cover_radius = std::hypot(0.5 * piece, 0.5 * width);
+    for (int k = 0; k < pieces; ++k) {
+      const double along = (along_x ? x0 : y0) + (k + 0.5) * piece;
+      const double across = along_x ? 0.5 * (y0 + y1) : 0.5 * (x0 + x1);
+      shape.cover_centres.push_back(along_x ? Vec2(along, across) : Vec2(across, along));
+    }
+  }
+  shape.polygon = std::move(polygon);
+  return shape;
 }
 
-CollisionChecker::Cover CollisionChecker::coverOf(const std::vector<Vec2>& polygon) {
-  // Split the bounding box along its longer side into near-square pieces, one circle each.
-  Cover cover;
-  if (polygon.empty()) return cover;
-  double x0 = polygon.front().x(), x1 = x0, y0 = polygon.front().y(), y1 = y0;
-  for (const auto& p : polygon) {
-    x0 = std::min(x0, p.x());
-    x1 = std::max(x1, p.x());
-    y0 = std::min(y0, p.y());
-    y1 = std::max(y1, p.y());
-  }
-  const bool along_x = x1 - x0 >= y1 - y0;
-  const double length = along_x ? x1 - x0 : y1 - y0;
-  const double width = along_x ? y1 - y0 : x1 - x0;
-  const int pieces = std::clamp(static_cast<int>(std::ceil(length / std::max(width, 1e-6))), 1, 4);
-  const double piece = length / pieces;
-  cover.radius = std::hypot(0.5 * piece, 0.5 * width);
-  for (int k = 0; k < pieces; ++k) {
-    const double along = (along_x ? x0 : y0) + (k + 0.5) * piece;
-    const double across = along_x ? 0.5 * (y0 + y1) : 0.5 * (x0 + x1);
-    cover.centres.push_back(along_x ? Vec2(along, across) : Vec2(across, along));
-  }
-  return cover;
-}
-
-bool CollisionChecker::coveredFree(const Cover& cover, const Pose2& pose) const {
+bool CollisionChecker::clearOfMapEdge(const CellIndex& c, double reach) const {
   const double r = map_->resolution();
-  const double need = cover.radius + std::numbers::sqrt2 * r;  // as surely_free_, per circle
+  return c.i * r >= reach && c.j * r >= reach && (map_->width() - 1 - c.i) * r >= reach &&
+         (map_->height() - 1 - c.j) * r >= reach;
+}
+
+bool CollisionChecker::coveredFree(const Shape& shape, const Pose2& pose) const {
+  const double need = shape.cover_radius + std::numbers::sqrt2 * map_->resolution();  // as surely_free
   const double c = std::cos(pose.yaw);
   const double s = std::sin(pose.yaw);
-  for (const auto& o : cover.centres) {
-    const double x = pose.x + c * o.x() - s * o.y();
-    const double y = pose.y + s * o.x() + c * o.y();
-    const CellIndex cell = map_->worldToCell(x, y);
-    // The circle must lie inside the map: cells beyond it count as collisions.
-    if (cell.i * r < need || cell.j * r < need || (map_->width() - 1 - cell.i) * r < need ||
-        (map_->height() - 1 - cell.j) * r < need) {
-      return false;
-    }
-    if (distance_.at(cell.i, cell.j) < need) return false;
+  for (const auto& o : shape.cover_centres) {
+    const CellIndex cell = map_->worldToCell(pose.x + c * o.x() - s * o.y(), pose.y + s * o.x() + c * o.y());
+    // Cells beyond the map count as collisions: the circle must lie inside it.
+    if (!clearOfMapEdge(cell, need) || static_cast<double>(distance_.at(cell.i, cell.j)) < need) return false;
   }
   return true;
 }
 
 bool CollisionChecker::inCollision(const Pose2& pose) const {
-  return polygonInCollision(robot_.footprint, cover_, surely_free_, surely_colliding_, pose);
+  return shapeInCollision(padded_, pose);
 }
 
 bool CollisionChecker::bodyInCollision(const Pose2& pose) const {
-  if (robot_.footprint_padding <= 0.0) return inCollision(pose);
-  return polygonInCollision(body_, body_cover_, body_surely_free_, body_surely_colliding_, pose);
+  return shapeInCollision(body_, pose);
 }
 
-bool CollisionChecker::polygonInCollision(const std::vector<Vec2>& polygon, const Cover& cover,
-                                          double surely_free, double surely_colliding,
-                                          const Pose2& pose) const {
+bool CollisionChecker::shapeInCollision(const Shape& shape, const Pose2& pose) const {
   const CellIndex c = map_->worldToCell(pose.x, pose.y);
   if (!map_->inBounds(c.i, c.j)) return true;
   const double d = distance_.at(c.i, c.j);
-  if (d < surely_colliding) return true;
-  const double rc = surely_free;
-  const bool near_edge = c.i * map_->resolution() < rc || c.j * map_->resolution() < rc ||
-                         (map_->width() - 1 - c.i) * map_->resolution() < rc ||
-                         (map_->height() - 1 - c.j) * map_->resolution() < rc;
-  if (d >= surely_free && !near_edge) return false;
-  if (cover.centres.size() > 1 && coveredFree(cover, pose)) return false;
+  if (d < shape.surely_colliding) return true;
+  if (d >= shape.surely_free && clearOfMapEdge(c, shape.surely_free)) return false;
+  if (shape.cover_centres.size() > 1 && coveredFree(shape, pose)) return false;
   const Vec2 centre = map_->cellCenter(c.i, c.j);
   // Visits the cells in place (no list to build) and stops at the first blocking one.
-  return visitFootprintCells(polygon, {pose.x - centre.x(), pose.y - centre.y(), pose.yaw}, map_->resolution(),
-                             [&](int di, int dj) {
+  return visitFootprintCells(shape.polygon, {pose.x - centre.x(), pose.y - centre.y(), pose.yaw},
+                             map_->resolution(), [&](int di, int dj) {
                                const int i = c.i + di;
                                const int j = c.j + dj;
                                return !map_->inBounds(i, j) || blocking(i, j);

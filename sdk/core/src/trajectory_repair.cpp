@@ -62,14 +62,16 @@ Reference sampleReference(const Trajectory& reference, const CollisionChecker& c
     }
   }
   const bool collides = first_collision <= n;
-  const auto samples = [step](double metres) { return static_cast<std::size_t>(std::ceil(metres / step)); };
-  const std::size_t begin =
-      collides && first_collision > samples(approach) ? first_collision - samples(approach) : 0;
-  const std::size_t end = collides ? std::min(n, last_collision + samples(rejoin)) : n;
+  const auto samplesOver = [step](double metres) {
+    return static_cast<std::size_t>(std::ceil(metres / step));
+  };
+  const std::size_t window_begin =
+      collides && first_collision > samplesOver(approach) ? first_collision - samplesOver(approach) : 0;
+  const std::size_t window_end = collides ? std::min(n, last_collision + samplesOver(rejoin)) : n;
   const auto per_station =
       std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(station_spacing / step)));
-  for (std::size_t i = begin; i < end; i += per_station) ref.stations.push_back(i);
-  if (ref.stations.empty() || ref.stations.back() != end) ref.stations.push_back(end);
+  for (std::size_t i = window_begin; i < window_end; i += per_station) ref.stations.push_back(i);
+  if (ref.stations.empty() || ref.stations.back() != window_end) ref.stations.push_back(window_end);
   for (std::size_t k = 0; k < ref.stations.size(); ++k) {
     const std::size_t end = ref.stations[std::min(k + 2, ref.stations.size() - 1)];
     double m = 0.0;
@@ -211,16 +213,17 @@ RepairOutcome repairAlongReference(const Trajectory& reference, const CollisionC
                                    const RepairOptions& options, const StopCondition& stop) {
   RepairOutcome out;
   if (reference.size() < 2 || reference.length() < 1e-6) return out;
-  const Reference ref = sampleReference(reference, checker, options.station_spacing, options.approach_distance,
-                                        options.rejoin_distance, checker.map().resolution() * 0.5);
+  const Reference ref =
+      sampleReference(reference, checker, options.station_spacing, options.approach_distance,
+                      options.rejoin_distance, checker.map().resolution() * 0.5);
   if (ref.stations.size() < 2) return out;
   RepairGraph graph(ref, checker, options);
   AraStar ara;
   out.search = ara.search(graph, graph.start(), options.search, stop);
   if (!out.search.found) return out;
   // Before the window the reference is kept as it is.
-  std::vector<TrajectoryPoint> pts(ref.samples.begin(),
-                                   ref.samples.begin() + static_cast<std::ptrdiff_t>(ref.stations.front()) + 1);
+  std::vector<TrajectoryPoint> pts(
+      ref.samples.begin(), ref.samples.begin() + static_cast<std::ptrdiff_t>(ref.stations.front()) + 1);
   pts.front().v = pts.front().t = 0.0;
   for (std::size_t k = 0; k + 1 < out.search.path.size(); ++k) {
     const auto a = out.search.path[k];

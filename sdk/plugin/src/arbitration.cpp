@@ -193,14 +193,16 @@ std::vector<ParameterDescription> alphaParameterDescriptions() {
       {"repair_approach_distance",
        T::kDouble,
        12.0,
-       "metres before t_prev''s first collision from which the repair may leave it; what comes before is kept",
+       "metres before t_prev''s first collision from which the repair may leave it; what comes before is "
+       "kept",
        0.0,
        500.0,
        {}},
       {"repair_rejoin_distance",
        T::kDouble,
        10.0,
-       "metres past the last collision by which the repair is back on t_prev'; the rest of t_prev' is kept as it is",
+       "metres past the last collision by which the repair is back on t_prev'; the rest of t_prev' is kept "
+       "as it is",
        0.0,
        500.0,
        {}},

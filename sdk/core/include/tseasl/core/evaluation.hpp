@@ -28,37 +28,37 @@ class CollisionChecker {
   [[nodiscard]] const RobotModel& robot() const { return robot_; }
   [[nodiscard]] const UnknownCellPolicy& policy() const { return policy_; }
   /// Distance at or above which a cell-centre distance proves the footprint free.
-  [[nodiscard]] double surelyFreeDistance() const { return surely_free_; }
+  [[nodiscard]] double surelyFreeDistance() const { return padded_.surely_free; }
   /// Distance below which a cell-centre distance proves a collision.
-  [[nodiscard]] double surelyCollidingDistance() const { return surely_colliding_; }
+  [[nodiscard]] double surelyCollidingDistance() const { return padded_.surely_colliding; }
   /// True when the cell is blocking (lethal, or unknown under a lethal policy).
   [[nodiscard]] bool blocking(int i, int j) const {
     return policy_.effective(map_->at(i, j)) == cost::kLethal;
   }
 
  private:
-  /// Circles (body frame) whose union covers a polygon: tighter than its circumscribed circle
-  /// for long footprints, so that more poses near obstacles are proven free without rasterising.
-  struct Cover {
-    std::vector<Vec2> centres;
-    double radius = 0.0;
+  /// A polygon with what its checks precompute: circles (body frame) whose union covers it,
+  /// tighter than its circumscribed circle for long footprints, and the cell-centre distances
+  /// that prove a pose free or colliding without rasterising.
+  struct Shape {
+    std::vector<Vec2> polygon;
+    std::vector<Vec2> cover_centres;
+    double cover_radius = 0.0;
+    double surely_free = 0.0;
+    double surely_colliding = 0.0;
   };
-  [[nodiscard]] static Cover coverOf(const std::vector<Vec2>& polygon);
-  [[nodiscard]] bool coveredFree(const Cover& cover, const Pose2& pose) const;
-  [[nodiscard]] bool polygonInCollision(const std::vector<Vec2>& polygon, const Cover& cover,
-                                        double surely_free, double surely_colliding, const Pose2& pose) const;
+  [[nodiscard]] static Shape shapeOf(std::vector<Vec2> polygon, double resolution);
+  /// True when a disc of `reach` metres around the cell stays inside the map.
+  [[nodiscard]] bool clearOfMapEdge(const CellIndex& c, double reach) const;
+  [[nodiscard]] bool coveredFree(const Shape& shape, const Pose2& pose) const;
+  [[nodiscard]] bool shapeInCollision(const Shape& shape, const Pose2& pose) const;
 
   std::shared_ptr<const CostMap> map_;
   RobotModel robot_;
   UnknownCellPolicy policy_;
   DistanceField distance_;
-  double surely_free_ = 0.0;
-  double surely_colliding_ = 0.0;
-  std::vector<Vec2> body_;
-  Cover cover_;
-  Cover body_cover_;
-  double body_surely_free_ = 0.0;
-  double body_surely_colliding_ = 0.0;
+  Shape padded_;  ///< the footprint every check uses
+  Shape body_;    ///< without its padding (the same as padded_ when there is none)
 };
 
 /// Checks the poses of a path in order, from where the robot is: a robot that starts inside its
