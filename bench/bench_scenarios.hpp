@@ -92,6 +92,20 @@ inline std::vector<Query> querySet(const std::shared_ptr<const CostMap>& map, st
   return out;
 }
 
+/// The least duration of any trajectory from rest at `q.start` to rest within `goal_tolerance` of
+/// `q.goal`: the straight line, at max_accel up to max_speed and max_decel down to rest. No planner
+/// can beat it, so a planner's duration over it bounds what another planner could gain.
+inline double restToRestLowerBound(const RobotModel& robot, const Query& q, double goal_tolerance) {
+  const double d = std::max(0.0, (q.goal.position() - q.start.position()).norm() - goal_tolerance);
+  const double v = robot.max_speed;
+  const double a = robot.max_accel;
+  const double b = robot.max_decel;
+  const double ramps = v * v / (2.0 * a) + v * v / (2.0 * b);
+  if (d >= ramps) return v / a + v / b + (d - ramps) / v;
+  const double peak = std::sqrt(2.0 * d * a * b / (a + b));  // a triangle: never reaches max_speed
+  return peak / a + peak / b;
+}
+
 /// A search space loaded from its .so in the build's plugin directory, configured for the Warthog.
 struct Planner {
   std::unique_ptr<host::PluginLoader> loader;

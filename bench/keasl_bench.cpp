@@ -43,10 +43,16 @@ void BM_KeaslVersusLattice(benchmark::State& state, const plugin::ParameterMap& 
   Planner lattice = loadPlanner("state_lattice");
   Planner keasl = loadPlanner("keasl", keasl_params);
   std::vector<double> gain;  // 1 - keasl / lattice duration
+  // Duration over the rest-to-rest straight-line bound: what any planner could still gain.
+  std::vector<double> lattice_excess, keasl_excess;
+  const RobotModel robot = RobotModel::warthog();
+  const double goal_tolerance = 1.0;  // both planners' default
   std::vector<double> k_first, k_final, l_first, l_final;
   std::size_t both = 0, keasl_lower = 0, lattice_only = 0, keasl_only = 0;
   for (auto _ : state) {
     gain.clear();
+    lattice_excess.clear();
+    keasl_excess.clear();
     k_first.clear();
     k_final.clear();
     l_first.clear();
@@ -68,6 +74,9 @@ void BM_KeaslVersusLattice(benchmark::State& state, const plugin::ParameterMap& 
         if (l.found && k.found) {
           ++both;
           gain.push_back(1.0 - k.cost / l.cost);
+          const double bound = restToRestLowerBound(robot, q, goal_tolerance);
+          lattice_excess.push_back(l.cost / bound - 1.0);
+          keasl_excess.push_back(k.cost / bound - 1.0);
           keasl_lower += k.cost < l.cost ? 1 : 0;
         } else if (l.found) {
           ++lattice_only;
@@ -77,9 +86,14 @@ void BM_KeaslVersusLattice(benchmark::State& state, const plugin::ParameterMap& 
       }
     }
   }
-  double mean_gain = 0.0;
-  for (const double g : gain) mean_gain += g;
-  mean_gain /= static_cast<double>(std::max<std::size_t>(1, gain.size()));
+  auto mean = [](const std::vector<double>& v) {
+    double sum = 0.0;
+    for (const double x : v) sum += x;
+    return sum / static_cast<double>(std::max<std::size_t>(1, v.size()));
+  };
+  const double mean_gain = mean(gain);
+  state.counters["lattice_mean_excess_over_bound"] = mean(lattice_excess);
+  state.counters["keasl_mean_excess_over_bound"] = mean(keasl_excess);
   state.counters["queries_both_found"] = static_cast<double>(both);
   state.counters["lattice_only_found"] = static_cast<double>(lattice_only);
   state.counters["keasl_only_found"] = static_cast<double>(keasl_only);

@@ -61,6 +61,17 @@ TEST(GridDijkstra, LazyValuesEqualTheFullExpansion) {
   }
 }
 
+TEST(GridDijkstra, ABlockedCellIsAnsweredWithoutExpandingTheGrid) {
+  std::vector<float> weights(100 * 100, 1.0F);
+  weights[50 * 100 + 50] = GridDijkstra::kInfinity;
+  GridDijkstra d;
+  d.reset(100, 100, weights);
+  d.addSource(0, 0);
+  EXPECT_TRUE(std::isinf(d.value(50, 50)));
+  EXPECT_EQ(d.expansions(), 0U);  // it can never be settled, so nothing was searched for it
+  EXPECT_DOUBLE_EQ(d.value(2, 0), 2.0);
+}
+
 /// A 4-connected grid with unit costs and a Manhattan heuristic, for the generic ARA* tests.
 struct GridGraph {
   int w, h;
@@ -85,6 +96,40 @@ struct GridGraph {
       if (nx < 0 || ny < 0 || nx >= w || ny >= h || blocked[static_cast<std::size_t>(ny * w + nx)]) continue;
       f(static_cast<std::uint32_t>(ny * w + nx), 1.0 + 0.01 * ((nx * 7 + ny * 3) % 5));
     }
+  }
+};
+
+/// The grid graph asking ARA* before it "costs" an edge whether the edge, at its lower bound (1,
+/// every cost here is at least 1), could still lower the successor's g; counts the edges costed.
+struct LazyGridGraph {
+  GridGraph& g;
+  std::size_t costed = 0;
+  [[nodiscard]] std::size_t numStates() const { return g.numStates(); }
+  double heuristic(std::uint32_t s) const { return g.heuristic(s); }
+  [[nodiscard]] bool isGoal(std::uint32_t s) const { return g.isGoal(s); }
+  template <class F>
+  void forEachSuccessor(std::uint32_t s, F&& f) {
+    g.forEachSuccessor(s, [&](std::uint32_t t, double c) {
+      if (!f.improves(t, 1.0)) return;
+      ++costed;
+      f(t, c);
+    });
+  }
+};
+
+/// The grid graph counting every edge it costs.
+struct CountingGridGraph {
+  GridGraph& g;
+  std::size_t& edges;
+  [[nodiscard]] std::size_t numStates() const { return g.numStates(); }
+  double heuristic(std::uint32_t s) const { return g.heuristic(s); }
+  [[nodiscard]] bool isGoal(std::uint32_t s) const { return g.isGoal(s); }
+  template <class F>
+  void forEachSuccessor(std::uint32_t s, F&& f) {
+    g.forEachSuccessor(s, [&](std::uint32_t t, double c) {
+      ++edges;
+      f(t, c);
+    });
   }
 };
 
@@ -120,6 +165,27 @@ TEST(AraStar, AnytimeSolutionsImproveWithinTheirBounds) {
     // The path is connected and starts and ends where it should.
     EXPECT_EQ(anytime.path.front(), 0U);
     EXPECT_EQ(anytime.path.back(), static_cast<std::uint32_t>(g.goal));
+  }
+}
+
+TEST(AraStar, SkippingEdgesThatCannotImproveChangesNothingButTheWork) {
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    GridGraph g = randomGrid(seed);
+    std::size_t all_edges = 0;
+    CountingGridGraph eager{g, all_edges};
+    LazyGridGraph lazy{g};
+    AraStar a;
+    AraStar b;
+    const SearchResult full = a.search(eager, 0, {3.0, 0.5, 1.0, true}, {});
+    const SearchResult skipped = b.search(lazy, 0, {3.0, 0.5, 1.0, true}, {});
+    ASSERT_EQ(full.found, skipped.found) << "seed " << seed;
+    EXPECT_EQ(full.path, skipped.path) << "seed " << seed;
+    EXPECT_EQ(full.cost, skipped.cost) << "seed " << seed;
+    EXPECT_EQ(full.expansions, skipped.expansions) << "seed " << seed;
+    ASSERT_EQ(full.solutions.size(), skipped.solutions.size());
+    if (full.found) {
+      EXPECT_LT(lazy.costed, all_edges) << "seed " << seed;
+    }
   }
 }
 
@@ -159,6 +225,33 @@ struct ZeroHeuristic {
     g.forEachSuccessor(s, std::forward<F>(f));
   }
 };
+
+TEST(LatticeSearch, AMotionsFreeCostBoundsItsCostOnAnyTerrain) {
+  const ControlSet controls = ControlSet::generate({});
+  const RobotModel robot = RobotModel::warthog();
+  const MotionTable table(controls, robot, 0.2);
+  std::mt19937 rng(3);
+  CostMap map = test::emptyMap(60, 60, 0.2);
+  auto free_ground = std::make_shared<const CostMap>(map);
+  for (int j = 0; j < map.height(); ++j) {
+    for (int i = 0; i < map.width(); ++i) map.set(i, j, static_cast<std::uint8_t>(rng() % 253));
+  }
+  auto brush = std::make_shared<const CostMap>(map);
+  const LatticeMapData on_free(free_ground, robot, UnknownCellPolicy{});
+  const LatticeMapData on_brush(brush, robot, UnknownCellPolicy{});
+  int checked = 0;
+  for (int k = 0; k < kNumHeadings; ++k) {
+    for (const Motion& m : table.forHeading(k)) {
+      EXPECT_EQ(on_free.motionCost(m, 30, 30), static_cast<double>(m.free_cost));
+      const double cost = on_brush.motionCost(m, 30, 30);
+      if (std::isfinite(cost)) {
+        EXPECT_GE(cost, static_cast<double>(m.free_cost));
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
 
 TEST(LatticeSearch, AraStarAtEpsOneEqualsExhaustiveDijkstra) {
   ControlSetOptions o;

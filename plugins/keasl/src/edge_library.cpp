@@ -58,6 +58,27 @@ std::vector<Primitive::Sample> connect(const Pose2& start, const Pose2& end, dou
   return out;
 }
 
+namespace {
+/// The least duration the search's timing (samples taken in pairs, each pair at the lower cap of
+/// its two) can give a motion: a pair of length ds with cap c, entered at v <= max_speed and left
+/// at <= c, lasts at least 2 ds / (max_speed + c); terrain only lowers c. Shaved by 1e-4 against
+/// float rounding, so it never exceeds the timed duration.
+float minDuration(const Motion& m, float max_speed) {
+  const std::size_t n = m.samples.size();
+  float t = 0.0F;
+  for (std::size_t k = 0; 2 * k < n; ++k) {
+    float cap = m.samples[2 * k].curvature_cap;
+    float ds = m.samples[2 * k].ds;
+    if (2 * k + 1 < n) {
+      cap = std::min(cap, m.samples[2 * k + 1].curvature_cap);
+      ds += m.samples[2 * k + 1].ds;
+    }
+    t += 2.0F * ds / (max_speed + std::min(cap, max_speed));
+  }
+  return t * (1.0F - 1e-4F);
+}
+}  // namespace
+
 EdgeLibrary::EdgeLibrary(const ControlSet& controls, const AdaptationSet& adaptations,
                          const RobotModel& robot, double resolution)
     : controls_(controls),
@@ -102,9 +123,7 @@ EdgeLibrary::EdgeLibrary(const ControlSet& controls, const AdaptationSet& adapta
           e.motion.dy = prim.dy;
           e.motion.end_di = prim.dx * cells_per_step_ + ob.i;
           e.motion.end_dj = prim.dy * cells_per_step_ + ob.j;
-          float cost = 0.0F;
-          for (const auto& s : e.motion.samples) cost += s.ds * s.inv_curvature_cap;
-          e.static_cost = cost;
+          e.min_duration = minDuration(e.motion, static_cast<float>(robot.max_speed));
           e.feasible = true;
         }
       }
@@ -132,6 +151,45 @@ std::size_t EdgeLibrary::swathCellCount() const {
     for (const auto& e : v) n += e.motion.swath.size();
   }
   return n;
+}
+
+Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t width,
+                  const LatticeMapData& data, float v_in, float accel, float decel, std::vector<float>& v,
+                  std::vector<float>& ds) {
+  const std::size_t n = m.samples.size();
+  const std::size_t steps = (n + 1) / 2;
+  v.resize(steps + 1);
+  ds.resize(steps);
+  v[0] = v_in;
+  bool braked = false;  // a cap below the speed reached: the backward pass has work to do
+  float t = 0.0F;
+  for (std::size_t k = 0; k < steps; ++k) {
+    const auto& a = m.samples[2 * k];
+    float cap = std::min(a.curvature_cap, data.terrainSpeed(cells[a.di + a.dj * width]));
+    float step = a.ds;
+    if (2 * k + 1 < n) {
+      const auto& b = m.samples[2 * k + 1];
+      cap = std::min(cap, std::min(b.curvature_cap, data.terrainSpeed(cells[b.di + b.dj * width])));
+      step += b.ds;
+    }
+    ds[k] = step;
+    if (v[k] >= cap) {  // cruising at or above the cap: no square root needed
+      braked = braked || v[k] > cap;
+      v[k + 1] = cap;
+    } else {
+      v[k + 1] = std::min(cap, std::sqrt(v[k] * v[k] + 2.0F * accel * step));
+    }
+    t += 2.0F * step / (v[k] + v[k + 1]);
+  }
+  if (braked) {
+    for (std::size_t k = steps; k-- > 0;)
+      v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0F * decel * ds[k]));
+    t = 0.0F;
+    for (std::size_t k = 0; k < steps; ++k) t += 2.0F * ds[k] / (v[k] + v[k + 1]);
+  }
+  // A zero cap (lethal terrain) makes a sum of speeds zero and t infinite.
+  if (!std::isfinite(t)) return {std::numeric_limits<double>::infinity(), 0.0F};
+  return {static_cast<double>(t), v[steps]};
 }
 
 }  // namespace tseasl::keasl

@@ -4,6 +4,7 @@
 // and swath), built once per map resolution and shared read-only by all sessions.
 
 #include "tseasl/core/lattice.hpp"
+#include "tseasl/core/lattice_search.hpp"
 #include "tseasl/core/robot_model.hpp"
 
 #include <array>
@@ -34,8 +35,11 @@ class AdaptationSet {
 
 struct AdaptedEdge {
   bool feasible = false;
-  float static_cost = 0.0F;  ///< sum of ds / curvature speed cap: the edge's duration on free ground
-  Motion motion;             ///< relative to the start lattice point's cell (not the adapted pose)
+  /// A lower bound of the edge's duration from any entry speed up to max_speed on any terrain
+  /// (the search's pairwise timing, each pair entered at max_speed at most): an edge to a
+  /// successor whose g is already below g + min_duration need not be checked or timed.
+  float min_duration = 0.0F;
+  Motion motion;  ///< relative to the start lattice point's cell (not the adapted pose)
 };
 
 class EdgeLibrary {
@@ -74,5 +78,21 @@ class EdgeLibrary {
 /// the distance) or exceeds the curvature limit.
 [[nodiscard]] std::vector<Primitive::Sample> connect(const Pose2& start, const Pose2& end,
                                                      double max_curvature, double resolution, double* length);
+
+/// An edge's duration and its exit speed.
+struct Timing {
+  double duration;
+  float v_end;
+};
+/// Duration of a motion from speed v_in: a forward pass under max_accel and the speed caps (max
+/// speed, lateral acceleration, terrain), then a backward pass inside the edge under max_decel so
+/// every cap within the edge can be met. The search times edges on pairs of samples (about one
+/// map cell) with the lower cap of the two, which halves the work of this hot loop and only ever
+/// overestimates; the output trajectory is re-timed exactly at full resolution. +inf for an
+/// impassable cap. `cells` points at the map cell the motion's offsets are relative to, `width`
+/// is the map's row length; `v` and `ds` are scratch.
+[[nodiscard]] Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t width,
+                                const LatticeMapData& data, float v_in, float accel, float decel,
+                                std::vector<float>& v, std::vector<float>& ds);
 
 }  // namespace tseasl::keasl

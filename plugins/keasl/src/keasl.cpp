@@ -4,6 +4,7 @@
 // arrival speed and edges last as long as a forward pass under the acceleration limit and the
 // speed caps takes. Cost = duration in seconds. See README.md for the design and its choices.
 
+#include <cstdio>
 #include "edge_library.hpp"
 #include "tseasl/core/lattice_search.hpp"
 #include "tseasl/plugin/export.hpp"
@@ -34,55 +35,6 @@ struct SharedKeasl {
     return std::make_shared<const EdgeLibrary>(controls, adaptations, robot, resolution);
   }};
 };
-
-/// Duration of a motion from speed v_in: a forward pass under max_accel and the speed caps (max
-/// speed, lateral acceleration, terrain), then a backward pass inside the edge under max_decel so
-/// every cap within the edge can be met. The search times edges on pairs of samples (about one
-/// map cell) with the lower cap of the two, which halves the work of this hot loop and only ever
-/// overestimates; the output trajectory is re-timed exactly at full resolution. +inf for an
-/// impassable cap.
-struct Timing {
-  double duration;
-  float v_end;
-};
-Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t width,
-                  const LatticeMapData& data, float v_in, float accel, float decel, std::vector<float>& v,
-                  std::vector<float>& ds) {
-  const std::size_t n = m.samples.size();
-  const std::size_t steps = (n + 1) / 2;
-  v.resize(steps + 1);
-  ds.resize(steps);
-  v[0] = v_in;
-  bool braked = false;  // a cap below the speed reached: the backward pass has work to do
-  float t = 0.0F;
-  for (std::size_t k = 0; k < steps; ++k) {
-    const auto& a = m.samples[2 * k];
-    float cap = std::min(a.curvature_cap, data.terrainSpeed(cells[a.di + a.dj * width]));
-    float step = a.ds;
-    if (2 * k + 1 < n) {
-      const auto& b = m.samples[2 * k + 1];
-      cap = std::min(cap, std::min(b.curvature_cap, data.terrainSpeed(cells[b.di + b.dj * width])));
-      step += b.ds;
-    }
-    ds[k] = step;
-    if (v[k] >= cap) {  // cruising at or above the cap: no square root needed
-      braked = braked || v[k] > cap;
-      v[k + 1] = cap;
-    } else {
-      v[k + 1] = std::min(cap, std::sqrt(v[k] * v[k] + 2.0F * accel * step));
-    }
-    t += 2.0F * step / (v[k] + v[k + 1]);
-  }
-  if (braked) {
-    for (std::size_t k = steps; k-- > 0;)
-      v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0F * decel * ds[k]));
-    t = 0.0F;
-    for (std::size_t k = 0; k < steps; ++k) t += 2.0F * ds[k] / (v[k] + v[k + 1]);
-  }
-  // A zero cap (lethal terrain) makes a sum of speeds zero and t infinite.
-  if (!std::isfinite(t)) return {std::numeric_limits<double>::infinity(), 0.0F};
-  return {static_cast<double>(t), v[steps]};
-}
 
 /// Per-search scratch of the KEASL graph: the arrival speed of each state (set by the best
 /// parent ARA* accepted), valid where stamp == the search id.
@@ -126,9 +78,9 @@ struct StartEdge {
 /// KEASL's search graph. A state is a lattice state with one of its adaptations, id =
 /// lattice id * |O| + adaptation (plus one virtual state for the robot's exact pose). From each
 /// state every primitive leads to the end adaptation that minimises the edge's free-ground
-/// duration plus the heuristic at the adapted pose among the clear ones; from unadapted states
-/// also to the unadapted end. Geometry never changes once a state exists, so anytime paths stay
-/// continuous; and the unadapted states form the plain lattice, which KEASL therefore contains.
+/// duration plus the heuristic at the adapted pose among the clear ones (the unadapted end
+/// included, so every plain-lattice transition that is clear has an edge). Geometry never changes
+/// once a state exists, so anytime paths stay continuous.
 class KeaslGraph {
  public:
   KeaslGraph(const LatticeFrame& frame, const LatticeMapData& data, const EdgeLibrary& library,
@@ -145,7 +97,8 @@ class KeaslGraph {
         tolerance_(settings.goal_tolerance),
         heading_tolerance_(settings.goal_heading_tolerance),
         accel_(static_cast<float>(robot.max_accel)),
-        decel_(static_cast<float>(robot.max_decel)) {}
+        decel_(static_cast<float>(robot.max_decel)),
+        max_speed_(static_cast<float>(robot.max_speed)) {}
 
   [[nodiscard]] static std::size_t stateCount(const LatticeFrame& frame, const EdgeLibrary& library) {
     return frame.numStates() * static_cast<std::size_t>(library.adaptations().size()) + 1;
@@ -179,16 +132,17 @@ class KeaslGraph {
   }
   void onAccepted(std::uint32_t t) { nodes_.set(t, pending_speed_); }
   void beginIteration() { ++nodes_.iteration; }
-  /// Dominance pruning: an adapted state whose lattice state was already expanded in this
-  /// iteration (through another adaptation) at no higher g is not expanded again, so the search
-  /// does close to one expansion per lattice state; unadapted states are always expanded, which
-  /// keeps the plain lattice a subgraph.
+  /// Recombination at the lattice state (the design's node identity): a state whose lattice state
+  /// was already expanded in this iteration, through any adaptation, at no higher g is not
+  /// expanded again, so the search does close to one expansion per lattice state. (Always
+  /// expanding the unadapted states as well, tried first, planned durations 0.01 % shorter in
+  /// 1.25 x the time, bench/keasl_bench.cpp.)
   void onExpand(std::uint32_t s, double g) {
     skip_ = false;
     if (s == virtualStart()) return;
     const std::uint32_t l = lattice(s);
     const bool seen = nodes_.expanded_stamp[l] == nodes_.iteration;
-    if (seen && adaptation(s) != library_.adaptations().zero() && nodes_.expanded_g[l] <= g) {
+    if (seen && nodes_.expanded_g[l] <= g) {
       skip_ = true;
       return;
     }
@@ -214,12 +168,13 @@ class KeaslGraph {
     const int ly = frame_.ly(l);
     const int a = adaptation(s);
     const float v_in = nodes_.get(s);
+    // min_duration bounds edges entered at up to max_speed.
+    const bool may_skip = v_in <= max_speed_;
     const CellIndex c = frame_.cell(l);
     const CostMap& map = data_.map();
     const std::uint8_t* cells = map.cells().data() + static_cast<std::ptrdiff_t>(map.index(c.i, c.j));
     const auto w = static_cast<std::ptrdiff_t>(map.width());
     const auto& prims = library_.controls().forHeading(k);
-    const int zero = library_.adaptations().zero();
     for (std::size_t p = 0; p < prims.size(); ++p) {
       const int nx = lx + prims[p].dx;
       const int ny = ly + prims[p].dy;
@@ -232,23 +187,22 @@ class KeaslGraph {
         if (!e.feasible) continue;
         const CellIndex o = library_.adaptations().offset(prims[p].end_heading, b);
         const double h = heuristic_.at(tc.i + o.i, tc.j + o.j);
-        if (std::isfinite(h)) candidates_.push_back({static_cast<double>(e.static_cost) + h, b});
+        if (std::isfinite(h)) candidates_.push_back({static_cast<double>(e.motion.free_cost) + h, b});
       }
       std::sort(candidates_.begin(), candidates_.end());
-      // Unadapted states also lead to the unadapted end, so the plain lattice stays a subgraph.
-      const bool keep_plain = a == zero;
-      bool best_done = false;
+      // The best adaptation among those whose edge is clear and could still lower the
+      // successor's g (an edge that cannot is neither checked nor timed).
       for (const auto& [score, b] : candidates_) {
-        if (best_done && b != zero) continue;
-        const Motion& m = library_.edge(k, p, a, b).motion;
+        const AdaptedEdge& e = library_.edge(k, p, a, b);
+        if (may_skip && !f.improves(id(tl, b), static_cast<double>(e.min_duration))) continue;
+        const Motion& m = e.motion;
         if (data_.motionBlocked(m, c.i, c.j)) continue;
         const Timing timing = timeMotion(m, cells, w, data_, v_in, accel_, decel_, speeds_, steps_);
         if (std::isfinite(timing.duration)) {
           pending_speed_ = timing.v_end;
           f(id(tl, b), timing.duration);
         }
-        if (b == zero || !keep_plain) break;
-        best_done = true;
+        break;
       }
     }
   }
@@ -266,6 +220,7 @@ class KeaslGraph {
   double heading_tolerance_;
   float accel_;
   float decel_;
+  float max_speed_;
   float pending_speed_ = 0.0F;
   bool skip_ = false;
   std::vector<std::pair<double, int>> candidates_;
@@ -394,6 +349,7 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     const double setup_ms = msSince(t0);
     SearchResult search = ara_.search(graph, start, settings.search, settings.stopFor(caller_stop));
     recordSearch(search, setup_ms, result);
+
     if (search.found) {
       const Trajectory path = assemble(graph, frame, map, search.path);
       PathEvaluation eval = evaluatePath(path, request.start.speed, data.checker());

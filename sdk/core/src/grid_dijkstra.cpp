@@ -38,6 +38,8 @@ double GridDijkstra::value(int i, int j) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   if (i < 0 || j < 0 || i >= width_ || j >= height_) return kInf;
   const std::uint32_t c = padded(i, j);
+  // A blocked cell is never settled: asking for it must not expand the whole grid.
+  if (!std::isfinite(weights_[c])) return kInf;
   if (settled_[c] == 0) expandUntil(c);
   return settled_[c] != 0 ? g_[c] : kInf;
 }

@@ -320,6 +320,8 @@ Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const Rob
     }
   }
   for (const auto& c : start_cells) extend(c.i, c.j);
+  // Summed in motionCost's order, so that it never exceeds motionCost in float arithmetic.
+  for (const auto& sample : m.samples) m.free_cost += sample.ds * sample.inv_curvature_cap;
   return m;
 }
 

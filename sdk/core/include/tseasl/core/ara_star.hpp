@@ -6,6 +6,9 @@
 //   double heuristic(std::uint32_t s);                    cost-to-go estimate (>= 0)
 //   bool isGoal(std::uint32_t s) const;
 //   template <class F> void forEachSuccessor(std::uint32_t s, F&& f);   f(successor, cost)
+// where f may also be asked, before an edge is costed, f.improves(successor, lower_bound): false
+// when the successor already has a g no higher than g(s) + lower_bound, so an edge that costs at
+// least lower_bound cannot improve it and need not be collision-checked or timed;
 // and optionally
 //   void onAccepted(std::uint32_t t);     called inside f when t's g improved through that edge, so
 //                                         a graph can keep per-state data of the best parent (for
@@ -58,6 +61,18 @@ struct SearchResult {
   bool exhausted = false;               ///< OPEN emptied without reaching a goal
   std::uint64_t expansions = 0;
   double time_ms = 0.0;
+};
+
+/// What AraStar hands to Graph::forEachSuccessor: call it with (successor, cost); ask
+/// improves(successor, lower_bound) to skip costing edges that cannot lower a successor's g.
+template <class Relax, class Improves>
+struct SuccessorSink {
+  Relax& relax;
+  Improves& improves_fn;
+  void operator()(std::uint32_t t, double cost) const { relax(t, cost); }
+  [[nodiscard]] bool improves(std::uint32_t t, double lower_bound) const {
+    return improves_fn(t, lower_bound);
+  }
 };
 
 class AraStar {
@@ -161,7 +176,7 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
       ++expansions;
       const double gs = nodes_[s].g;
       if constexpr (requires { graph.onExpand(s, gs); }) graph.onExpand(s, gs);
-      graph.forEachSuccessor(s, [&](std::uint32_t t, double c) {
+      auto relax = [&](std::uint32_t t, double c) {
         const double ng = gs + c;
         Node& nt = nodes_[t];
         if (nt.seen == search_id_ && !(ng < nt.g)) return;
@@ -182,7 +197,11 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
           if (closedNow(t)) nodes_[t].closed = 0;  // reopened
           push(key(ng, t), ng, t);
         }
-      });
+      };
+      auto improves = [&](std::uint32_t t, double lower_bound) {
+        return nodes_[t].seen != search_id_ || gs + lower_bound < nodes_[t].g;
+      };
+      graph.forEachSuccessor(s, SuccessorSink<decltype(relax), decltype(improves)>{relax, improves});
     }
     result.expansions = expansions;
     if (best_goal != kNoParent) {

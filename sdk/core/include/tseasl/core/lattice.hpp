@@ -95,6 +95,9 @@ struct Motion {
   int end_di = 0;  ///< end offset in cells
   int end_dj = 0;
   double length = 0.0;
+  /// Sum of ds / curvature_cap over the samples: the duration on free ground at the caps, a lower
+  /// bound of LatticeMapData::motionCost on any map (terrain only lowers a cap).
+  float free_cost = 0.0F;
   std::vector<Sample> samples;                         ///< samples 1..n (the start sample is the start cell)
   std::vector<Primitive::Sample> poses;                ///< samples 0..n, relative to the start cell centre
   std::vector<CellIndex> swath;                        ///< cells swept, minus the start footprint's

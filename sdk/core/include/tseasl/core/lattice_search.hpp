@@ -134,8 +134,13 @@ class PlainLatticeGraph {
       const int nx = lx + mo.dx;
       const int ny = ly + mo.dy;
       if (!frame_.contains(nx, ny)) continue;
+      const std::uint32_t t = frame_.id(nx, ny, mo.end_heading);
+      // A motion that cannot lower the successor's g is neither checked nor costed.
+      if constexpr (requires { f.improves(t, 0.0); }) {
+        if (!f.improves(t, static_cast<double>(mo.free_cost))) continue;
+      }
       const double cost = data_.motionCost(mo, c.i, c.j);
-      if (cost < std::numeric_limits<double>::infinity()) f(frame_.id(nx, ny, mo.end_heading), cost);
+      if (cost < std::numeric_limits<double>::infinity()) f(t, cost);
     }
   }
 

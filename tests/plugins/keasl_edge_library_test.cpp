@@ -1,0 +1,82 @@
+// KEASL's edge library and edge timing, compiled from the plugin's sources: the lower bound the
+// search prunes with never exceeds the timed duration.
+#include "edge_library.hpp"
+#include "test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+namespace tseasl::keasl {
+namespace {
+
+TEST(KeaslEdgeLibrary, MinDurationBoundsTheTimingFromAnyEntrySpeedOnAnyTerrain) {
+  const ControlSet controls = ControlSet::generate({});
+  const RobotModel robot = RobotModel::warthog();
+  const AdaptationSet adaptations({-2, 0, 2}, {0});
+  const EdgeLibrary library(controls, adaptations, robot, 0.2);
+  std::mt19937 rng(9);
+  CostMap brush = test::emptyMap(80, 80, 0.2);
+  for (int j = 0; j < brush.height(); ++j) {
+    for (int i = 0; i < brush.width(); ++i) brush.set(i, j, static_cast<std::uint8_t>(rng() % 253));
+  }
+  const LatticeMapData free_ground(std::make_shared<const CostMap>(test::emptyMap(80, 80, 0.2)), robot,
+                                   UnknownCellPolicy{});
+  const LatticeMapData rough(std::make_shared<const CostMap>(brush), robot, UnknownCellPolicy{});
+  std::vector<float> v, ds;
+  int timed = 0;
+  for (const LatticeMapData* data : {&free_ground, &rough}) {
+    const CostMap& map = data->map();
+    const std::uint8_t* centre = map.cells().data() + map.index(40, 40);
+    for (int k = 0; k < kNumHeadings; ++k) {
+      for (std::size_t p = 0; p < controls.forHeading(k).size(); ++p) {
+        for (int a = 0; a < adaptations.size(); ++a) {
+          for (int b = 0; b < adaptations.size(); ++b) {
+            const AdaptedEdge& e = library.edge(k, p, a, b);
+            if (!e.feasible) continue;
+            EXPECT_GT(e.min_duration, 0.0F);
+            for (const float v_in : {0.0F, 0.3F, 1.0F, 1.4F, 1.9F, 2.0F}) {
+              const Timing t =
+                  timeMotion(e.motion, centre, map.width(), *data, v_in, static_cast<float>(robot.max_accel),
+                             static_cast<float>(robot.max_decel), v, ds);
+              ASSERT_TRUE(std::isfinite(t.duration));
+              EXPECT_LE(static_cast<double>(e.min_duration), t.duration)
+                  << "heading " << k << " primitive " << p << " adaptations " << a << "->" << b << " v_in "
+                  << v_in;
+              ++timed;
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(timed, 10000);
+}
+
+TEST(KeaslEdgeLibrary, MinDurationIsTightForAStraightEdgeAtFullSpeed) {
+  const ControlSet controls = ControlSet::generate({});
+  const RobotModel robot = RobotModel::warthog();
+  const AdaptationSet adaptations({-2, 0, 2}, {0});
+  const EdgeLibrary library(controls, adaptations, robot, 0.2);
+  const LatticeMapData data(std::make_shared<const CostMap>(test::emptyMap(80, 80, 0.2)), robot,
+                            UnknownCellPolicy{});
+  const auto& prims = controls.forHeading(0);
+  std::vector<float> v, ds;
+  int straight = 0;
+  for (std::size_t p = 0; p < prims.size(); ++p) {
+    if (prims[p].end_heading != 0 || prims[p].dy != 0) continue;
+    const AdaptedEdge& e = library.edge(0, p, adaptations.zero(), adaptations.zero());
+    const Timing t =
+        timeMotion(e.motion, data.map().cells().data() + data.map().index(40, 40), data.map().width(), data,
+                   static_cast<float>(robot.max_speed), static_cast<float>(robot.max_accel),
+                   static_cast<float>(robot.max_decel), v, ds);
+    EXPECT_NEAR(static_cast<double>(e.min_duration), t.duration, 1e-3 * t.duration);
+    EXPECT_NEAR(t.duration, e.motion.length / robot.max_speed, 1e-4);
+    ++straight;
+  }
+  EXPECT_GE(straight, 1);
+}
+
+}  // namespace
+}  // namespace tseasl::keasl
