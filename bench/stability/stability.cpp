@@ -58,6 +58,7 @@ struct ProfileStats {
   std::string profile;
   int runs = 0, reached = 0, cycles = 0, errors = 0;
   int mhd_defined = 0, mhd_zero = 0, mhd_above = 0;
+  int mhd_above_1m = 0;  // route switches rather than drifts: shows what the mean above 0.2 m hides
   double mhd_above_mean = 0.0, mhd_mean = 0.0;
   int interventions = 0, near_misses = 0;
   double distance_km = 0.0, mean_time_to_goal = 0.0, mean_path_length = 0.0;
@@ -96,6 +97,7 @@ ProfileStats summarise(const std::string& profile, const std::vector<RunSummary>
         ++s.mhd_above;
         above_sum += c.mhd;
       }
+      if (c.mhd > 1.0) ++s.mhd_above_1m;
     }
   }
   s.mhd_above_mean = s.mhd_above ? above_sum / s.mhd_above : 0.0;
@@ -113,10 +115,10 @@ double perKm(int n, double km) {
 
 std::string table(const std::vector<ProfileStats>& stats) {
   std::ostringstream md;
-  md << "| profile | cycles | mean MHD > 0.2 m (m) | MHDs > 0.2 m | MHD = 0 | interventions / km | near "
-        "misses / km "
+  md << "| profile | cycles | mean MHD > 0.2 m (m) | MHDs > 0.2 m | MHD = 0 | MHDs > 1 m | mean MHD (m) "
+        "| interventions / km | near misses / km "
         "| reached | mean time to goal (s) | mean path (m) | plan p50 / p95 (ms) | routes |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[512];
   for (const auto& s : stats) {
     std::string routes;
@@ -125,13 +127,14 @@ std::string table(const std::vector<ProfileStats>& stats) {
                     100.0 * n / std::max(1, s.cycles));
       routes += buf;
     }
-    std::snprintf(
-        buf, sizeof buf,
-        "| %s | %d | %.3f | %d | %d (%.0f%%) | %.2f | %.2f | %d / %d | %.1f | %.1f | %.0f / %.0f | %s |\n",
-        s.profile.c_str(), s.cycles, s.mhd_above_mean, s.mhd_above, s.mhd_zero,
-        100.0 * s.mhd_zero / std::max(1, s.mhd_defined), perKm(s.interventions, s.distance_km),
-        perKm(s.near_misses, s.distance_km), s.reached, s.runs, s.mean_time_to_goal, s.mean_path_length,
-        s.plan_p50, s.plan_p95, routes.c_str());
+    std::snprintf(buf, sizeof buf,
+                  "| %s | %d | %.3f | %d | %d (%.0f%%) | %d | %.3f | %.2f | %.2f | %d / %d | %.1f | %.1f | "
+                  "%.0f / %.0f | %s "
+                  "|\n",
+                  s.profile.c_str(), s.cycles, s.mhd_above_mean, s.mhd_above, s.mhd_zero,
+                  100.0 * s.mhd_zero / std::max(1, s.mhd_defined), s.mhd_above_1m, s.mhd_mean,
+                  perKm(s.interventions, s.distance_km), perKm(s.near_misses, s.distance_km), s.reached,
+                  s.runs, s.mean_time_to_goal, s.mean_path_length, s.plan_p50, s.plan_p95, routes.c_str());
     md << buf;
   }
   return md.str();
@@ -239,6 +242,7 @@ int main(int argc, char** argv) {
                  {"mhd_above_0_2", s.mhd_above},
                  {"mhd_above_0_2_mean_m", s.mhd_above_mean},
                  {"mhd_mean_m", s.mhd_mean},
+                 {"mhd_above_1m", s.mhd_above_1m},
                  {"interventions", s.interventions},
                  {"near_misses", s.near_misses},
                  {"distance_km", s.distance_km},
@@ -277,11 +281,14 @@ int main(int argc, char** argv) {
   if (const auto* b = find("keasl_baseline"), *t = find("tseasl_0.95"); b && t) {
     std::printf(
         "TSEASL 0.95 vs KEASL: MHD = 0 on %.0f%% of cycles (target >= 50%%); MHDs > 0.2 m %.2f x (<= 0.5); "
-        "their mean %.2f x (<= 0.85); interventions %d vs %d (<=); time to goal %.3f x (<= 1.05)\n",
+        "their mean %.2f x (<= 0.85); interventions %d vs %d (<=); time to goal %.3f x (<= 1.05); "
+        "MHDs > 1 m %.2f x; mean MHD %.2f x\n",
         100.0 * t->mhd_zero / std::max(1, t->mhd_defined),
         static_cast<double>(t->mhd_above) / std::max(1, b->mhd_above),
         b->mhd_above_mean > 0 ? t->mhd_above_mean / b->mhd_above_mean : 0.0, t->interventions,
-        b->interventions, b->mean_time_to_goal > 0 ? t->mean_time_to_goal / b->mean_time_to_goal : 0.0);
+        b->interventions, b->mean_time_to_goal > 0 ? t->mean_time_to_goal / b->mean_time_to_goal : 0.0,
+        static_cast<double>(t->mhd_above_1m) / std::max(1, b->mhd_above_1m),
+        b->mhd_mean > 0 ? t->mhd_mean / b->mhd_mean : 0.0);
   }
   std::printf("wrote %s/{table.md, table.json, cycles.csv, mhd_all_log.png, mhd_above_0.2.png}\n",
               o.out.c_str());

@@ -127,6 +127,7 @@ TEST(SimClosedLoop, AShortStabilityExperimentWritesTableCsvAndPlotsWhoseCountsAd
     for (const auto& [route, n] : p["routes"].items()) by_route += n.get<int>();
     EXPECT_EQ(by_route, cycles);
     EXPECT_LE(p["mhd_zero"].get<int>() + p["mhd_above_0_2"].get<int>(), p["mhd_defined"].get<int>());
+    EXPECT_LE(p["mhd_above_1m"].get<int>(), p["mhd_above_0_2"].get<int>());
     EXPECT_EQ(p["mhd_defined"].get<int>(), cycles - p["runs"].get<int>())
         << "every cycle but the first of a run";
     EXPECT_EQ(p["reached"], 2);
