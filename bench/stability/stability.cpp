@@ -60,7 +60,7 @@ struct ProfileStats {
   int mhd_defined = 0, mhd_zero = 0, mhd_above = 0;
   int mhd_above_1m = 0;  // route switches rather than drifts: shows what the mean above 0.2 m hides
   double mhd_above_mean = 0.0, mhd_mean = 0.0;
-  int interventions = 0, near_misses = 0;
+  int interventions = 0, near_misses = 0, recoveries = 0;
   double distance_km = 0.0, mean_time_to_goal = 0.0, mean_path_length = 0.0;
   double plan_p50 = 0.0, plan_p95 = 0.0;
   std::map<std::string, int> routes;
@@ -74,6 +74,7 @@ ProfileStats summarise(const std::string& profile, const std::vector<RunSummary>
   for (const auto& r : runs) {
     ++s.runs;
     s.interventions += r.interventions;
+    s.recoveries += r.recoveries;
     s.near_misses += r.near_misses;
     s.distance_km += r.distance_m / 1000.0;
     if (r.reached_goal) {
@@ -207,10 +208,10 @@ int main(int argc, char** argv) {
             const double elapsed =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
             std::printf(
-                "[%6.0f s] %-26s world %3d/%d (seed %llu): %s, %d cycles, %d interventions; %d cycles so "
-                "far\n",
+                "[%6.0f s] %-26s world %3d/%d (seed %llu): %s, %d cycles, %d interventions, %d "
+                "recoveries; %d cycles so far\n",
                 elapsed, profile.c_str(), d, o.worlds, static_cast<unsigned long long>(seed),
-                r.outcome.c_str(), r.cycles, r.interventions, cycles.load());
+                r.outcome.c_str(), r.cycles, r.interventions, r.recoveries, cycles.load());
             std::fflush(stdout);
           }
           runs[static_cast<std::size_t>(w)] = std::move(r);
@@ -245,6 +246,7 @@ int main(int argc, char** argv) {
                  {"mhd_above_1m", s.mhd_above_1m},
                  {"interventions", s.interventions},
                  {"near_misses", s.near_misses},
+                 {"recoveries", s.recoveries},
                  {"distance_km", s.distance_km},
                  {"interventions_per_km", perKm(s.interventions, s.distance_km)},
                  {"near_misses_per_km", perKm(s.near_misses, s.distance_km)},

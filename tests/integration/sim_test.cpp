@@ -98,6 +98,31 @@ TEST(SimClosedLoop, ARobotReachesItsGoalThroughTheServerAndRendersItsCycles) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(SimClosedLoop, ARobotFacingTheMapEdgeTurnsInPlaceWhenNoPathLeavesItsPose) {
+  ServerProcess server(defaultConfig());
+  ASSERT_TRUE(server.running()) << server.startError();
+  // An empty world; the robot starts 1 m from the west edge facing it, the goal behind it: the
+  // forward-only lattice has no way out of that pose.
+  const std::string sim = binary("tseasl-sim").string() + " --server " + server.address() +
+                          " --profile default --size 40 --tree-cover 0 --start 1.2,20,3.1416 --goal 30,20,0";
+  const auto dir = scratchDir("sim-recovery");
+  const auto out = run(sim + " --csv " + (dir / "cycles.csv").string());
+  EXPECT_EQ(out.exit_code, 0) << out.output;
+  EXPECT_NE(out.output.find("reached the goal"), std::string::npos) << out.output;
+  EXPECT_NE(out.output.find(" 0 interventions"), std::string::npos) << out.output;
+  std::ifstream csv(dir / "cycles.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::getline(csv, line);
+  EXPECT_NE(line.find(",no_path,"), std::string::npos) << "the first cycle finds no path: " << line;
+  EXPECT_NE(line.find(",turn,1,"), std::string::npos) << "and the robot turns in place: " << line;
+  // Without the recovery it stays where it is until it gives up.
+  const auto stuck = run(sim + " --no-recovery --max-cycles 20");
+  EXPECT_NE(stuck.exit_code, 0) << stuck.output;
+  EXPECT_NE(stuck.output.find("gave up: no path"), std::string::npos) << stuck.output;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(SimClosedLoop, AShortStabilityExperimentWritesTableCsvAndPlotsWhoseCountsAddUp) {
   const auto dir = scratchDir("stability");
   // Seeds 14 and 15: forests both profiles get through (the forward-only lattices stall in some).

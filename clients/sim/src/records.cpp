@@ -9,7 +9,7 @@ void writeCsvHeader(std::ostream& out) {
          "alpha,"
          "distance_to_prev,prev_collided,mhd,mhd_defined,plan_ms,cycle_ms,round_trip_ms,expansions,patch_"
          "cells,"
-         "interventions,near_misses,error\n";
+         "interventions,near_misses,recovery,recoveries,error\n";
 }
 
 void writeCsvRow(std::ostream& out, const CycleRecord& r) {
@@ -18,8 +18,8 @@ void writeCsvRow(std::ostream& out, const CycleRecord& r) {
       << r.cost_prev_updated << ',' << r.cost_prev_repaired << ',' << r.alpha << ',' << r.distance_to_prev
       << ',' << (r.prev_collided ? 1 : 0) << ',' << r.mhd << ',' << (r.mhd_defined ? 1 : 0) << ','
       << r.plan_ms << ',' << r.cycle_ms << ',' << r.round_trip_ms << ',' << r.expansions << ','
-      << r.patch_cells << ',' << r.interventions << ',' << r.near_misses << ',' << '"' << r.error << '"'
-      << '\n';
+      << r.patch_cells << ',' << r.interventions << ',' << r.near_misses << ',' << r.recovery << ','
+      << r.recoveries << ',' << '"' << r.error << '"' << '\n';
 }
 
 Scenario forestScenario(std::uint64_t seed, double size_m, double tree_cover, int brush_max_cost) {

@@ -1,7 +1,9 @@
 #include "tseasl/sim/robot_run.hpp"
 
+#include "tseasl/core/evaluation.hpp"
 #include "tseasl/core/render.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -35,6 +37,61 @@ std::optional<RobotState> nearestSafePose(const World& world, const RobotModel& 
   return std::nullopt;
 }
 
+/// A recovery for a robot the server finds no path for, standing still: the poses it passes
+/// through, one per simulation step (empty: nothing is clear).
+struct Recovery {
+  std::string kind;
+  std::vector<Pose2> poses;
+};
+
+/// Turns in place to the heading (of 16) nearest the goal's bearing whose turn and the straight
+/// ahead are clear on the robot's known map (unknown cells count as obstacles), skipping headings
+/// already tried since the robot got stuck; if no turn is clear, backs up straight.
+Recovery planRecovery(const World& world, const RobotModel& robot, const Pose2& at, const Pose2& goal,
+                      const RunOptions& o, std::vector<double>& tried) {
+  UnknownCellPolicy lethal_unknown;
+  lethal_unknown.kind = UnknownCellPolicy::Kind::kLethal;
+  const CollisionChecker known(std::make_shared<const CostMap>(world.known()), robot, lethal_unknown);
+  const double bearing = std::atan2(goal.y - at.y, goal.x - at.x);
+  std::vector<std::pair<double, double>> order;  // (distance to the bearing, turn)
+  for (int k = 1; k < 16; ++k) {
+    const double turn = normalizeAngle(k * 2.0 * M_PI / 16.0);
+    const double yaw = normalizeAngle(at.yaw + turn);
+    const bool seen = std::any_of(tried.begin(), tried.end(),
+                                  [&](double y) { return angleDistance(y, yaw) < M_PI / 16.0; });
+    if (!seen) order.emplace_back(angleDistance(yaw, bearing), turn);
+  }
+  std::sort(order.begin(), order.end());
+  const double step = o.recovery_yaw_rate * o.step_s;
+  for (const auto& [unused, turn] : order) {
+    Recovery r{"turn", {}};
+    const int n = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / step)));
+    bool clear = true;
+    for (int k = 1; k <= n && clear; ++k) {
+      const Pose2 p{at.x, at.y, normalizeAngle(at.yaw + turn * k / n)};
+      clear = !known.inCollision(p);
+      r.poses.push_back(p);
+    }
+    const double yaw = normalizeAngle(at.yaw + turn);
+    for (double a = 0.2; a <= o.recovery_clear_ahead_m && clear; a += 0.2)
+      clear = !known.inCollision({at.x + a * std::cos(yaw), at.y + a * std::sin(yaw), yaw});
+    if (clear) {
+      tried.push_back(yaw);
+      return r;
+    }
+  }
+  Recovery back{"back_up", {}};
+  const double speed = 0.5;
+  const int n = std::max(1, static_cast<int>(std::ceil(o.recovery_back_up_m / (speed * o.step_s))));
+  for (int k = 1; k <= n; ++k) {
+    const double d = o.recovery_back_up_m * k / n;
+    const Pose2 p{at.x - d * std::cos(at.yaw), at.y - d * std::sin(at.yaw), at.yaw};
+    if (known.inCollision(p)) return {};
+    back.poses.push_back(p);
+  }
+  return back;
+}
+
 }  // namespace
 
 RunSummary runRobot(client::Client& client, World& world, const RobotModel& robot, const RobotState& start,
@@ -54,6 +111,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
   session->sendGoal(goal, 1);
   PurePursuit tracker(robot);
   int no_path_run = 0;
+  std::vector<double> recovery_headings_tried;  // since the robot last had a path
   bool near = false;
   RobotState last_safe =
       start;  // where the safety driver puts the robot when its trajectory offers no safe pose
@@ -105,6 +163,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
       t_now = api::fromMessage(r.t_now());
       no_path_run = r.selected().points_size() == 0 ? no_path_run + 1 : 0;
     }
+    if (no_path_run == 0) recovery_headings_tried.clear();
     if (!o.render_dir.empty()) {
       char name[64];
       std::snprintf(name, sizeof name, "%s_%04d.png", o.robot_id.c_str(), cycle);
@@ -123,8 +182,21 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
       if (on_cycle) on_cycle(rec);
       break;
     }
+    // Without a path and at rest: a recovery manoeuvre, which takes the time it takes.
+    if (o.recovery && no_path_run > 0 && std::abs(state.speed) < 1e-3) {
+      const Recovery rc = planRecovery(world, robot, state.pose, goal, o, recovery_headings_tried);
+      if (!rc.poses.empty()) {
+        rec.recovery = rc.kind;
+        ++sum.recoveries;
+        for (const Pose2& p : rc.poses) {
+          if (rc.kind == "back_up") sum.distance_m += (p.position() - state.pose.position()).norm();
+          state = {p, 0.0};
+          sum.time_s += o.step_s;
+        }
+      }
+    }
     // Follow the answer for one period of simulated time.
-    for (int k = 0; k < steps; ++k) {
+    for (int k = 0; k < steps && rec.recovery.empty(); ++k) {
       const RobotState next = tracker.step(state, o.step_s);
       sum.distance_m += std::hypot(next.pose.x - state.pose.x, next.pose.y - state.pose.y);
       state = next;
@@ -152,6 +224,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
     }
     rec.interventions = sum.interventions;
     rec.near_misses = sum.near_misses;
+    rec.recoveries = sum.recoveries;
     sum.records.push_back(rec);
     if (on_cycle) on_cycle(rec);
     sum.cycles = cycle;

@@ -27,8 +27,14 @@ struct RunOptions {
   double off_track_limit_m = 2.0;    ///< farther than this from its trajectory: an intervention
   double near_miss_m = 0.3;          ///< closer than this to a true obstacle: a near miss
   int give_up_after_no_path = 15;    ///< consecutive cycles without a path before giving up
-  std::string render_dir;            ///< a PNG per cycle when set
-  bool render_search = false;        ///< draw open and closed nodes too
+  /// When the server finds no path and the robot stands still, turn in place or back up before
+  /// the next cycle (the recoveries of Nav2's behaviour tree; the lattices move forward only).
+  bool recovery = true;
+  double recovery_yaw_rate = 1.0;       ///< rad/s while turning in place
+  double recovery_back_up_m = 1.0;      ///< how far it backs up when no turn is clear
+  double recovery_clear_ahead_m = 3.0;  ///< straight ahead that must be clear after a turn
+  std::string render_dir;               ///< a PNG per cycle when set
+  bool render_search = false;           ///< draw open and closed nodes too
 };
 
 struct CycleRecord {
@@ -54,6 +60,8 @@ struct CycleRecord {
   int patch_cells = 0;
   int interventions = 0;  ///< so far in the run
   int near_misses = 0;    ///< so far in the run
+  std::string recovery;   ///< what the robot did for want of a path: "turn", "back_up" or ""
+  int recoveries = 0;     ///< so far in the run
   std::string error;      ///< a failed cycle's status
 };
 
@@ -67,6 +75,7 @@ struct RunSummary {
   int collisions = 0;
   int off_track = 0;
   int near_misses = 0;
+  int recoveries = 0;
   double distance_m = 0.0;
   double time_s = 0.0;
   std::vector<CycleRecord> records;
