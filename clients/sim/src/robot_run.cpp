@@ -73,8 +73,11 @@ Recovery planRecovery(const World& world, const RobotModel& robot, const Pose2& 
       r.poses.push_back(p);
     }
     const double yaw = normalizeAngle(at.yaw + turn);
-    for (double a = 0.2; a <= o.recovery_clear_ahead_m && clear; a += 0.2)
+    const int ahead = static_cast<int>(std::ceil(o.recovery_clear_ahead_m / 0.2));
+    for (int k = 1; k <= ahead && clear; ++k) {
+      const double a = 0.2 * k;
       clear = !known.inCollision({at.x + a * std::cos(yaw), at.y + a * std::sin(yaw), yaw});
+    }
     if (clear) {
       tried.push_back(yaw);
       return r;
