@@ -46,12 +46,21 @@ inline std::shared_ptr<const CostMap> withBrush(const CostMap& forest, int max_c
   return std::make_shared<const CostMap>(std::move(out));
 }
 
-/// `count` queries 60-120 m apart, start facing the goal, both footprints free, and solvable by a
-/// planner-independent rule: the 3 m straight ahead of the start are free (the lattices move
-/// forward only), and the goal is reachable from the start through cells whose clearance is at
-/// least the footprint's circumscribed radius.
+/// How querySet draws its queries: the lattice issue's set by default (60-120 m apart, start facing
+/// the goal); with face_goal off, the start heading is drawn at random, so most plans begin with
+/// a turn.
+struct QueryRule {
+  double min_distance_m = 60.0;
+  double max_distance_m = 120.0;
+  bool face_goal = true;
+};
+
+/// `count` queries by `rule`, both footprints free, and solvable by a planner-independent rule:
+/// the 3 m straight ahead of the start are free (the lattices move forward only), and the goal is
+/// reachable from the start through cells whose clearance is at least the footprint's
+/// circumscribed radius.
 inline std::vector<Query> querySet(const std::shared_ptr<const CostMap>& map, std::size_t count,
-                                   std::uint64_t seed = 2024) {
+                                   std::uint64_t seed = 2024, const QueryRule& rule = {}) {
   const CollisionChecker checker(map, RobotModel::warthog(), UnknownCellPolicy{});
   std::vector<float> open(map->cells().size());
   const double clearance = RobotModel::warthog().circumscribedRadius();
@@ -72,10 +81,11 @@ inline std::vector<Query> querySet(const std::shared_ptr<const CostMap>& map, st
     const double gx = rng.uniform(3.0, w - 3.0);
     const double gy = rng.uniform(3.0, h - 3.0);
     const double d = std::hypot(gx - sx, gy - sy);
-    if (d < 60.0 || d > 120.0) continue;
-    const double yaw = std::atan2(gy - sy, gx - sx);
+    if (d < rule.min_distance_m || d > rule.max_distance_m) continue;
+    const double bearing = std::atan2(gy - sy, gx - sx);
+    const double yaw = rule.face_goal ? bearing : rng.uniform(-M_PI, M_PI);
     const Pose2 s{sx, sy, yaw};
-    const Pose2 g{gx, gy, yaw};
+    const Pose2 g{gx, gy, bearing};
     if (checker.inCollision(s) || checker.inCollision(g)) continue;
     bool ahead_free = true;
     for (double a = 0.1; a <= 3.0 && ahead_free; a += 0.1) {

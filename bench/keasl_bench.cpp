@@ -1,6 +1,6 @@
 // KEASL beside the plain state lattice on the lattice query set (100by100_10 and 100by100_15 at
-// 0.2 m, Warthog), both re-timed by the same full velocity profile; and the edge library's size
-// and build time.
+// 0.2 m, Warthog), both re-timed by the same full velocity profile, also with a brush layer and
+// on shorter queries that begin with a turn; and the edge library's size and build time.
 //
 //   tseasl_keasl_bench --benchmark_out=keasl.json --benchmark_out_format=json
 
@@ -34,12 +34,23 @@ const std::vector<Scenario>& scenarios() {
     for (std::size_t k = 0; k < 2; ++k) {
       out.push_back({out[k].map_name + "+brush", withBrush(*out[k].map, 180), out[k].queries});
     }
+    // Not the issue's set: 20-40 m with the start heading at random, so plans begin with a turn.
+    for (std::size_t k = 0; k < 2; ++k) {
+      out.push_back({out[k].map_name + "+turning", out[k].map,
+                     querySet(out[k].map, kQueriesPerMap, 2025, {20.0, 40.0, false})});
+    }
     return out;
   }();
   return s;
 }
 
-void BM_KeaslVersusLattice(benchmark::State& state, const plugin::ParameterMap& keasl_params, bool brush) {
+enum class QueryKind { kIssueSet, kBrush, kTurning };
+const char* suffixOf(QueryKind kind) {
+  return kind == QueryKind::kBrush ? "+brush" : kind == QueryKind::kTurning ? "+turning" : "";
+}
+
+void BM_KeaslVersusLattice(benchmark::State& state, const plugin::ParameterMap& keasl_params,
+                           QueryKind kind) {
   Planner lattice = loadPlanner("state_lattice");
   Planner keasl = loadPlanner("keasl", keasl_params);
   std::vector<double> gain;  // 1 - keasl / lattice duration
@@ -59,7 +70,9 @@ void BM_KeaslVersusLattice(benchmark::State& state, const plugin::ParameterMap& 
     l_final.clear();
     both = keasl_lower = lattice_only = keasl_only = 0;
     for (const auto& sc : scenarios()) {
-      if ((sc.map_name.find("+brush") != std::string::npos) != brush) continue;
+      const std::string suffix = suffixOf(kind);
+      const bool plain_map = sc.map_name.find('+') == std::string::npos;
+      if (suffix.empty() ? !plain_map : sc.map_name.find(suffix) == std::string::npos) continue;
       for (const auto& q : sc.queries) {
         const auto l = planOnce(lattice, sc.map, q);
         const auto k = planOnce(keasl, sc.map, q);
@@ -109,31 +122,34 @@ void BM_KeaslVersusLattice(benchmark::State& state, const plugin::ParameterMap& 
 // The default configuration, and other adaptation sets for comparison (lateral x longitudinal
 // offsets in map cells).
 using Params = plugin::ParameterMap;
-BENCHMARK_CAPTURE(BM_KeaslVersusLattice, default, Params{}, false)
+BENCHMARK_CAPTURE(BM_KeaslVersusLattice, default, Params{}, QueryKind::kIssueSet)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(2);
-BENCHMARK_CAPTURE(BM_KeaslVersusLattice, default_with_brush, Params{}, true)
+BENCHMARK_CAPTURE(BM_KeaslVersusLattice, default_with_brush, Params{}, QueryKind::kBrush)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
-BENCHMARK_CAPTURE(BM_KeaslVersusLattice, no_reopen, Params{{"reopen_at_final", false}}, false)
+BENCHMARK_CAPTURE(BM_KeaslVersusLattice, default_turning_queries, Params{}, QueryKind::kTurning)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_KeaslVersusLattice, no_reopen, Params{{"reopen_at_final", false}}, QueryKind::kIssueSet)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(BM_KeaslVersusLattice, lat5_step1,
-                  Params{{"lateral_offsets", std::vector<double>{-2, -1, 0, 1, 2}}}, false)
+                  Params{{"lateral_offsets", std::vector<double>{-2, -1, 0, 1, 2}}}, QueryKind::kIssueSet)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(BM_KeaslVersusLattice, lat3_lon3,
                   Params{{"lateral_offsets", std::vector<double>{-2, 0, 2}},
                          {"longitudinal_offsets", std::vector<double>{-2, 0, 2}}},
-                  false)
+                  QueryKind::kIssueSet)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(BM_KeaslVersusLattice, lat3_step1,
-                  Params{{"lateral_offsets", std::vector<double>{-1, 0, 1}}}, false)
+                  Params{{"lateral_offsets", std::vector<double>{-1, 0, 1}}}, QueryKind::kIssueSet)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(BM_KeaslVersusLattice, lat5_step2,
-                  Params{{"lateral_offsets", std::vector<double>{-4, -2, 0, 2, 4}}}, false)
+                  Params{{"lateral_offsets", std::vector<double>{-4, -2, 0, 2, 4}}}, QueryKind::kIssueSet)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
