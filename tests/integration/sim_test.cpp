@@ -153,8 +153,11 @@ TEST(SimClosedLoop, AShortStabilityExperimentWritesTableCsvAndPlotsWhoseCountsAd
     EXPECT_EQ(by_route, cycles);
     EXPECT_LE(p["mhd_zero"].get<int>() + p["mhd_above_0_2"].get<int>(), p["mhd_defined"].get<int>());
     EXPECT_LE(p["mhd_above_1m"].get<int>(), p["mhd_above_0_2"].get<int>());
-    EXPECT_EQ(p["mhd_defined"].get<int>(), cycles - p["runs"].get<int>())
-        << "every cycle but the first of a run";
+    // A cycle that publishes nothing, and the next (a first cycle again), have no MHD.
+    EXPECT_GE(p["routes"].value("first_cycle", 0), p["runs"].get<int>());
+    EXPECT_EQ(p["mhd_defined"].get<int>(),
+              cycles - p["routes"].value("first_cycle", 0) - p["routes"].value("no_path", 0))
+        << "every cycle that publishes a trajectory after another";
     EXPECT_EQ(p["reached"], 2);
   }
   const auto& base = table["profiles"][0];

@@ -3,6 +3,7 @@
 #include "test_support.hpp"
 #include "tseasl/core/evaluation.hpp"
 #include "tseasl/core/forest.hpp"
+#include "tseasl/core/mhd.hpp"
 #include "tseasl/host/plugin_loader.hpp"
 
 #include <gtest/gtest.h>
@@ -157,9 +158,31 @@ TEST_F(Keasl, AdaptationFindsAPassageBetweenLatticeRows) {
   EXPECT_TRUE(through_far_gap);
 }
 
+TEST_F(Keasl, TheWorldAnchoredLatticeIsTheSameFromNearbyStarts) {
+  // Two robots a few cells apart, as one robot is from one cycle to the next: with the lattice
+  // fixed in the world their trajectories join it and then coincide; anchored on the robot's cell
+  // the lattice moves with the start and so does every later pose.
+  const CostMap map = test::emptyMap(300, 100, 0.2);
+  const Pose2 goal{55.0, 10.0, 0.0};
+  const RobotState a{{5.0, 10.0, 0.0}, 0.0};
+  const RobotState b{{5.3, 10.2, 0.0}, 0.0};
+  auto tailGap = [&](const plugin::ParameterMap& params) {
+    auto ctx = context("keasl", params);
+    const PlanResult ra = plan(*ctx, map, a, goal);
+    const PlanResult rb = plan(*ctx, map, b, goal);
+    EXPECT_TRUE(ra.found && rb.found);
+    EXPECT_NEAR(rb.trajectory.front().x, b.pose.x, 1e-9);
+    EXPECT_NEAR(rb.trajectory.front().y, b.pose.y, 1e-9);
+    return directedMhd(rb.trajectory.trimmedFrom(8.0), ra.trajectory);
+  };
+  EXPECT_LT(tailGap({}), 1e-6);  // the default
+  EXPECT_GT(tailGap({{"lattice_anchor", std::string("robot")}}), 0.1);
+}
+
 TEST_F(Keasl, NeverSlowerThanThePlainLatticeOnForests) {
-  // The plain lattice is a subgraph of KEASL's, so KEASL's trajectories are at least as fast
-  // (within the small differences of their cost models) and usually faster.
+  // KEASL has an edge for every clear transition of the plain lattice and more, so its
+  // trajectories are at least as fast (within the small differences of their cost models and
+  // starts) and usually faster.
   auto lattice = context("state_lattice");
   auto keasl = context("keasl");
   int faster = 0;

@@ -226,6 +226,26 @@ struct ZeroHeuristic {
   }
 };
 
+TEST(LatticeFrame, WorldAnchoredPointsStayPutWhenTheMapShiftsByWholeCells) {
+  // Two maps of one world, the second's origin 3 cells west and 2 cells north of the first's.
+  const CostMap a = test::emptyMap(100, 80, 0.2, 0.0, 0.0);
+  const CostMap b = test::emptyMap(100, 80, 0.2, -0.6, 0.4);
+  const LatticeFrame fa = LatticeFrame::worldAnchored(a, 5);
+  const LatticeFrame fb = LatticeFrame::worldAnchored(b, 5);
+  auto wrapped = [](double v) { return std::fmod(std::fmod(v, 1.0) + 1.0, 1.0); };
+  const Vec2 pa = a.cellCenter(fa.origin_i, fa.origin_j);
+  const Vec2 pb = b.cellCenter(fb.origin_i, fb.origin_j);
+  EXPECT_NEAR(wrapped(pa.x()), wrapped(pb.x()), 1e-9);
+  EXPECT_NEAR(wrapped(pa.y()), wrapped(pb.y()), 1e-9);
+  // The nearest point of a cell, clamped to the frame.
+  const auto [li, lj] = fa.nearestPoint({fa.origin_i + 7, fa.origin_j + 2});
+  EXPECT_EQ(li, 1);
+  EXPECT_EQ(lj, 0);
+  const auto [ci, cj] = fa.nearestPoint({-50, 1000});
+  EXPECT_EQ(ci, 0);
+  EXPECT_EQ(cj, fa.height - 1);
+}
+
 TEST(LatticeSearch, AMotionsFreeCostBoundsItsCostOnAnyTerrain) {
   const ControlSet controls = ControlSet::generate({});
   const RobotModel robot = RobotModel::warthog();

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace tseasl::keasl {
 namespace {
@@ -21,6 +22,7 @@ using namespace tseasl::plugin;
 
 struct KeaslSettings {
   LatticeSettings lattice;
+  bool world_anchor = true;
   std::vector<int> lateral_cells;
   std::vector<int> longitudinal_cells;
 };
@@ -242,8 +244,18 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
   /// Online edges from the robot's exact pose to the successors of the lattice start state, each
   /// to the adaptation that minimises free-ground duration + heuristic among the clear ones.
   void buildStartEdges(const LatticeFrame& frame, const LatticeMapData& data, const RobotState& start,
-                       int start_heading, CellIndex start_cell) {
+                       int start_heading, const std::vector<CellIndex>& sources) {
     start_edges_.clear();
+    std::unordered_map<std::uint32_t, std::size_t> by_target;  // the fastest edge to each state
+    for (const CellIndex& source : sources)
+      addStartEdges(frame, data, start, start_heading, source, by_target);
+  }
+
+  /// The online edges along the primitives of lattice point `start_cell` (the robot's pose taken
+  /// relative to it), each kept unless a faster one reaches the same state.
+  void addStartEdges(const LatticeFrame& frame, const LatticeMapData& data, const RobotState& start,
+                     int start_heading, CellIndex start_cell,
+                     std::unordered_map<std::uint32_t, std::size_t>& by_target) {
     const CostMap& map = data.map();
     const EdgeLibrary& lib = *tables_;
     const Vec2 origin = map.cellCenter(start_cell.i, start_cell.j);
@@ -301,14 +313,38 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
                                          static_cast<float>(robot.max_accel),
                                          static_cast<float>(robot.max_decel), speeds, steps);
         if (!std::isfinite(timing.duration)) continue;
-        start_edges_.push_back(
-            {frame.id(nx, ny, prim.end_heading) * static_cast<std::uint32_t>(lib.adaptations().size()) +
-                 static_cast<std::uint32_t>(b),
-             timing.duration, timing.v_end, std::move(poses)});
+        const std::uint32_t target =
+            frame.id(nx, ny, prim.end_heading) * static_cast<std::uint32_t>(lib.adaptations().size()) +
+            static_cast<std::uint32_t>(b);
+        StartEdge edge{target, timing.duration, timing.v_end, std::move(poses)};
+        if (const auto it = by_target.find(target); it == by_target.end()) {
+          by_target.emplace(target, start_edges_.size());
+          start_edges_.push_back(std::move(edge));
+        } else if (edge.duration < start_edges_[it->second].duration) {
+          start_edges_[it->second] = std::move(edge);
+        }
         if (b == zero) break;
         best_done = true;
       }
     }
+  }
+
+  /// The lattice points the robot's online start edges leave from: its own cell when that is one;
+  /// off the lattice (world-anchored) the nearest and the others of the 2 x 2 block around it, as
+  /// from a pose up to 0.7 m off a point fewer spirals to that point's successors close.
+  static std::vector<CellIndex> startSources(const LatticeFrame& frame, CellIndex start_cell,
+                                             CellIndex nearest) {
+    std::vector<CellIndex> sources{nearest};
+    if (nearest.i == start_cell.i && nearest.j == start_cell.j) return sources;
+    const int i0 = (start_cell.i - frame.origin_i) / frame.step;
+    const int j0 = (start_cell.j - frame.origin_j) / frame.step;
+    for (const int li : {i0, i0 + 1}) {
+      for (const int lj : {j0, j0 + 1}) {
+        const CellIndex c{frame.origin_i + li * frame.step, frame.origin_j + lj * frame.step};
+        if (frame.contains(li, lj) && (c.i != nearest.i || c.j != nearest.j)) sources.push_back(c);
+      }
+    }
+    return sources;
   }
 
   Status planImpl(const PlanRequest& request, const StopCondition& caller_stop, PlanResult& result) {
@@ -325,19 +361,24 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     if (auto st = checkStartAndGoalFree(data.checker(), request, "plan"); !st.ok()) return st;
     const CellIndex start_cell = map.worldToCell(request.start.pose.x, request.start.pose.y);
     const int start_heading = HeadingSet::nearest(request.start.pose.yaw);
-    const LatticeFrame frame = LatticeFrame::anchoredAt(map, lib.cellsPerLatticeStep(), start_cell);
+    const LatticeFrame frame = shared_->settings.world_anchor
+                                   ? LatticeFrame::worldAnchored(map, lib.cellsPerLatticeStep())
+                                   : LatticeFrame::anchoredAt(map, lib.cellsPerLatticeStep(), start_cell);
+    const auto [start_lx, start_ly] = frame.nearestPoint(start_cell);
+    const CellIndex start_node{frame.origin_i + start_lx * frame.step,
+                               frame.origin_j + start_ly * frame.step};
+    const std::vector<CellIndex> sources = startSources(frame, start_cell, start_node);
     const auto th0 = SteadyClock::now();
     heuristic_.reset(data, request.goal.position(), settings.goal_tolerance,
                      settings.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
     result.heuristic_ms = msSince(th0);
     if (auto st = checkGoalRegion(heuristic_.hasSources(), request.goal, "plan"); !st.ok()) return st;
     nodes_.prepare(KeaslGraph::stateCount(frame, lib), frame.numStates());
-    buildStartEdges(frame, data, request.start, start_heading, start_cell);
-    const std::uint32_t lattice_start = frame.id((start_cell.i - frame.origin_i) / frame.step,
-                                                 (start_cell.j - frame.origin_j) / frame.step, start_heading);
+    buildStartEdges(frame, data, request.start, start_heading, sources);
+    const std::uint32_t lattice_start = frame.id(start_lx, start_ly, start_heading);
     // Without any online start edge (a pose the spirals cannot leave), start from the lattice state.
     const bool exact_start = !start_edges_.empty() || data.footprintBlocked(lib.startFootprint(start_heading),
-                                                                            start_cell.i, start_cell.j);
+                                                                            start_node.i, start_node.j);
     KeaslGraph graph(frame, data, lib, heuristic_, nodes_, start_edges_, request.goal, settings,
                      shared_->robot);
     const std::uint32_t virtual_start = graph.virtualStart();
@@ -454,6 +495,15 @@ std::vector<ParameterDescription> keaslParameters() {
                     -10.0,
                     10.0,
                     {}});
+  params.push_back(
+      {"lattice_anchor",
+       T::kString,
+       std::string("world"),
+       "'world': lattice points on a grid fixed in the world (the same lattice every cycle), joined "
+       "from the robot's exact pose; 'robot': anchored on the robot's cell, moving with it",
+       {},
+       {},
+       {"world", "robot"}});
   params.push_back({"min_terrain_speed",
                     T::kDouble,
                     0.0,
@@ -500,6 +550,7 @@ class Keasl final : public SearchSpace {
         shared->robot.min_terrain_speed = v;
       if (auto problem = shared->robot.validate(); !problem.empty()) return invalidArgument(problem);
       shared->settings.lattice = parseLatticeSettings(values, robot.min_turning_radius);
+      shared->settings.world_anchor = values.getString("lattice_anchor") == "world";
       shared->settings.lateral_cells = wholeCells(values.getDoubleList("lateral_offsets"), "lateral_offsets");
       shared->settings.longitudinal_cells =
           wholeCells(values.getDoubleList("longitudinal_offsets"), "longitudinal_offsets");

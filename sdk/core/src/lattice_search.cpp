@@ -15,6 +15,22 @@ LatticeFrame LatticeFrame::anchoredAt(const CostMap& map, int step, CellIndex an
   return f;
 }
 
+LatticeFrame LatticeFrame::worldAnchored(const CostMap& map, int step) {
+  // The map cell holding world (0, 0), possibly outside the map.
+  const double r = map.resolution();
+  const CellIndex zero{static_cast<int>(std::lround(-map.info().origin_x / r)),
+                       static_cast<int>(std::lround(-map.info().origin_y / r))};
+  return anchoredAt(map, step, zero);
+}
+
+std::pair<int, int> LatticeFrame::nearestPoint(CellIndex c) const {
+  auto nearest = [this](int cell, int origin, int count) {
+    const int k = static_cast<int>(std::lround(static_cast<double>(cell - origin) / step));
+    return std::clamp(k, 0, std::max(0, count - 1));
+  };
+  return {nearest(c.i, origin_i, width), nearest(c.j, origin_j, height)};
+}
+
 LatticeMapData::LatticeMapData(std::shared_ptr<const CostMap> map, const RobotModel& robot,
                                const UnknownCellPolicy& policy)
     : checker_(std::move(map), robot, policy),

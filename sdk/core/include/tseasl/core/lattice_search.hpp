@@ -28,6 +28,12 @@ struct LatticeFrame {
   int height = 0;
 
   static LatticeFrame anchoredAt(const CostMap& map, int step, CellIndex anchor);
+  /// Lattice points on the world grid: at the cells whose index counted from the cell at world
+  /// (0, 0) is a multiple of `step`, so two maps that differ by a shift of whole cells (a robot's
+  /// map growing, a rolling window) give the same lattice in the world.
+  static LatticeFrame worldAnchored(const CostMap& map, int step);
+  /// The lattice point nearest to cell c (clamped to the frame).
+  [[nodiscard]] std::pair<int, int> nearestPoint(CellIndex c) const;
   [[nodiscard]] std::size_t numStates() const {
     return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * kNumHeadings;
   }
