@@ -241,8 +241,9 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
   }
 
  private:
-  /// Online edges from the robot's exact pose to the successors of the lattice start state, each
-  /// to the adaptation that minimises free-ground duration + heuristic among the clear ones.
+  /// Online edges from the robot's exact pose to the successors of the lattice points `sources`,
+  /// each to the adaptation that minimises free-ground duration + heuristic among the clear ones,
+  /// the fastest kept where two reach the same state.
   void buildStartEdges(const LatticeFrame& frame, const LatticeMapData& data, const RobotState& start,
                        int start_heading, const std::vector<CellIndex>& sources) {
     start_edges_.clear();
