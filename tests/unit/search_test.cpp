@@ -99,10 +99,12 @@ struct GridGraph {
   }
 };
 
-/// The grid graph asking ARA* before it "costs" an edge whether the edge, at its lower bound (1,
-/// every cost here is at least 1), could still lower the successor's g; counts the edges costed.
-struct LazyGridGraph {
+/// The grid graph counting the edges it "costs"; with ask_first, it asks ARA* before each whether
+/// the edge, at its lower bound (1: every cost here is at least 1), could still lower the
+/// successor's g, and skips it if not.
+struct CountingGridGraph {
   GridGraph& g;
+  bool ask_first = false;
   std::size_t costed = 0;
   [[nodiscard]] std::size_t numStates() const { return g.numStates(); }
   double heuristic(std::uint32_t s) const { return g.heuristic(s); }
@@ -110,24 +112,8 @@ struct LazyGridGraph {
   template <class F>
   void forEachSuccessor(std::uint32_t s, F&& f) {
     g.forEachSuccessor(s, [&](std::uint32_t t, double c) {
-      if (!f.improves(t, 1.0)) return;
+      if (ask_first && !f.improves(t, 1.0)) return;
       ++costed;
-      f(t, c);
-    });
-  }
-};
-
-/// The grid graph counting every edge it costs.
-struct CountingGridGraph {
-  GridGraph& g;
-  std::size_t& edges;
-  [[nodiscard]] std::size_t numStates() const { return g.numStates(); }
-  double heuristic(std::uint32_t s) const { return g.heuristic(s); }
-  [[nodiscard]] bool isGoal(std::uint32_t s) const { return g.isGoal(s); }
-  template <class F>
-  void forEachSuccessor(std::uint32_t s, F&& f) {
-    g.forEachSuccessor(s, [&](std::uint32_t t, double c) {
-      ++edges;
       f(t, c);
     });
   }
@@ -171,9 +157,8 @@ TEST(AraStar, AnytimeSolutionsImproveWithinTheirBounds) {
 TEST(AraStar, SkippingEdgesThatCannotImproveChangesNothingButTheWork) {
   for (unsigned seed = 1; seed <= 10; ++seed) {
     GridGraph g = randomGrid(seed);
-    std::size_t all_edges = 0;
-    CountingGridGraph eager{g, all_edges};
-    LazyGridGraph lazy{g};
+    CountingGridGraph eager{g, false};
+    CountingGridGraph lazy{g, true};
     AraStar a;
     AraStar b;
     const SearchResult full = a.search(eager, 0, {3.0, 0.5, 1.0, true}, {});
@@ -184,7 +169,7 @@ TEST(AraStar, SkippingEdgesThatCannotImproveChangesNothingButTheWork) {
     EXPECT_EQ(full.expansions, skipped.expansions) << "seed " << seed;
     ASSERT_EQ(full.solutions.size(), skipped.solutions.size());
     if (full.found) {
-      EXPECT_LT(lazy.costed, all_edges) << "seed " << seed;
+      EXPECT_LT(lazy.costed, eager.costed) << "seed " << seed;
     }
   }
 }

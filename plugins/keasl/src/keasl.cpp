@@ -4,7 +4,6 @@
 // arrival speed and edges last as long as a forward pass under the acceleration limit and the
 // speed caps takes. Cost = duration in seconds. See README.md for the design and its choices.
 
-#include <cstdio>
 #include "edge_library.hpp"
 #include "tseasl/core/lattice_search.hpp"
 #include "tseasl/plugin/export.hpp"
@@ -341,8 +340,9 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     const int j0 = (start_cell.j - frame.origin_j) / frame.step;
     for (const int li : {i0, i0 + 1}) {
       for (const int lj : {j0, j0 + 1}) {
-        const CellIndex c{frame.origin_i + li * frame.step, frame.origin_j + lj * frame.step};
-        if (frame.contains(li, lj) && (c.i != nearest.i || c.j != nearest.j)) sources.push_back(c);
+        if (!frame.contains(li, lj)) continue;
+        const CellIndex c = frame.cell(frame.id(li, lj, 0));
+        if (c.i != nearest.i || c.j != nearest.j) sources.push_back(c);
       }
     }
     return sources;
@@ -366,8 +366,8 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
                                    ? LatticeFrame::worldAnchored(map, lib.cellsPerLatticeStep())
                                    : LatticeFrame::anchoredAt(map, lib.cellsPerLatticeStep(), start_cell);
     const auto [start_lx, start_ly] = frame.nearestPoint(start_cell);
-    const CellIndex start_node{frame.origin_i + start_lx * frame.step,
-                               frame.origin_j + start_ly * frame.step};
+    const std::uint32_t lattice_start = frame.id(start_lx, start_ly, start_heading);
+    const CellIndex start_node = frame.cell(lattice_start);
     const std::vector<CellIndex> sources = startSources(frame, start_cell, start_node);
     const auto th0 = SteadyClock::now();
     heuristic_.reset(data, request.goal.position(), settings.goal_tolerance,
@@ -376,7 +376,6 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     if (auto st = checkGoalRegion(heuristic_.hasSources(), request.goal, "plan"); !st.ok()) return st;
     nodes_.prepare(KeaslGraph::stateCount(frame, lib), frame.numStates());
     buildStartEdges(frame, data, request.start, start_heading, sources);
-    const std::uint32_t lattice_start = frame.id(start_lx, start_ly, start_heading);
     // Without any online start edge (a pose the spirals cannot leave), start from the lattice state.
     const bool exact_start = !start_edges_.empty() || data.footprintBlocked(lib.startFootprint(start_heading),
                                                                             start_node.i, start_node.j);
@@ -391,7 +390,6 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     const double setup_ms = msSince(t0);
     SearchResult search = ara_.search(graph, start, settings.search, settings.stopFor(caller_stop));
     recordSearch(search, setup_ms, result);
-
     if (search.found) {
       const Trajectory path = assemble(graph, frame, map, search.path);
       PathEvaluation eval = evaluatePath(path, request.start.speed, data.checker());

@@ -3,7 +3,6 @@
 // heuristic, ARA*. The paper's "standard state lattice" baseline.
 
 #include "tseasl/core/lattice_search.hpp"
-#include <cstdio>
 #include "tseasl/plugin/export.hpp"
 #include "tseasl/plugin/lattice_parameters.hpp"
 #include "tseasl/plugin/lattice_support.hpp"
@@ -66,7 +65,6 @@ class StateLatticeContext final : public LatticeContextBase<MotionTable> {
     const double setup_ms = msSince(t0);
     SearchResult search = ara_.search(graph, start, settings.search, settings.stopFor(caller_stop));
     recordSearch(search, setup_ms, result);
-
     if (search.found) {
       const auto motion_of = motionsAlong(frame, motions, search.path);
       const Trajectory path = assembleLatticePath(map, frame, motions, search.path, motion_of);
