@@ -1,7 +1,9 @@
 // The arbitration's costs. (1) Repair vs planning: on scenarios where a new tree blocks a KEASL
 // trajectory halfway, the repair of that trajectory (the t_prev' optimizer) against a full KEASL
-// plan on the same new map. (2) The arbitration overhead without the repair (trim at the robot,
-// re-time and collision-check on the map, MHD) for a trajectory of about 100 m.
+// plan on the same new map; the lateral lattice alone, then as the arbiter asks for it, with the
+// new plan as the detour to join back when the lattice fails or loses to it at alpha 0.95. (2) The
+// arbitration overhead without the repair (trim at the robot, re-time and collision-check on the map, MHD)
+// for a trajectory of about 100 m.
 //
 //   tseasl_arbitration_bench --benchmark_out=arbitration.json --benchmark_out_format=json
 
@@ -47,11 +49,15 @@ void BM_RepairVersusPlan(benchmark::State& state) {
       scenarios.push_back({q, r.trajectory, withTree(*base, r.trajectory, 0.5, 0.5)});
     }
   }
-  std::vector<double> plan_ms, repair_ms, duration_ratio, repair_expansions;
-  std::size_t repaired = 0, repaired_free = 0, blocked = 0;
+  std::vector<double> plan_ms, repair_ms, duration_ratio, repair_expansions, with_detour_ms, join_ms;
+  std::size_t repaired = 0, repaired_free = 0, blocked = 0, repaired_with_detour = 0, joined = 0,
+              forced_joined = 0;
   for (auto _ : state) {
     plan_ms.clear();
     repair_ms.clear();
+    with_detour_ms.clear();
+    join_ms.clear();
+    repaired_with_detour = joined = forced_joined = 0;
     repair_expansions.clear();
     duration_ratio.clear();
     repaired = repaired_free = blocked = 0;
@@ -64,8 +70,26 @@ void BM_RepairVersusPlan(benchmark::State& state) {
       (void)k.context->evaluate({map, sc.previous, 0.0}, before);
       if (before.collision_free) continue;  // the tree missed the footprint: not a repair scenario
       ++blocked;
+      plugin::RepairRequest request;
+      request.map = map;
+      request.reference = sc.previous;
       plugin::PlanResult rep;
-      if (!k.context->repair({map, sc.previous, 0.0, {}}, {}, rep).ok()) continue;
+      if (!k.context->repair(request, {}, rep).ok()) continue;
+      request.detour = plan.trajectory;
+      request.detour_when_slower_than = plan.cost / 0.95;
+      plugin::PlanResult with_detour;
+      if (k.context->repair(request, {}, with_detour).ok() && with_detour.found) {
+        ++repaired_with_detour;
+        joined += with_detour.via_detour ? 1U : 0U;
+        with_detour_ms.push_back(with_detour.planning_ms);
+      }
+      // The join itself, timed on every scenario: the lattice's repair never good enough.
+      request.detour_when_slower_than = 0.0;
+      plugin::PlanResult forced;
+      if (k.context->repair(request, {}, forced).ok()) {
+        forced_joined += forced.via_detour ? 1U : 0U;
+        join_ms.push_back(forced.planning_ms - rep.planning_ms);
+      }
       plan_ms.push_back(plan.planning_ms);
       repair_ms.push_back(rep.planning_ms);
       repair_expansions.push_back(static_cast<double>(rep.expansions));
@@ -85,6 +109,11 @@ void BM_RepairVersusPlan(benchmark::State& state) {
   state.counters["median_repair_ms"] = median(repair_ms);
   state.counters["repair_over_plan_time"] = median(repair_ms) / std::max(1e-9, median(plan_ms));
   state.counters["median_repaired_over_planned_duration"] = median(duration_ratio);
+  state.counters["repaired_with_detour"] = static_cast<double>(repaired_with_detour);
+  state.counters["joined_detour"] = static_cast<double>(joined);
+  state.counters["median_repair_with_detour_ms"] = median(with_detour_ms);
+  state.counters["forced_joined_cheaper"] = static_cast<double>(forced_joined);
+  state.counters["median_join_ms"] = median(join_ms);
 }
 BENCHMARK(BM_RepairVersusPlan)->Unit(benchmark::kMillisecond)->Iterations(2);
 

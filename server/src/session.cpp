@@ -8,7 +8,8 @@ namespace tseasl::server {
 
 static_assert(static_cast<int>(plugin::Route::kNoPath) == v1::ROUTE_NO_PATH &&
                   static_cast<int>(plugin::Route::kNewBeyondDistance) == v1::ROUTE_NEW_BEYOND_DISTANCE &&
-                  static_cast<int>(plugin::Route::kFirstCycle) == v1::ROUTE_FIRST_CYCLE,
+                  static_cast<int>(plugin::Route::kFirstCycle) == v1::ROUTE_FIRST_CYCLE &&
+                  static_cast<int>(plugin::Route::kPreviousRejoined) == v1::ROUTE_PREVIOUS_REJOINED,
               "plugin::Route and tseasl.v1.Route must number the routes alike");
 
 grpc::StatusCode toGrpcCode(plugin::StatusCode code) {
@@ -186,7 +187,8 @@ std::optional<MessageError> Session::run(const CycleJob& job, const std::atomic<
   out.set_cycle(job.input.cycle);
   api::toMessage(result.selected, *out.mutable_selected());
   const bool kept_previous = result.decision.route == plugin::Route::kPreviousKept ||
-                             result.decision.route == plugin::Route::kPreviousRepaired;
+                             result.decision.route == plugin::Route::kPreviousRepaired ||
+                             result.decision.route == plugin::Route::kPreviousRejoined;
   if (kept_previous) api::toMessage(result.t_now, *out.mutable_t_now());  // otherwise it is `selected`
   toMessage(result.decision, *out.mutable_decision());
   toMessage(result.plan, *out.mutable_search());

@@ -51,15 +51,21 @@ class ScriptedSearch final : public plugin::SearchContext {
   plugin::Status repair(const plugin::RepairRequest& req, const StopCondition&,
                         plugin::PlanResult& r) override {
     r = {};
+    last_detour = req.detour;
+    last_detour_threshold = req.detour_when_slower_than;
     if (!repairable) return {};
     r.found = true;
     r.trajectory = req.reference;
     for (auto& p : r.trajectory.points) p.y += 0.5;  // a small lateral shift
     r.cost = repaired_cost;
+    r.via_detour = joins_detour;
     return {};
   }
   bool repairable = false;
+  bool joins_detour = false;
   double repaired_cost = 0.0;
+  Trajectory last_detour;
+  double last_detour_threshold = 0.0;
   void reset() override {}
 };
 
@@ -114,6 +120,36 @@ TEST(ArbitrationRule, ThePapersThreeRoutes) {
   ASSERT_TRUE(cycle.run(inputAt(map, 4.0), search, {}, o, r).ok());
   EXPECT_EQ(r.decision.route, Route::kNewAfterFailedRepair);
   EXPECT_NEAR(r.selected.front().y, 4.0, 1e-9);
+}
+
+TEST(ArbitrationRule, OffersTNowAsTheDetourToJoinBackAndNamesThatRoute) {
+  auto map = std::make_shared<const CostMap>(test::emptyMap(250, 50, 0.2));
+  for (const bool rejoin : {true, false}) {
+    plugin::ArbitrationOptions o;
+    o.alpha = 0.95;
+    o.repair_rejoin_new = rejoin;
+    plugin::ArbitrationCycle cycle;
+    ScriptedSearch search;
+    CycleResult r;
+    search.plan_cost = 60.0;
+    ASSERT_TRUE(cycle.run(inputAt(map, 0.0), search, {}, o, r).ok());
+    search.prev_collides = true;
+    search.repairable = true;
+    search.joins_detour = rejoin;
+    search.repaired_cost = 57.0;
+    search.plan_cost = 57.0;
+    search.plan_path = line(0, 40, 7.0);
+    ASSERT_TRUE(cycle.run(inputAt(map, 1.0), search, {}, o, r).ok());
+    EXPECT_EQ(r.decision.route, rejoin ? Route::kPreviousRejoined : Route::kPreviousRepaired);
+    EXPECT_STREQ(plugin::toString(r.decision.route), rejoin ? "previous_rejoined" : "previous_repaired");
+    if (rejoin) {
+      ASSERT_EQ(search.last_detour.size(), search.plan_path.size());
+      EXPECT_NEAR(search.last_detour.front().y, 7.0, 1e-12);        // t_now
+      EXPECT_DOUBLE_EQ(search.last_detour_threshold, 57.0 / 0.95);  // a slower repair loses to t_now
+    } else {
+      EXPECT_TRUE(search.last_detour.empty());
+    }
+  }
 }
 
 TEST(ArbitrationRule, AlphaOneBehavesAsPassthroughWhenTheNewPlanIsStrictlyCheaper) {

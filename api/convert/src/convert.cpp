@@ -181,6 +181,7 @@ const char* routeName(v1::Route r) {
     case v1::ROUTE_NEW_AFTER_FAILED_REPAIR: return "new_after_failed_repair";
     case v1::ROUTE_NEW_BEYOND_DISTANCE: return "new_beyond_distance";
     case v1::ROUTE_NO_PATH: return "no_path";
+    case v1::ROUTE_PREVIOUS_REJOINED: return "previous_rejoined";
     default: return "?";
   }
 }

@@ -1,6 +1,7 @@
 #include "tseasl/core/trajectory_repair.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <sstream>
@@ -24,11 +25,45 @@ std::string RepairOptions::validate() const {
     out << "rejoin_distance must not be negative, got " << rejoin_distance;
   } else if (!(approach_distance >= 0.0)) {
     out << "approach_distance must not be negative, got " << approach_distance;
+  } else if (!(detour_rejoin_distance >= 0.0)) {
+    out << "detour_rejoin_distance must not be negative, got " << detour_rejoin_distance;
   }
   return out.str();
 }
 
 namespace {
+
+/// Samples of `path` every `step` metres, the largest step up to h that divides its length.
+struct Samples {
+  std::vector<TrajectoryPoint> points;
+  double step = 0.0;
+};
+Samples sampleEvery(const Trajectory& path, double h) {
+  Samples out;
+  const double length = path.length();
+  const auto n = static_cast<std::size_t>(std::ceil(length / h));
+  out.step = length / static_cast<double>(std::max<std::size_t>(1, n));
+  out.points.reserve(n + 1);
+  for (std::size_t i = 0; i <= n; ++i)
+    out.points.push_back(path.interpolateAtArcLength(static_cast<double>(i) * out.step));
+  return out;
+}
+
+/// Indices of the first and last blocked samples, checked from the robot (MarginExit); first is
+/// samples.size() when none is.
+std::pair<std::size_t, std::size_t> collidingSpan(const std::vector<TrajectoryPoint>& samples,
+                                                  const CollisionChecker& checker) {
+  std::size_t first = samples.size();
+  std::size_t last = 0;
+  MarginExit margin(checker);
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    if (margin.blocked(samples[i].pose())) {
+      first = std::min(first, i);
+      last = i;
+    }
+  }
+  return {first, last};
+}
 
 /// The reference sampled every h metres, and the stations as sample indices.
 struct Reference {
@@ -45,22 +80,12 @@ struct Reference {
 Reference sampleReference(const Trajectory& reference, const CollisionChecker& checker,
                           double station_spacing, double approach, double rejoin, double h) {
   Reference ref;
-  ref.h = h;
-  const double length = reference.length();
-  const auto n = static_cast<std::size_t>(std::ceil(length / h));
-  const double step = length / static_cast<double>(std::max<std::size_t>(1, n));
+  Samples sampled = sampleEvery(reference, h);
+  ref.samples = std::move(sampled.points);
+  const std::size_t n = ref.samples.size() - 1;
+  const double step = sampled.step;
   ref.h = step;
-  for (std::size_t i = 0; i <= n; ++i)
-    ref.samples.push_back(reference.interpolateAtArcLength(static_cast<double>(i) * step));
-  std::size_t first_collision = n + 1;
-  std::size_t last_collision = 0;
-  MarginExit margin(checker);
-  for (std::size_t i = 0; i <= n; ++i) {
-    if (margin.blocked(ref.samples[i].pose())) {
-      first_collision = std::min(first_collision, i);
-      last_collision = i;
-    }
-  }
+  const auto [first_collision, last_collision] = collidingSpan(ref.samples, checker);
   const bool collides = first_collision <= n;
   const auto samplesOver = [step](double metres) {
     return static_cast<std::size_t>(std::ceil(metres / step));
@@ -80,6 +105,46 @@ Reference sampleReference(const Trajectory& reference, const CollisionChecker& c
   }
   return ref;
 }
+
+/// A quintic curve from pose a to pose b whose heading and curvature match both ends: the
+/// Hermite form with end tangents of length `scale` and second derivatives kappa * scale^2 along
+/// the normals, in power form.
+class QuinticConnector {
+ public:
+  QuinticConnector(const TrajectoryPoint& a, const TrajectoryPoint& b, double scale) {
+    const Vec2 p0{a.x, a.y};
+    const Vec2 p1{b.x, b.y};
+    const Vec2 t0{std::cos(a.yaw), std::sin(a.yaw)};
+    const Vec2 t1{std::cos(b.yaw), std::sin(b.yaw)};
+    const Vec2 v0 = scale * t0;
+    const Vec2 v1 = scale * t1;
+    const Vec2 a0 = a.kappa * scale * scale * Vec2{-t0.y(), t0.x()};
+    const Vec2 a1 = b.kappa * scale * scale * Vec2{-t1.y(), t1.x()};
+    const Vec2 d = p1 - p0;
+    c_ = {p0,
+          v0,
+          0.5 * a0,
+          10.0 * d - 6.0 * v0 - 4.0 * v1 - 1.5 * a0 + 0.5 * a1,
+          -15.0 * d + 8.0 * v0 + 7.0 * v1 + 1.5 * a0 - a1,
+          6.0 * d - 3.0 * v0 - 3.0 * v1 - 0.5 * a0 + 0.5 * a1};
+  }
+  [[nodiscard]] Vec2 at(double u) const {
+    return c_[0] + u * (c_[1] + u * (c_[2] + u * (c_[3] + u * (c_[4] + u * c_[5]))));
+  }
+  [[nodiscard]] Vec2 velocity(double u) const {
+    return c_[1] + u * (2.0 * c_[2] + u * (3.0 * c_[3] + u * (4.0 * c_[4] + u * 5.0 * c_[5])));
+  }
+  [[nodiscard]] double curvature(double u) const {
+    const Vec2 v = velocity(u);
+    const Vec2 acc = 2.0 * c_[2] + u * (6.0 * c_[3] + u * (12.0 * c_[4] + u * 20.0 * c_[5]));
+    const double speed = v.norm();
+    if (speed < 1e-9) return std::numeric_limits<double>::infinity();
+    return (v.x() * acc.y() - v.y() * acc.x()) / (speed * speed * speed);
+  }
+
+ private:
+  std::array<Vec2, 6> c_;
+};
 
 class RepairGraph {
  public:
@@ -239,6 +304,130 @@ RepairOutcome repairAlongReference(const Trajectory& reference, const CollisionC
   // Headings of the mapped samples are chord directions; recompute curvature on arc length.
   out.path.recomputeCurvature();
   out.found = true;
+  return out;
+}
+
+RepairOutcome rejoinFromDetour(const Trajectory& reference, const Trajectory& detour,
+                               const CollisionChecker& checker, const RepairOptions& options,
+                               const StopCondition& stop) {
+  RepairOutcome out;
+  if (reference.size() < 2 || detour.size() < 2 || !(options.detour_rejoin_distance > 0.0)) return out;
+  const double h = checker.map().resolution() * 0.5;
+  const Samples ref = sampleEvery(reference, h);
+  const auto [first_collision, last_collision] = collidingSpan(ref.points, checker);
+  if (first_collision >= ref.points.size()) return out;  // nothing to get round
+  const RobotModel& robot = checker.robot();
+  const double max_kappa = robot.maxCurvature();
+  const double s_clear = ref.points[last_collision].s;
+  const double ref_length = ref.points.back().s;
+
+  // Candidate ends Q on the reference every metre past its last collision; starts P on the detour
+  // every metre, each with its offset from the reference and the offset's integral so far.
+  constexpr double kSpacing = 1.0;
+  constexpr double kMinChord = 2.0;
+  constexpr double kMaxChord = 25.0;
+  constexpr std::array<double, 3> kTangentScales{0.75, 1.0, 1.25};
+  std::vector<TrajectoryPoint> ends;
+  for (double s = s_clear + kSpacing; s < ref_length + kSpacing; s += kSpacing)
+    if (s - s_clear <= options.detour_rejoin_distance + 1e-9)
+      ends.push_back(reference.interpolateAtArcLength(std::min(s, ref_length)));
+  struct Start {
+    TrajectoryPoint point;
+    double offset = 0.0;
+    double offset_integral = 0.0;  ///< m x m of offset from the detour's start to here
+  };
+  std::vector<Start> starts;
+  const double last_start = std::min(detour.length(), s_clear + options.detour_rejoin_distance + kMaxChord);
+  double integral = 0.0;
+  for (double s = kSpacing; s <= last_start + 1e-9; s += kSpacing) {
+    Start st;
+    st.point = detour.interpolateAtArcLength(s);
+    st.offset = distanceToPolyline(reference, st.point.position());
+    integral += st.offset * kSpacing;
+    st.offset_integral = integral;
+    starts.push_back(st);
+  }
+
+  struct Candidate {
+    double score;
+    std::size_t start;
+    std::size_t end;
+    double scale;
+  };
+  std::vector<Candidate> candidates;
+  constexpr int kCoarseSamples = 24;
+  for (std::size_t a = 0; a < starts.size(); ++a) {
+    const TrajectoryPoint& p = starts[a].point;
+    for (std::size_t b = 0; b < ends.size(); ++b) {
+      const TrajectoryPoint& q = ends[b];
+      const double chord = std::hypot(q.x - p.x, q.y - p.y);
+      if (chord < kMinChord || chord > kMaxChord) continue;
+      for (const double k : kTangentScales) {
+        const QuinticConnector c(p, q, k * chord);
+        bool feasible = true;
+        double length = 0.0;
+        Vec2 prev = c.at(0.0);
+        for (int i = 1; i <= kCoarseSamples && feasible; ++i) {
+          const double u = static_cast<double>(i) / kCoarseSamples;
+          feasible = std::abs(c.curvature(u)) <= max_kappa;
+          const Vec2 x = c.at(u);
+          length += (x - prev).norm();
+          prev = x;
+        }
+        if (!feasible) continue;
+        // The lattice's cost, estimated: the length at full speed plus the weighted offset from
+        // the reference (the connector's as a ramp down to zero at Q).
+        const double duration = (p.s + length + ref_length - q.s) / robot.max_speed;
+        const double offset = starts[a].offset_integral + 0.5 * starts[a].offset * length;
+        candidates.push_back({duration + options.deviation_weight * offset, a, b, k * chord});
+      }
+    }
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Candidate& x, const Candidate& y) { return x.score < y.score; });
+
+  std::vector<TrajectoryPoint> connector;
+  std::size_t checked = 0;
+  for (const Candidate& cand : candidates) {
+    if ((++checked & 63U) == 0 && stop.check(0, true) != StopReason::kNone) return out;
+    const TrajectoryPoint& p = starts[cand.start].point;
+    const TrajectoryPoint& q = ends[cand.end];
+    const QuinticConnector c(p, q, cand.scale);
+    const auto n = static_cast<std::size_t>(std::ceil(cand.scale * 1.5 / h));
+    connector.clear();
+    bool ok = true;
+    for (std::size_t i = 1; i < n && ok; ++i) {
+      const double u = static_cast<double>(i) / static_cast<double>(n);
+      const Vec2 x = c.at(u);
+      const Vec2 v = c.velocity(u);
+      TrajectoryPoint pt;
+      pt.x = x.x();
+      pt.y = x.y();
+      pt.yaw = std::atan2(v.y(), v.x());
+      ok = std::abs(c.curvature(u)) <= max_kappa * 1.05;
+      connector.push_back(pt);
+    }
+    // Every eighth pose first: most connectors that collide are found at a fraction of the checks.
+    constexpr std::size_t kStride = 8;
+    for (std::size_t offset = 0; offset < kStride && ok; ++offset) {
+      for (std::size_t i = offset; i < connector.size() && ok; i += kStride)
+        ok = !checker.inCollision(connector[i].pose());
+    }
+    if (!ok) continue;
+    std::vector<TrajectoryPoint> pts;
+    for (double s = 0.0; s < p.s - 1e-9; s += h) pts.push_back(detour.interpolateAtArcLength(s));
+    pts.push_back(p);
+    pts.insert(pts.end(), connector.begin(), connector.end());
+    pts.push_back(q);
+    for (const auto& r : reference.points)
+      if (r.s > q.s + 1e-9) pts.push_back(r);
+    for (auto& pt : pts) pt.v = pt.t = 0.0;
+    out.path = Trajectory(std::move(pts));
+    out.path.recomputeArcLength();
+    out.path.recomputeCurvature();
+    out.found = true;
+    return out;
+  }
   return out;
 }
 

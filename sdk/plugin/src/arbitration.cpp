@@ -99,11 +99,21 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
                     clutterAround(*input.map, input.state.pose.position(), &trimmed, options.adaptive);
     }
     // 3. The decision (t_prev'' = the repair of t_prev', when it collides or when asked to).
-    auto repair = [&]() -> std::optional<PlanResult> {
+    // `detour`: offer t_now, for the repair to join back to t_prev' when its lateral lattice fails
+    // or finds only a repair that would lose to t_now.
+    auto repair = [&](bool detour) -> std::optional<PlanResult> {
       const auto tr = SteadyClock::now();
       PlanResult repaired;
-      const Status st =
-          search.repair({input.map, trimmed, input.state.speed, options.repair}, stop, repaired);
+      RepairRequest request;
+      request.map = input.map;
+      request.reference = trimmed;
+      request.start_speed = input.state.speed;
+      request.options = options.repair;
+      if (detour && have_now && options.repair_rejoin_new) {
+        request.detour = result.t_now;
+        request.detour_when_slower_than = d.cost_now / d.alpha;  // it would lose to t_now
+      }
+      const Status st = search.repair(request, stop, repaired);
       d.repair_ms += msSince(tr);
       if (!st.ok() || !repaired.found) return std::nullopt;  // UNIMPLEMENTED falls back to t_now
       d.cost_prev_repaired = repaired.cost;
@@ -116,7 +126,7 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
       double keep_cost = d.cost_prev_updated;
       candidate = std::move(updated.trajectory);
       if (options.repair_when_free) {
-        if (auto repaired = repair(); repaired && repaired->cost < keep_cost) {
+        if (auto repaired = repair(false); repaired && repaired->cost < keep_cost) {
           keep = Route::kPreviousRepaired;
           keep_cost = repaired->cost;
           candidate = std::move(repaired->trajectory);
@@ -128,11 +138,11 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
       } else {
         d.route = keep;
       }
-    } else if (auto repaired = repair()) {
+    } else if (auto repaired = repair(true)) {
       if (have_now && d.cost_now < d.alpha * repaired->cost) {
         d.route = Route::kNewCheaper;
       } else {
-        d.route = Route::kPreviousRepaired;
+        d.route = repaired->via_detour ? Route::kPreviousRejoined : Route::kPreviousRepaired;
         candidate = std::move(repaired->trajectory);
       }
     } else {
@@ -179,6 +189,21 @@ std::vector<ParameterDescription> alphaParameterDescriptions() {
        "also repair a collision-free t_prev' and keep the repair when cheaper (the paper: off)",
        {},
        {},
+       {}},
+      {"repair_rejoin_new",
+       T::kBool,
+       true,
+       "when the lateral repair fails or would lose to t_now, join t_now's way round back to t_prev' "
+       "(false: the paper's rule)",
+       {},
+       {},
+       {}},
+      {"repair_detour_rejoin_distance",
+       T::kDouble,
+       30.0,
+       "metres past t_prev''s last collision within which t_now's way round may rejoin it",
+       0.0,
+       500.0,
        {}},
       {"repair_station_spacing", T::kDouble, 2.0, "metres between the repair's stations", 0.2, 50.0, {}},
       {"repair_lateral_range", T::kDouble, 3.0, "largest lateral offset (m) either side", 0.0, 50.0, {}},
@@ -280,8 +305,11 @@ ArbitrationOptions parseArbitrationOptions(const ResolvedParameters& v) {
   o.repair.deviation_weight = get("repair_deviation_weight", o.repair.deviation_weight);
   o.repair.rejoin_distance = get("repair_rejoin_distance", o.repair.rejoin_distance);
   o.repair.approach_distance = get("repair_approach_distance", o.repair.approach_distance);
+  o.repair.detour_rejoin_distance = get("repair_detour_rejoin_distance", o.repair.detour_rejoin_distance);
   if (const auto it = values.find("repair_when_free"); it != values.end())
     o.repair_when_free = std::get<bool>(it->second);
+  if (const auto it = values.find("repair_rejoin_new"); it != values.end())
+    o.repair_rejoin_new = std::get<bool>(it->second);
   if (values.contains("alpha_open")) {
     o.adaptive.enabled = true;
     o.adaptive.alpha_open = get("alpha_open", o.adaptive.alpha_open);

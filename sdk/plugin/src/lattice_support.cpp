@@ -78,15 +78,27 @@ Status repairOnLattice(const RepairRequest& request, const CollisionChecker& che
   for (const auto& p : request.reference.points) {
     if (!request.map->containsWorld(p.x, p.y)) return invalidArgument("repair: the reference leaves the map");
   }
-  const RepairOutcome outcome = repairAlongReference(request.reference, checker, request.options, stop);
-  recordSearch(outcome.search, 0.0, result);
-  if (outcome.found) {
-    // The standard evaluation is the gate: a repair that touches an obstacle between its own
-    // samples is no repair (the arbiter then publishes t_now).
+  for (const auto& p : request.detour.points) {
+    if (!request.map->containsWorld(p.x, p.y)) return invalidArgument("repair: the detour leaves the map");
+  }
+  // The standard evaluation is the gate: a repair that touches an obstacle between its own
+  // samples is no repair. Of two that pass, the cheaper is kept.
+  auto offer = [&](RepairOutcome& outcome, bool via_detour) {
+    if (!outcome.found) return;
     PathEvaluation eval = evaluatePath(outcome.path, request.start_speed, checker);
-    result.found = eval.collision_free;
+    if (!eval.collision_free || (result.found && !(eval.duration < result.cost))) return;
+    result.found = true;
     result.trajectory = std::move(eval.trajectory);
     result.cost = eval.duration;
+    result.via_detour = via_detour;
+  };
+  RepairOutcome lattice = repairAlongReference(request.reference, checker, request.options, stop);
+  recordSearch(lattice.search, 0.0, result);
+  offer(lattice, false);
+  if (!request.detour.empty() && (!result.found || result.cost > request.detour_when_slower_than)) {
+    RepairOutcome joined =
+        rejoinFromDetour(request.reference, request.detour, checker, request.options, stop);
+    offer(joined, true);
   }
   result.planning_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
   return Status::success();

@@ -33,6 +33,7 @@ const char* toString(Route route) {
     case Route::kNewAfterFailedRepair: return "new_after_failed_repair";
     case Route::kNewBeyondDistance: return "new_beyond_distance";
     case Route::kNoPath: return "no_path";
+    case Route::kPreviousRejoined: return "previous_rejoined";
   }
   return "unknown";
 }

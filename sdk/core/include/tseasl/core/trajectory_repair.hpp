@@ -8,7 +8,8 @@
 // plus `deviation_weight` seconds per metre of lateral offset per metre travelled, so that the
 // parts away from the collision stay where they were. Start and end are on the reference; only
 // the window from `approach_distance` before the first collision to `rejoin_distance` past the
-// last one is searched, the rest of the reference is kept as it is.
+// last one is searched, the rest of the reference is kept as it is. When the lattice finds no way
+// round, rejoinFromDetour joins a given detour (the new plan) back to the reference.
 
 #include "tseasl/core/ara_star.hpp"
 #include "tseasl/core/evaluation.hpp"
@@ -31,6 +32,9 @@ struct RepairOptions {
   /// m before the reference's first colliding sample from which the repair may leave it; what
   /// comes before is kept as it is and not searched. 12 m give room for a 3 m shift.
   double approach_distance = 12.0;
+  /// m of the reference past its last colliding sample within which a detour (rejoinFromDetour)
+  /// may join it again; 0 = a detour is never joined back.
+  double detour_rejoin_distance = 30.0;
   SearchOptions search{2.0, 0.5, 1.0, true};
   /// Empty string when usable, otherwise what is wrong (names the field).
   [[nodiscard]] std::string validate() const;
@@ -46,5 +50,18 @@ struct RepairOutcome {
 /// and ends at its last.
 [[nodiscard]] RepairOutcome repairAlongReference(const Trajectory& reference, const CollisionChecker& checker,
                                                  const RepairOptions& options, const StopCondition& stop);
+
+/// For when the lateral lattice finds no repair (the way round needs more than its range, or
+/// bends sharper than its transitions): `detour`, a collision-free trajectory from the same start
+/// (the new plan t_now), followed up to a point P, then a quintic connector (position, heading
+/// and curvature matched at both ends) to a point Q of the reference past its last collision,
+/// then the reference from Q on, point for point. Of the connectors within the curvature limit,
+/// the first free one in the order of duration plus `deviation_weight` times the detour's offset
+/// from the reference (as the lattice's cost) is taken: the reference is rejoined as soon as it
+/// costs little, so only the part that needs it changes. Checks the stop condition's deadline
+/// and cancel flag, not its expansion cap. Not found when the reference does not collide.
+[[nodiscard]] RepairOutcome rejoinFromDetour(const Trajectory& reference, const Trajectory& detour,
+                                             const CollisionChecker& checker, const RepairOptions& options,
+                                             const StopCondition& stop);
 
 }  // namespace tseasl

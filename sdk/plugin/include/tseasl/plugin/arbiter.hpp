@@ -22,6 +22,7 @@ enum class Route : int {
   kNewAfterFailedRepair = 4,  ///< t_prev' collided and could not be repaired
   kNewBeyondDistance = 5,     ///< robot farther than the distance threshold from t_prev
   kNoPath = 6,                ///< nothing to publish
+  kPreviousRejoined = 7,      ///< t_prev' collided, no lateral repair; t_now's detour joined back to it
 };
 [[nodiscard]] const char* toString(Route route);
 

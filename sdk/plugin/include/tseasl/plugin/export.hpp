@@ -17,7 +17,7 @@
 namespace tseasl::plugin {
 
 /// Bumped whenever an interface, a struct crossing the boundary, or the export scheme changes.
-inline constexpr std::uint32_t kAbiVersion = 2;  // 2: SearchContext::repair
+inline constexpr std::uint32_t kAbiVersion = 3;  // 2: SearchContext::repair; 3: its detour
 
 enum class PluginKind : std::uint32_t { kSearchSpace = 1, kArbiter = 2 };
 

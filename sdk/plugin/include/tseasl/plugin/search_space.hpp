@@ -18,6 +18,7 @@
 #include "tseasl/plugin/parameters.hpp"
 #include "tseasl/plugin/status.hpp"
 
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,6 +41,7 @@ struct PlanResult {
   StopReason stop = StopReason::kNone;   ///< why the search ended early, kNone if it completed
   bool no_path = false;                  ///< the search space was exhausted without a path
   std::uint64_t expansions = 0;
+  bool via_detour = false;         ///< repair(): the request's detour joined back to the reference
   double heuristic_ms = 0.0;       ///< heuristic work done during the plan
   double first_solution_ms = 0.0;  ///< from the start of plan() to the first solution
   double planning_ms = 0.0;        ///< the whole plan() call
@@ -58,6 +60,11 @@ struct RepairRequest {
   Trajectory reference;      ///< t_prev': the previous trajectory trimmed at the robot
   double start_speed = 0.0;  ///< m/s at the reference's first point
   RepairOptions options;     ///< the lateral lattice (stations, offsets, deadline-free settings)
+  /// A collision-free trajectory from the same start (the arbiter's t_now), joined back to the
+  /// reference (rejoinFromDetour) when the lattice finds no repair or only one slower than
+  /// `detour_when_slower_than` seconds; the cheaper of the two is returned. Empty: none.
+  Trajectory detour;
+  double detour_when_slower_than = std::numeric_limits<double>::infinity();
 };
 
 class SearchContext {
