@@ -328,9 +328,9 @@ RepairOutcome rejoinFromDetour(const Trajectory& reference, const Trajectory& de
   constexpr double kMaxChord = 25.0;
   constexpr std::array<double, 3> kTangentScales{0.75, 1.0, 1.25};
   std::vector<TrajectoryPoint> ends;
-  for (double s = s_clear + kSpacing; s < ref_length + kSpacing; s += kSpacing)
-    if (s - s_clear <= options.detour_rejoin_distance + 1e-9)
-      ends.push_back(reference.interpolateAtArcLength(std::min(s, ref_length)));
+  const double last_end = s_clear + options.detour_rejoin_distance + 1e-9;
+  for (double s = s_clear + kSpacing; s < ref_length + kSpacing && s <= last_end; s += kSpacing)
+    ends.push_back(reference.interpolateAtArcLength(std::min(s, ref_length)));
   struct Start {
     TrajectoryPoint point;
     double offset = 0.0;

@@ -306,10 +306,12 @@ ArbitrationOptions parseArbitrationOptions(const ResolvedParameters& v) {
   o.repair.rejoin_distance = get("repair_rejoin_distance", o.repair.rejoin_distance);
   o.repair.approach_distance = get("repair_approach_distance", o.repair.approach_distance);
   o.repair.detour_rejoin_distance = get("repair_detour_rejoin_distance", o.repair.detour_rejoin_distance);
-  if (const auto it = values.find("repair_when_free"); it != values.end())
-    o.repair_when_free = std::get<bool>(it->second);
-  if (const auto it = values.find("repair_rejoin_new"); it != values.end())
-    o.repair_rejoin_new = std::get<bool>(it->second);
+  auto getBool = [&](const char* name, bool fallback) {
+    const auto it = values.find(name);
+    return it == values.end() ? fallback : std::get<bool>(it->second);
+  };
+  o.repair_when_free = getBool("repair_when_free", o.repair_when_free);
+  o.repair_rejoin_new = getBool("repair_rejoin_new", o.repair_rejoin_new);
   if (values.contains("alpha_open")) {
     o.adaptive.enabled = true;
     o.adaptive.alpha_open = get("alpha_open", o.adaptive.alpha_open);

@@ -1,5 +1,6 @@
 #include "tseasl/plugin/lattice_support.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace tseasl::plugin {
@@ -75,12 +76,12 @@ Status repairOnLattice(const RepairRequest& request, const CollisionChecker& che
   if (request.reference.size() < 2) return invalidArgument("repair: the reference needs at least two points");
   if (auto problem = request.options.validate(); !problem.empty())
     return invalidArgument("repair: " + problem);
-  for (const auto& p : request.reference.points) {
-    if (!request.map->containsWorld(p.x, p.y)) return invalidArgument("repair: the reference leaves the map");
-  }
-  for (const auto& p : request.detour.points) {
-    if (!request.map->containsWorld(p.x, p.y)) return invalidArgument("repair: the detour leaves the map");
-  }
+  const auto leavesMap = [&](const Trajectory& t) {
+    return std::any_of(t.points.begin(), t.points.end(),
+                       [&](const TrajectoryPoint& p) { return !request.map->containsWorld(p.x, p.y); });
+  };
+  if (leavesMap(request.reference)) return invalidArgument("repair: the reference leaves the map");
+  if (leavesMap(request.detour)) return invalidArgument("repair: the detour leaves the map");
   // The standard evaluation is the gate: a repair that touches an obstacle between its own
   // samples is no repair. Of two that pass, the cheaper is kept.
   auto offer = [&](RepairOutcome& outcome, bool via_detour) {

@@ -36,7 +36,8 @@ struct ArbitrationOptions {
   double mhd_sample_step = 0.1;   ///< m between samples of the published trajectory
   RepairOptions repair;           ///< the lateral lattice of the t_prev' optimizer
   bool repair_when_free = false;  ///< also repair a collision-free t_prev' (kept if cheaper)
-  /// When the lateral repair fails, join t_now's detour back to t_prev' (RepairRequest::detour).
+  /// When the lateral repair fails or would lose to t_now, join t_now's detour back to t_prev'
+  /// (RepairRequest::detour).
   bool repair_rejoin_new = true;
 };
 
