@@ -3,10 +3,14 @@
 
 #include "integration_support.hpp"
 
+#include "tseasl/core/evaluation.hpp"
 #include "tseasl/sim/records.hpp"
+#include "tseasl/sim/robot_run.hpp"
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
@@ -75,6 +79,62 @@ TEST(SimWorld, APatchCarriesExactlyTheChangedCells) {
     EXPECT_TRUE(left && right && bottom && top);
   }
   EXPECT_FALSE(world.observe({30.0, 40.0}).has_value()) << "nothing new from the same place";
+}
+
+TEST(SimRecovery, ARobotAtTheEndOfABendingPocketBacksUpTheWayItCame) {
+  // It drove east, then round a left bend of radius 2.5 m to face north, and the pocket ends
+  // there: the map is free only where its footprint (and 0.2 m) has been.
+  std::vector<Pose2> driven;
+  for (double x = 4.0; x < 10.0; x += 0.1) driven.push_back({x, 10.0, 0.0});
+  for (double t = 0.0; t <= M_PI / 2.0 + 1e-9; t += 0.04) {
+    driven.push_back({10.0 + 2.5 * std::sin(t), 12.5 - 2.5 * std::cos(t), t});
+  }
+  const RobotModel robot = RobotModel::warthog();
+  CostMap known = emptyMap(125, 125, 0.2);
+  for (int j = 0; j < known.height(); ++j) {
+    for (int i = 0; i < known.width(); ++i) {
+      const Vec2 c = known.cellCenter(i, j);
+      const bool swept = std::any_of(driven.begin(), driven.end(), [&](const Pose2& p) {
+        const Vec2 d = c - p.position();
+        const double along = std::cos(p.yaw) * d.x() + std::sin(p.yaw) * d.y();
+        const double across = -std::sin(p.yaw) * d.x() + std::cos(p.yaw) * d.y();
+        return std::abs(along) <= 0.96 && std::abs(across) <= 0.89;
+      });
+      known.set(i, j, swept ? cost::kFree : cost::kLethal);
+    }
+  }
+  const Pose2 at = driven.back();
+  sim::RunOptions o;
+  UnknownCellPolicy lethal_unknown;
+  lethal_unknown.kind = UnknownCellPolicy::Kind::kLethal;
+  const CollisionChecker check(std::make_shared<const CostMap>(known), robot, lethal_unknown);
+  const Pose2 straight_back{at.x, at.y - o.recovery_back_up_m, at.yaw};
+  ASSERT_TRUE(check.inCollision(straight_back)) << "straight back would hit the pocket's wall";
+
+  std::vector<double> tried;
+  const sim::Recovery r = sim::planRecovery(known, robot, at, {30.0, 10.0, 0.0}, o, tried, driven);
+  ASSERT_EQ(r.kind, "back_up") << "no turn in place is clear in the pocket";
+  ASSERT_GE(r.retraced, 2u);
+  ASSERT_EQ(r.poses.size(), r.retraced);
+  double backed = 0.0;
+  for (std::size_t k = 0; k < r.poses.size(); ++k) {
+    const Pose2& want = driven[driven.size() - 1 - k];
+    EXPECT_EQ(r.poses[k].x, want.x);
+    EXPECT_EQ(r.poses[k].yaw, want.yaw);
+    EXPECT_FALSE(check.inCollision(r.poses[k]));
+    if (k > 0) backed += (r.poses[k].position() - r.poses[k - 1].position()).norm();
+  }
+  EXPECT_GE(backed, o.recovery_back_up_m);
+  EXPECT_LT(backed, o.recovery_back_up_m + 0.2);
+  EXPECT_LT(r.poses.back().yaw, at.yaw - 0.3) << "part of the bend undone";
+
+  // Where it has come from nowhere (the run's first pose), it backs up straight, here into the
+  // straight part of the pocket.
+  const std::vector<Pose2> just_here{driven[30]};
+  const sim::Recovery straight = sim::planRecovery(known, robot, driven[30], {1.0, 10.0, M_PI}, o, tried, just_here);
+  ASSERT_EQ(straight.kind, "back_up");
+  EXPECT_EQ(straight.retraced, 0u);
+  EXPECT_NEAR(straight.poses.back().x, driven[30].x - o.recovery_back_up_m, 1e-9);
 }
 
 TEST(SimClosedLoop, ARobotReachesItsGoalThroughTheServerAndRendersItsCycles) {

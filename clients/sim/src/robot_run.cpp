@@ -37,21 +37,13 @@ std::optional<RobotState> nearestSafePose(const World& world, const RobotModel& 
   return std::nullopt;
 }
 
-/// A recovery for a robot the server finds no path for, standing still: the poses it passes
-/// through, one per simulation step (empty: nothing is clear).
-struct Recovery {
-  std::string kind;
-  std::vector<Pose2> poses;
-};
+}  // namespace
 
-/// Turns in place to the heading (of 16) nearest the goal's bearing whose turn and the straight
-/// ahead are clear on the robot's known map (unknown cells count as obstacles), skipping headings
-/// already tried since the robot got stuck; if no turn is clear, backs up straight.
-Recovery planRecovery(const World& world, const RobotModel& robot, const Pose2& at, const Pose2& goal,
-                      const RunOptions& o, std::vector<double>& tried) {
+Recovery planRecovery(const CostMap& known_map, const RobotModel& robot, const Pose2& at, const Pose2& goal,
+                      const RunOptions& o, std::vector<double>& tried, const std::vector<Pose2>& driven) {
   UnknownCellPolicy lethal_unknown;
   lethal_unknown.kind = UnknownCellPolicy::Kind::kLethal;
-  const CollisionChecker known(std::make_shared<const CostMap>(world.known()), robot, lethal_unknown);
+  const CollisionChecker known(std::make_shared<const CostMap>(known_map), robot, lethal_unknown);
   const double bearing = std::atan2(goal.y - at.y, goal.x - at.x);
   std::vector<std::pair<double, double>> order;  // (distance to the bearing, turn)
   for (int k = 1; k < 16; ++k) {
@@ -83,7 +75,21 @@ Recovery planRecovery(const World& world, const RobotModel& robot, const Pose2& 
       return r;
     }
   }
+  // Back along the way it came (its turns in place undone too): poses it has stood in, so clear
+  // unless the map has learnt otherwise, and a way out of a pocket that bends, where straight back
+  // would hit a tree.
   Recovery back{"back_up", {}};
+  double backed = 0.0;
+  Pose2 last = at;
+  for (auto p = driven.rbegin(); p != driven.rend() && backed < o.recovery_back_up_m; ++p) {
+    if (known.inCollision(*p)) break;
+    backed += (p->position() - last.position()).norm();
+    back.poses.push_back(*p);
+    last = *p;
+  }
+  back.retraced = back.poses.size();
+  if (backed >= 0.5 * o.recovery_back_up_m) return back;
+  back = {"back_up", {}};
   const double speed = 0.5;
   const int n = std::max(1, static_cast<int>(std::ceil(o.recovery_back_up_m / (speed * o.step_s))));
   for (int k = 1; k <= n; ++k) {
@@ -94,8 +100,6 @@ Recovery planRecovery(const World& world, const RobotModel& robot, const Pose2& 
   }
   return back;
 }
-
-}  // namespace
 
 RunSummary runRobot(client::Client& client, World& world, const RobotModel& robot, const RobotState& start,
                     const Pose2& goal, const RunOptions& o,
@@ -115,6 +119,11 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
   PurePursuit tracker(robot);
   int no_path_run = 0;
   std::vector<double> recovery_headings_tried;  // since the robot last had a path
+  std::vector<Pose2> driven{start.pose};         // the way it came, for backing up along it
+  const auto drove = [&](const Pose2& p) {
+    if (driven.size() >= 4096) driven.erase(driven.begin(), driven.begin() + 2048);
+    driven.push_back(p);
+  };
   bool near = false;
   RobotState last_safe =
       start;  // where the safety driver puts the robot when its trajectory offers no safe pose
@@ -187,7 +196,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
     }
     // Without a path and at rest: a recovery manoeuvre, which takes the time it takes.
     if (o.recovery && no_path_run > 0 && std::abs(state.speed) < 1e-3) {
-      const Recovery rc = planRecovery(world, robot, state.pose, goal, o, recovery_headings_tried);
+      const Recovery rc = planRecovery(world.known(), robot, state.pose, goal, o, recovery_headings_tried, driven);
       if (!rc.poses.empty()) {
         rec.recovery = rc.kind;
         ++sum.recoveries;
@@ -196,6 +205,14 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
           state = {p, 0.0};
           sum.time_s += o.step_s;
         }
+        if (rc.kind == "turn") {
+          driven.insert(driven.end(), rc.poses.begin(), rc.poses.end());
+        } else {
+          recovery_headings_tried.clear();  // a new place: every heading is worth a try again
+          // Backed up along the way it came: that stretch is undone (`state` is its first pose).
+          driven.resize(driven.size() - std::min(driven.size(), rc.retraced));
+          driven.push_back(state.pose);
+        }
       }
     }
     // Follow the answer for one period of simulated time.
@@ -203,6 +220,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
       const RobotState next = tracker.step(state, o.step_s);
       sum.distance_m += std::hypot(next.pose.x - state.pose.x, next.pose.y - state.pose.y);
       state = next;
+      drove(state.pose);
       sum.time_s += o.step_s;
       const bool collided = world.collides(robot, state.pose);
       const bool lost = tracker.trajectory().size() >= 2 && tracker.offTrack() > o.off_track_limit_m;
@@ -216,6 +234,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
         } else {
           state = {last_safe.pose, 0.0};
         }
+        driven = {state.pose};
         tracker.follow({});
         near = false;
         break;

@@ -81,6 +81,23 @@ struct RunSummary {
   std::vector<CycleRecord> records;
 };
 
+/// A recovery for a robot the server finds no path for, standing still: the poses it passes
+/// through, one per simulation step (none: nothing is clear).
+struct Recovery {
+  std::string kind;          ///< "turn" or "back_up"
+  std::vector<Pose2> poses;  ///< from where it stands to where it ends
+  std::size_t retraced = 0;  ///< poses of the way it came that a back-up undid
+};
+
+/// Turns in place to the heading (of 16) nearest the goal's bearing whose turn and
+/// `recovery_clear_ahead_m` straight ahead are clear on the robot's own map (unknown cells count as
+/// obstacles), skipping headings in `tried` (and adding the one it picks); if no turn is clear,
+/// backs up `recovery_back_up_m` along `driven`, the way it came (oldest first, ending where it
+/// stands), or straight back where that way is blocked or shorter than half of it.
+[[nodiscard]] Recovery planRecovery(const CostMap& known, const RobotModel& robot, const Pose2& at,
+                                    const Pose2& goal, const RunOptions& options, std::vector<double>& tried,
+                                    const std::vector<Pose2>& driven);
+
 /// Drives one robot from `start` to `goal` through `world`, over its own session on `client`.
 /// `on_cycle` (optional) sees every record as it is made.
 [[nodiscard]] RunSummary runRobot(client::Client& client, World& world, const RobotModel& robot,
