@@ -131,7 +131,8 @@ TEST(SimRecovery, ARobotAtTheEndOfABendingPocketBacksUpTheWayItCame) {
   // Where it has come from nowhere (the run's first pose), it backs up straight, here into the
   // straight part of the pocket.
   const std::vector<Pose2> just_here{driven[30]};
-  const sim::Recovery straight = sim::planRecovery(known, robot, driven[30], {1.0, 10.0, M_PI}, o, tried, just_here);
+  const sim::Recovery straight =
+      sim::planRecovery(known, robot, driven[30], {1.0, 10.0, M_PI}, o, tried, just_here);
   ASSERT_EQ(straight.kind, "back_up");
   EXPECT_EQ(straight.retraced, 0u);
   EXPECT_NEAR(straight.poses.back().x, driven[30].x - o.recovery_back_up_m, 1e-9);

@@ -119,7 +119,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
   PurePursuit tracker(robot);
   int no_path_run = 0;
   std::vector<double> recovery_headings_tried;  // since the robot last had a path
-  std::vector<Pose2> driven{start.pose};         // the way it came, for backing up along it
+  std::vector<Pose2> driven{start.pose};        // the way it came, for backing up along it
   const auto drove = [&](const Pose2& p) {
     if (driven.size() >= 4096) driven.erase(driven.begin(), driven.begin() + 2048);
     driven.push_back(p);
@@ -196,7 +196,8 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
     }
     // Without a path and at rest: a recovery manoeuvre, which takes the time it takes.
     if (o.recovery && no_path_run > 0 && std::abs(state.speed) < 1e-3) {
-      const Recovery rc = planRecovery(world.known(), robot, state.pose, goal, o, recovery_headings_tried, driven);
+      const Recovery rc =
+          planRecovery(world.known(), robot, state.pose, goal, o, recovery_headings_tried, driven);
       if (!rc.poses.empty()) {
         rec.recovery = rc.kind;
         ++sum.recoveries;
@@ -209,9 +210,14 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
           driven.insert(driven.end(), rc.poses.begin(), rc.poses.end());
         } else {
           recovery_headings_tried.clear();  // a new place: every heading is worth a try again
-          // Backed up along the way it came: that stretch is undone (`state` is its first pose).
-          driven.resize(driven.size() - std::min(driven.size(), rc.retraced));
-          driven.push_back(state.pose);
+          // Along the way it came, that stretch is undone (`state` is where it began); straight
+          // back, the way it came is lost (undoing a back-up would drive forward again).
+          if (rc.retraced > 0) {
+            driven.resize(driven.size() - std::min(driven.size(), rc.retraced));
+            driven.push_back(state.pose);
+          } else {
+            driven = {state.pose};
+          }
         }
       }
     }
