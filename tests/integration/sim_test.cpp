@@ -115,15 +115,24 @@ TEST(SimRecovery, ARobotAtTheEndOfABendingPocketBacksUpTheWayItCame) {
   const sim::Recovery r = sim::planRecovery(known, robot, at, {30.0, 10.0, 0.0}, o, tried, driven);
   ASSERT_EQ(r.kind, "back_up") << "no turn in place is clear in the pocket";
   ASSERT_GE(r.retraced, 2u);
-  ASSERT_EQ(r.poses.size(), r.retraced);
+  // It passes through every pose of the way it came that it undoes, in reverse order, reversing at
+  // the back-up speed (the robot drove there at 2 m/s, 0.1 m per step), and none is in collision.
+  const double step_m = o.recovery_back_up_speed * o.step_s;
+  std::size_t next = driven.size() - 2;  // the pose before the one it stands in
+  Pose2 previous = at;
   double backed = 0.0;
-  for (std::size_t k = 0; k < r.poses.size(); ++k) {
-    const Pose2& want = driven[driven.size() - 1 - k];
-    EXPECT_EQ(r.poses[k].x, want.x);
-    EXPECT_EQ(r.poses[k].yaw, want.yaw);
-    EXPECT_FALSE(check.inCollision(r.poses[k]));
-    if (k > 0) backed += (r.poses[k].position() - r.poses[k - 1].position()).norm();
+  for (const Pose2& p : r.poses) {
+    EXPECT_FALSE(check.inCollision(p));
+    const double step = (p.position() - previous.position()).norm();
+    EXPECT_LE(step, step_m + 1e-9);
+    backed += step;
+    if (p.x == driven[next].x && p.y == driven[next].y && p.yaw == driven[next].yaw) --next;
+    previous = p;
   }
+  EXPECT_EQ(next, driven.size() - 1 - r.retraced) << "every pose undone was passed through";
+  const Pose2& end = driven[driven.size() - r.retraced];
+  EXPECT_NEAR(r.poses.back().x, end.x, 1e-9);
+  EXPECT_NEAR(r.poses.back().y, end.y, 1e-9);
   EXPECT_GE(backed, o.recovery_back_up_m);
   EXPECT_LT(backed, o.recovery_back_up_m + 0.2);
   EXPECT_LT(r.poses.back().yaw, at.yaw - 0.3) << "part of the bend undone";

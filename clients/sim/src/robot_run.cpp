@@ -77,21 +77,33 @@ Recovery planRecovery(const CostMap& known_map, const RobotModel& robot, const P
   }
   // Back along the way it came (its turns in place undone too): poses it has stood in, so clear
   // unless the map has learnt otherwise, and a way out of a pocket that bends, where straight back
-  // would hit a tree.
+  // would hit a tree. It reverses at the back-up speed and turns at the recovery's yaw rate,
+  // whatever the pace it came at.
+  const double step_m = o.recovery_back_up_speed * o.step_s;
+  const double step_yaw = o.recovery_yaw_rate * o.step_s;
   Recovery back{"back_up", {}};
   double backed = 0.0;
   Pose2 last = at;
-  for (auto p = driven.rbegin(); p != driven.rend() && backed < o.recovery_back_up_m; ++p) {
-    if (known.inCollision(*p)) break;
-    backed += (p->position() - last.position()).norm();
-    back.poses.push_back(*p);
+  bool clear = true;
+  for (auto p = driven.rbegin(); p != driven.rend() && clear && backed < o.recovery_back_up_m; ++p) {
+    const double d = (p->position() - last.position()).norm();
+    const double turn = normalizeAngle(p->yaw - last.yaw);
+    const int n = static_cast<int>(std::ceil(std::max(d / step_m, std::abs(turn) / step_yaw)));
+    for (int k = 1; k <= n && clear; ++k) {
+      const Pose2 q = k == n ? *p
+                             : Pose2{last.x + (p->x - last.x) * k / n, last.y + (p->y - last.y) * k / n,
+                                     normalizeAngle(last.yaw + turn * k / n)};
+      clear = !known.inCollision(q);
+      if (clear) back.poses.push_back(q);
+    }
+    if (!clear) break;
+    backed += d;
+    ++back.retraced;
     last = *p;
   }
-  back.retraced = back.poses.size();
   if (backed >= 0.5 * o.recovery_back_up_m) return back;
   back = {"back_up", {}};
-  const double speed = 0.5;
-  const int n = std::max(1, static_cast<int>(std::ceil(o.recovery_back_up_m / (speed * o.step_s))));
+  const int n = std::max(1, static_cast<int>(std::ceil(o.recovery_back_up_m / step_m)));
   for (int k = 1; k <= n; ++k) {
     const double d = o.recovery_back_up_m * k / n;
     const Pose2 p{at.x - d * std::cos(at.yaw), at.y - d * std::sin(at.yaw), at.yaw};

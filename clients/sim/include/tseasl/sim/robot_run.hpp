@@ -32,6 +32,7 @@ struct RunOptions {
   bool recovery = true;
   double recovery_yaw_rate = 1.0;       ///< rad/s while turning in place
   double recovery_back_up_m = 1.0;      ///< how far it backs up when no turn is clear
+  double recovery_back_up_speed = 0.5;  ///< m/s while backing up
   double recovery_clear_ahead_m = 3.0;  ///< straight ahead that must be clear after a turn
   std::string render_dir;               ///< a PNG per cycle when set
   bool render_search = false;           ///< draw open and closed nodes too
@@ -86,7 +87,7 @@ struct RunSummary {
 struct Recovery {
   std::string kind;          ///< "turn" or "back_up"
   std::vector<Pose2> poses;  ///< from where it stands to where it ends
-  std::size_t retraced = 0;  ///< poses of the way it came that a back-up undid
+  std::size_t retraced = 0;  ///< poses of `driven` a back-up undid, counted from its last
 };
 
 /// Turns in place to the heading (of 16) nearest the goal's bearing whose turn and
