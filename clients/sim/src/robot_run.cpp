@@ -37,6 +37,24 @@ std::optional<RobotState> nearestSafePose(const World& world, const RobotModel& 
   return std::nullopt;
 }
 
+/// Appends the poses from `from` (not included) to `to`, one per simulation step at `step_m`
+/// metres and `step_yaw` radians a step at most; false, where it stops, at the first one in
+/// collision on `known`.
+bool appendMotion(const CollisionChecker& known, const Pose2& from, const Pose2& to, double step_m,
+                  double step_yaw, std::vector<Pose2>& poses) {
+  const double d = (to.position() - from.position()).norm();
+  const double turn = normalizeAngle(to.yaw - from.yaw);
+  const int n = static_cast<int>(std::ceil(std::max(d / step_m, std::abs(turn) / step_yaw)));
+  for (int k = 1; k <= n; ++k) {
+    const Pose2 q = k == n ? to
+                           : Pose2{from.x + (to.x - from.x) * k / n, from.y + (to.y - from.y) * k / n,
+                                   normalizeAngle(from.yaw + turn * k / n)};
+    if (known.inCollision(q)) return false;
+    poses.push_back(q);
+  }
+  return true;
+}
+
 }  // namespace
 
 Recovery planRecovery(const CostMap& known_map, const RobotModel& robot, const Pose2& at, const Pose2& goal,
@@ -54,17 +72,12 @@ Recovery planRecovery(const CostMap& known_map, const RobotModel& robot, const P
     if (!seen) order.emplace_back(angleDistance(yaw, bearing), turn);
   }
   std::sort(order.begin(), order.end());
-  const double step = o.recovery_yaw_rate * o.step_s;
+  const double step_m = o.recovery_back_up_speed * o.step_s;
+  const double step_yaw = o.recovery_yaw_rate * o.step_s;
   for (const auto& [unused, turn] : order) {
     Recovery r{"turn", {}};
-    const int n = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / step)));
-    bool clear = true;
-    for (int k = 1; k <= n && clear; ++k) {
-      const Pose2 p{at.x, at.y, normalizeAngle(at.yaw + turn * k / n)};
-      clear = !known.inCollision(p);
-      r.poses.push_back(p);
-    }
     const double yaw = normalizeAngle(at.yaw + turn);
+    bool clear = appendMotion(known, at, {at.x, at.y, yaw}, step_m, step_yaw, r.poses);
     const int ahead = static_cast<int>(std::ceil(o.recovery_clear_ahead_m / 0.2));
     for (int k = 1; k <= ahead && clear; ++k) {
       const double a = 0.2 * k;
@@ -79,37 +92,20 @@ Recovery planRecovery(const CostMap& known_map, const RobotModel& robot, const P
   // unless the map has learnt otherwise, and a way out of a pocket that bends, where straight back
   // would hit a tree. It reverses at the back-up speed and turns at the recovery's yaw rate,
   // whatever the pace it came at.
-  const double step_m = o.recovery_back_up_speed * o.step_s;
-  const double step_yaw = o.recovery_yaw_rate * o.step_s;
   Recovery back{"back_up", {}};
   double backed = 0.0;
   Pose2 last = at;
-  bool clear = true;
-  for (auto p = driven.rbegin(); p != driven.rend() && clear && backed < o.recovery_back_up_m; ++p) {
-    const double d = (p->position() - last.position()).norm();
-    const double turn = normalizeAngle(p->yaw - last.yaw);
-    const int n = static_cast<int>(std::ceil(std::max(d / step_m, std::abs(turn) / step_yaw)));
-    for (int k = 1; k <= n && clear; ++k) {
-      const Pose2 q = k == n ? *p
-                             : Pose2{last.x + (p->x - last.x) * k / n, last.y + (p->y - last.y) * k / n,
-                                     normalizeAngle(last.yaw + turn * k / n)};
-      clear = !known.inCollision(q);
-      if (clear) back.poses.push_back(q);
-    }
-    if (!clear) break;
-    backed += d;
+  for (auto p = driven.rbegin(); p != driven.rend() && backed < o.recovery_back_up_m; ++p) {
+    if (!appendMotion(known, last, *p, step_m, step_yaw, back.poses)) break;
+    backed += (p->position() - last.position()).norm();
     ++back.retraced;
     last = *p;
   }
   if (backed >= 0.5 * o.recovery_back_up_m) return back;
   back = {"back_up", {}};
-  const int n = std::max(1, static_cast<int>(std::ceil(o.recovery_back_up_m / step_m)));
-  for (int k = 1; k <= n; ++k) {
-    const double d = o.recovery_back_up_m * k / n;
-    const Pose2 p{at.x - d * std::cos(at.yaw), at.y - d * std::sin(at.yaw), at.yaw};
-    if (known.inCollision(p)) return {};
-    back.poses.push_back(p);
-  }
+  const Pose2 behind{at.x - o.recovery_back_up_m * std::cos(at.yaw),
+                     at.y - o.recovery_back_up_m * std::sin(at.yaw), at.yaw};
+  if (!appendMotion(known, at, behind, step_m, step_yaw, back.poses)) return {};
   return back;
 }
 
