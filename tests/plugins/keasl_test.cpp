@@ -89,6 +89,53 @@ TEST_F(Keasl, ARobotInsideItsPaddingLeavesItAndKeepsThePaddingAfterwards) {
   EXPECT_EQ(st.code, plugin::StatusCode::kInvalidArgument);
 }
 
+TEST_F(Keasl, ARobotWithATreeInItsPaddingNeverDrivesItsBodyOverIt) {
+  // A tree cell inside the padding, not touching the body, on the side the goal lies. A start edge
+  // may end with the tree still in the padding; lattice edges are checked by swaths that leave out
+  // the cells of their start's padded footprint, so from such a state they could turn the body
+  // over the tree. Seen in the closed-loop experiment, after a turn in place beside a tree.
+  RobotModel padded = RobotModel::warthog();
+  padded.padFootprint(0.1);
+  auto ctx = context("keasl", {{"lattice_spacing", 1.0}, {"lateral_offsets", std::vector<double>{-2, 0, 2}}},
+                     padded);
+  int in_margin = 0;
+  int found = 0;
+  // The cells of the experiment's case (world 9 of the 8 % cover forests), moved to this map.
+  CostMap map = test::emptyMap(250, 200, 0.2);  // 50 m x 40 m
+  for (const Vec2& c :
+       std::vector<Vec2>{{8.5, 11.3}, {8.1, 11.5}, {8.3, 11.5}, {8.5, 11.5}, {8.7, 11.5}, {8.9, 11.5}}) {
+    const CellIndex cell = map.worldToCell(c.x(), c.y());
+    map.set(cell.i, cell.j, cost::kLethal);
+  }
+  auto shared = std::make_shared<const CostMap>(map);
+  const CollisionChecker checker(shared, padded, UnknownCellPolicy{});
+  const std::vector<Pose2> goals = {{40.0, 25.0, 0.4}, {30.0, 32.0, 0.8}, {18.0, 34.0, 1.2}};
+  for (const double dx : {-0.1, 0.0, 0.1}) {
+    for (const double dy : {0.0, 0.04}) {
+      for (const double yaw : {-0.05, 0.0}) {
+        const RobotState start{{7.576 + dx, 10.502 + dy, yaw}, 0.0};
+        if (checker.bodyInCollision(start.pose) || !checker.inCollision(start.pose)) continue;
+        for (const Pose2& goal : goals) {
+          ++in_margin;
+          PlanResult r;
+          const auto st = ctx->plan({shared, start, goal, false}, {}, r);
+          ASSERT_TRUE(st.ok()) << st.toString();
+          if (!r.found) continue;
+          ++found;
+          for (const auto& p : r.trajectory.points) {
+            ASSERT_FALSE(checker.bodyInCollision(p.pose()))
+                << "start (" << start.pose.x << ", " << start.pose.y << ", " << yaw
+                << "): the body touches the tree at x = " << p.x << ", y = " << p.y;
+          }
+          EXPECT_TRUE(evaluatePath(r.trajectory, 0.0, checker).collision_free);
+        }
+      }
+    }
+  }
+  EXPECT_GE(in_margin, 15);  // the sweep does start inside the padding
+  EXPECT_GT(found, in_margin / 2);
+}
+
 TEST_F(Keasl, SlowTerrainAcrossTheRouteMakesItSlowerAndNeverFaster) {
   auto ctx = context("keasl");
   CostMap free_map = test::emptyMap(200, 100, 0.2);  // 40 m x 20 m

@@ -74,6 +74,10 @@ struct StartEdge {
   double duration = 0.0;
   float v_end = 0.0F;
   std::vector<Primitive::Sample> poses;  ///< world coordinates
+  /// Its last pose is still inside the footprint padding (the robot started there): edges out of
+  /// `target` must be checked pose by pose, since their swaths leave out the cells of the padded
+  /// footprint they start from.
+  bool ends_in_margin = false;
 };
 
 /// KEASL's search graph. A state is a lattice state with one of its adaptations, id =
@@ -99,7 +103,11 @@ class KeaslGraph {
         heading_tolerance_(settings.goal_heading_tolerance),
         accel_(static_cast<float>(robot.max_accel)),
         decel_(static_cast<float>(robot.max_decel)),
-        max_speed_(static_cast<float>(robot.max_speed)) {}
+        max_speed_(static_cast<float>(robot.max_speed)) {
+    for (const auto& e : start_edges) {
+      if (e.ends_in_margin) in_margin_.push_back(e.target);
+    }
+  }
 
   [[nodiscard]] static std::size_t stateCount(const LatticeFrame& frame, const EdgeLibrary& library) {
     return frame.numStates() * static_cast<std::size_t>(library.adaptations().size()) + 1;
@@ -172,6 +180,7 @@ class KeaslGraph {
     // min_duration bounds edges entered at up to max_speed.
     const bool may_skip = v_in <= max_speed_;
     const CellIndex c = frame_.cell(l);
+    const bool in_margin = std::find(in_margin_.begin(), in_margin_.end(), s) != in_margin_.end();
     const CostMap& map = data_.map();
     const std::uint8_t* cells = map.cells().data() + static_cast<std::ptrdiff_t>(map.index(c.i, c.j));
     const auto w = static_cast<std::ptrdiff_t>(map.width());
@@ -197,7 +206,7 @@ class KeaslGraph {
         const AdaptedEdge& e = library_.edge(k, p, a, b);
         if (may_skip && !f.improves(id(tl, b), static_cast<double>(e.min_duration))) continue;
         const Motion& m = e.motion;
-        if (data_.motionBlocked(m, c.i, c.j)) continue;
+        if (in_margin ? leavingMarginBlocked(m, c) : data_.motionBlocked(m, c.i, c.j)) continue;
         const Timing timing = timeMotion(m, cells, w, data_, v_in, accel_, decel_, speeds_, steps_);
         if (std::isfinite(timing.duration)) {
           pending_speed_ = timing.v_end;
@@ -209,12 +218,22 @@ class KeaslGraph {
   }
 
  private:
+  /// An edge out of a state inside the padding, checked pose by pose from there (MarginExit).
+  [[nodiscard]] bool leavingMarginBlocked(const Motion& m, CellIndex from) const {
+    const Vec2 origin = data_.map().cellCenter(from.i, from.j);
+    MarginExit margin(data_.checker());
+    return std::any_of(m.poses.begin(), m.poses.end(), [&](const Primitive::Sample& p) {
+      return margin.blocked({p.pose.x + origin.x(), p.pose.y + origin.y(), p.pose.yaw});
+    });
+  }
+
   const LatticeFrame& frame_;
   const LatticeMapData& data_;
   const EdgeLibrary& library_;
   TimeHeuristic& heuristic_;
   NodeScratch& nodes_;
   const std::vector<StartEdge>& start_edges_;
+  std::vector<std::uint32_t> in_margin_;  ///< targets of start edges that end inside the padding
   std::uint32_t n_adapt_;
   Pose2 goal_;
   double tolerance_;
@@ -316,7 +335,8 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
         const std::uint32_t target =
             frame.id(nx, ny, prim.end_heading) * static_cast<std::uint32_t>(lib.adaptations().size()) +
             static_cast<std::uint32_t>(b);
-        StartEdge edge{target, timing.duration, timing.v_end, std::move(poses)};
+        const bool ends_in_margin = data.checker().inCollision(poses.back().pose);
+        StartEdge edge{target, timing.duration, timing.v_end, std::move(poses), ends_in_margin};
         if (const auto it = by_target.find(target); it == by_target.end()) {
           by_target.emplace(target, start_edges_.size());
           start_edges_.push_back(std::move(edge));
@@ -392,10 +412,9 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     recordSearch(search, setup_ms, result);
     if (search.found) {
       const Trajectory path = assemble(graph, frame, map, search.path);
-      PathEvaluation eval = evaluatePath(path, request.start.speed, data.checker());
-      result.found = true;
-      result.trajectory = std::move(eval.trajectory);
-      result.cost = eval.duration;
+      if (auto st = acceptSearchPath(path, request.start.speed, data.checker(), "keasl.plan", result);
+          !st.ok())
+        return st;
     }
     if (request.record_search_sets) {
       for (const auto s : ara_.closedStates()) {

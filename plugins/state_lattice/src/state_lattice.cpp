@@ -68,10 +68,9 @@ class StateLatticeContext final : public LatticeContextBase<MotionTable> {
     if (search.found) {
       const auto motion_of = motionsAlong(frame, motions, search.path);
       const Trajectory path = assembleLatticePath(map, frame, motions, search.path, motion_of);
-      PathEvaluation eval = evaluatePath(path, request.start.speed, data.checker());
-      result.found = true;
-      result.trajectory = std::move(eval.trajectory);
-      result.cost = eval.duration;
+      if (auto st = acceptSearchPath(path, request.start.speed, data.checker(), "state_lattice.plan", result);
+          !st.ok())
+        return st;
     }
     if (request.record_search_sets) {
       auto toWorld = [&](std::uint32_t s) {

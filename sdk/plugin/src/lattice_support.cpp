@@ -115,4 +115,18 @@ void recordSearch(const SearchResult& search, double setup_ms, PlanResult& resul
   if (!result.solutions.empty()) result.first_solution_ms = result.solutions.front().time_ms;
 }
 
+Status acceptSearchPath(const Trajectory& path, double start_speed, const CollisionChecker& checker,
+                        const std::string& caller, PlanResult& result) {
+  PathEvaluation eval = evaluatePath(path, start_speed, checker);
+  if (!eval.collision_free) {
+    const auto& p = eval.trajectory.points[static_cast<std::size_t>(eval.first_collision)];
+    return internalError(caller + ": the path found collides at " + describePose(p.pose()) +
+                         " on the map it was planned on (a bug: the search's checks missed it)");
+  }
+  result.found = true;
+  result.trajectory = std::move(eval.trajectory);
+  result.cost = eval.duration;
+  return Status::success();
+}
+
 }  // namespace tseasl::plugin

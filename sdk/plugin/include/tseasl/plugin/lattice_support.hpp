@@ -126,4 +126,10 @@ class LatticeContextBase : public SearchContext {
 /// solutions (their times shifted by the setup time before the search) and the proven bound.
 void recordSearch(const SearchResult& search, double setup_ms, PlanResult& result);
 
+/// Times the path a search found (evaluatePath from the start speed) into the result. The pose by
+/// pose check must agree with the search's swaths: a path that collides on the map it was planned
+/// on is never returned, but reported as an internal error naming the first colliding pose.
+Status acceptSearchPath(const Trajectory& path, double start_speed, const CollisionChecker& checker,
+                        const std::string& caller, PlanResult& result);
+
 }  // namespace tseasl::plugin
