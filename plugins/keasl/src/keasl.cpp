@@ -413,8 +413,9 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     if (search.found) {
       const Trajectory path = assemble(graph, frame, map, search.path);
       if (auto st = acceptSearchPath(path, request.start.speed, data.checker(), "keasl.plan", result);
-          !st.ok())
+          !st.ok()) {
         return st;
+      }
     }
     if (request.record_search_sets) {
       for (const auto s : ara_.closedStates()) {

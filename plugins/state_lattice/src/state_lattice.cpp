@@ -69,8 +69,9 @@ class StateLatticeContext final : public LatticeContextBase<MotionTable> {
       const auto motion_of = motionsAlong(frame, motions, search.path);
       const Trajectory path = assembleLatticePath(map, frame, motions, search.path, motion_of);
       if (auto st = acceptSearchPath(path, request.start.speed, data.checker(), "state_lattice.plan", result);
-          !st.ok())
+          !st.ok()) {
         return st;
+      }
     }
     if (request.record_search_sets) {
       auto toWorld = [&](std::uint32_t s) {
