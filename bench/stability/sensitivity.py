@@ -23,23 +23,27 @@ BASELINE, TSEASL = "keasl_baseline", "tseasl_0.95"
 
 
 def row(label, base, ts):
-    def ratio(a, b):
-        return f"{a / b:.2f} x" if b else "n/a"
+    """One table row: each figure as TSEASL / KEASL, the MHD counts and sizes with their ratio."""
 
-    return (
-        f"| {label} | {ts['cycles']} / {base['cycles']} "
-        f"| {ts['mhd_zero'] / ts['mhd_defined']:.0%} "
-        f"| {ts['mhd_above_0_2']} / {base['mhd_above_0_2']} ({ratio(ts['mhd_above_0_2'], base['mhd_above_0_2'])}) "
-        f"| {ts['mhd_above_0_2_mean_m']:.3f} / {base['mhd_above_0_2_mean_m']:.3f} "
-        f"({ratio(ts['mhd_above_0_2_mean_m'], base['mhd_above_0_2_mean_m'])}) "
-        f"| {ts['mhd_above_0_2'] * ts['mhd_above_0_2_mean_m']:.0f} / "
-        f"{base['mhd_above_0_2'] * base['mhd_above_0_2_mean_m']:.0f} "
-        f"({ratio(ts['mhd_above_0_2'] * ts['mhd_above_0_2_mean_m'], base['mhd_above_0_2'] * base['mhd_above_0_2_mean_m'])}) "
-        f"| {ts['mhd_above_1m']} / {base['mhd_above_1m']} "
-        f"| {ts['interventions']} / {base['interventions']} "
-        f"| {ts['mean_time_to_goal_s']:.1f} / {base['mean_time_to_goal_s']:.1f} "
-        f"| {ts['reached']} / {base['reached']} of {ts['runs']} |"
-    )
+    def total(p):  # the MHDs above 0.2 m, summed
+        return p["mhd_above_0_2"] * p["mhd_above_0_2_mean_m"]
+
+    def compared(a, b, fmt):
+        return f"{a:{fmt}} / {b:{fmt}} ({a / b:.2f} x)" if b else f"{a:{fmt}} / {b:{fmt}}"
+
+    cells = [
+        label,
+        f"{ts['cycles']} / {base['cycles']}",
+        f"{ts['mhd_zero'] / ts['mhd_defined']:.0%}",
+        compared(ts["mhd_above_0_2"], base["mhd_above_0_2"], "d"),
+        compared(ts["mhd_above_0_2_mean_m"], base["mhd_above_0_2_mean_m"], ".3f"),
+        compared(total(ts), total(base), ".0f"),
+        f"{ts['mhd_above_1m']} / {base['mhd_above_1m']}",
+        f"{ts['interventions']} / {base['interventions']}",
+        f"{ts['mean_time_to_goal_s']:.1f} / {base['mean_time_to_goal_s']:.1f}",
+        f"{ts['reached']} / {base['reached']} of {ts['runs']}",
+    ]
+    return "| " + " | ".join(cells) + " |"
 
 
 def main():
