@@ -43,6 +43,7 @@ struct Options {
   double tree_cover = 0.05;
   int brush_max_cost = 140;
   double range = 20.0;
+  double terrain_noise = 0.0;
   int max_cycles = 250;
   int parallel = 2;
   std::string out = std::string(TSEASL_SOURCE_DIR) + "/bench/results/stability";
@@ -158,6 +159,10 @@ int main(int argc, char** argv) {
   app.add_option("--size", o.size, "Forest side, m")->capture_default_str();
   app.add_option("--tree-cover", o.tree_cover, "Fraction covered by trees")->capture_default_str();
   app.add_option("--range", o.range, "Sensor range, m")->capture_default_str();
+  app.add_option("--terrain-noise", o.terrain_noise,
+                 "Standard deviation (cost units) of the sensor's terrain cost, drawn per cell and scan")
+      ->check(CLI::Range(0.0, 252.0))
+      ->capture_default_str();
   app.add_option("--max-cycles", o.max_cycles, "Cycle limit per run")->capture_default_str();
   app.add_option("--parallel", o.parallel, "Robots driven at once")
       ->check(CLI::Range(1, 64))
@@ -194,7 +199,7 @@ int main(int argc, char** argv) {
         for (int w; (w = next++) < o.worlds;) {
           const std::uint64_t seed = o.first_seed + static_cast<std::uint64_t>(w);
           auto sc = tseasl::sim::forestScenario(seed, o.size, o.tree_cover, o.brush_max_cost);
-          tseasl::sim::World world(sc.world, o.range);
+          tseasl::sim::World world(sc.world, o.range, {o.terrain_noise, seed});
           tseasl::sim::RunOptions ro;
           ro.profile = profile;
           ro.robot_id = "stab-w" + std::to_string(seed);
@@ -261,6 +266,7 @@ int main(int argc, char** argv) {
                         {"size_m", o.size},
                         {"tree_cover", o.tree_cover},
                         {"sensor_range_m", o.range},
+                        {"terrain_noise", o.terrain_noise},
                         {"max_expansions", o.max_expansions},
                         {"profiles", j}};
   std::ofstream(std::filesystem::path(o.out) / "table.json") << doc.dump(2) << "\n";

@@ -54,6 +54,55 @@ TEST(SimWorld, ATreeHidesWhatIsBehindIt) {
   EXPECT_EQ(known(26.0, 10.0), cost::kUnknown) << "beyond the range";
 }
 
+TEST(SimWorld, ANoisySensorMisjudgesTerrainAnewEachScanButNeverAnObstacle) {
+  CostMap truth = emptyMap(150, 100, 0.2);
+  fillBox(truth, 0.0, 0.0, 30.0, 10.0, 100);              // brush, the south half
+  fillBox(truth, 14.0, 14.0, 16.0, 16.0, cost::kLethal);  // a trunk, in view
+  const sim::SensorNoise noise{20.0, 7};
+  sim::World a(truth, 40.0, noise), b(truth, 40.0, noise), other_seed(truth, 40.0, {20.0, 8});
+  const Vec2 at{5.0, 12.0};
+  std::vector<CostMap> scans;
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_TRUE(a.observe(at).has_value()) << "scan " << k << " re-measures the terrain in view";
+    (void)b.observe(at);
+    scans.push_back(a.known());
+  }
+  (void)other_seed.observe(at);
+  EXPECT_EQ(a.known().cells(), b.known().cells()) << "the same seed measures the same";
+  EXPECT_NE(other_seed.known().cells(), scans[0].cells());
+  EXPECT_NE(scans[1].cells(), scans[2].cells()) << "each scan draws anew";
+
+  double sum = 0.0, sum2 = 0.0;
+  int brush = 0, trunk = 0, trunk_exact = 0;
+  for (int j = 0; j < truth.height(); ++j) {
+    for (int i = 0; i < truth.width(); ++i) {
+      const std::uint8_t seen = scans[2].at(i, j);
+      if (seen == cost::kUnknown) continue;
+      if (truth.at(i, j) == cost::kLethal) {
+        ++trunk;
+        trunk_exact += seen == cost::kLethal ? 1 : 0;
+      } else {
+        EXPECT_LT(seen, cost::kInscribed) << "terrain is never seen as an obstacle, cell " << i << "," << j;
+        if (truth.at(i, j) == 100) {
+          ++brush;
+          sum += seen - 100.0;
+          sum2 += (seen - 100.0) * (seen - 100.0);
+        }
+      }
+    }
+  }
+  ASSERT_GT(brush, 5000);
+  EXPECT_GT(trunk, 0);
+  EXPECT_EQ(trunk_exact, trunk) << "obstacles are seen as they are";
+  const double mean = sum / brush, sd = std::sqrt(sum2 / brush - mean * mean);
+  EXPECT_NEAR(mean, 0.0, 1.0) << "unbiased away from the cost limits";
+  EXPECT_NEAR(sd, 20.0, 1.0);
+
+  sim::World exact(truth, 40.0);
+  (void)exact.observe(at);
+  EXPECT_FALSE(exact.observe(at).has_value()) << "an exact sensor sees nothing new from the same spot";
+}
+
 TEST(SimWorld, APatchCarriesExactlyTheChangedCells) {
   auto sc = sim::forestScenario(5, 80.0, 0.08, 140);
   sim::World world(sc.world, 20.0);

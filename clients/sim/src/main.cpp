@@ -27,6 +27,7 @@ struct Options {
   std::string world_map;
   std::string start, goal;
   double range = 20.0;
+  double terrain_noise = 0.0;
   tseasl::sim::RunOptions run;
   std::string csv;
   bool quiet = false;
@@ -56,6 +57,10 @@ int main(int argc, char** argv) {
   app.add_option("--start", o.start, "Start x,y,yaw (default: west edge, middle)");
   app.add_option("--goal", o.goal, "Goal x,y,yaw (default: east edge, middle)");
   app.add_option("--range", o.range, "Sensor range, m")->check(CLI::Range(1.0, 200.0))->capture_default_str();
+  app.add_option("--terrain-noise", o.terrain_noise,
+                 "Standard deviation (cost units) of the sensor's terrain cost, drawn per cell and scan")
+      ->check(CLI::Range(0.0, 252.0))
+      ->capture_default_str();
   app.add_option("--cycle-period", o.run.cycle_period_s, "Simulated seconds per planning cycle")
       ->capture_default_str();
   app.add_option("--max-cycles", o.run.max_cycles, "Give up after this many cycles")->capture_default_str();
@@ -111,7 +116,7 @@ int main(int argc, char** argv) {
   std::vector<std::thread> threads;
   for (std::size_t k = 0; k < scenarios.size(); ++k) {
     threads.emplace_back([&, k] {
-      tseasl::sim::World world(scenarios[k].world, o.range);
+      tseasl::sim::World world(scenarios[k].world, o.range, {o.terrain_noise, o.seed + k});
       tseasl::sim::RunOptions ro = o.run;
       ro.profile = o.profile;
       ro.robot_id = "sim-" + std::to_string(k + 1);

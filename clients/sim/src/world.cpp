@@ -1,24 +1,43 @@
 #include "tseasl/sim/world.hpp"
 
+#include "tseasl/core/forest.hpp"
+
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace tseasl::sim {
 
-World::World(CostMap truth, double sensor_range)
+World::World(CostMap truth, double sensor_range, SensorNoise noise)
     : truth_(std::move(truth)),
       truth_ptr_(std::make_shared<const CostMap>(truth_)),
       known_(truth_.info(), cost::kUnknown),
       truth_distance_(truth_, UnknownCellPolicy{}),
-      range_(sensor_range) {}
+      range_(sensor_range),
+      noise_(noise) {}
 
 std::optional<MapPatch> World::observe(const Vec2& at) {
   const CellIndex c = known_.worldToCell(at.x(), at.y());
   const int r = static_cast<int>(std::ceil(range_ / known_.resolution()));
   const double r2 = (range_ / known_.resolution()) * (range_ / known_.resolution());
   int lo_i = known_.width(), lo_j = known_.height(), hi_i = -1, hi_j = -1;
-  const auto reveal = [&](int i, int j) {
+  const std::uint64_t observation = ++observations_;
+  const auto measured = [&](int i, int j) -> std::uint8_t {
     const std::uint8_t v = truth_.at(i, j);
+    if (!(noise_.terrain_sd > 0.0) || v >= cost::kInscribed) return v;
+    // One draw per cell and observation, whatever the order or number of rays reaching the cell.
+    const auto cell = static_cast<std::uint64_t>(j) * static_cast<std::uint64_t>(truth_.width()) +
+                      static_cast<std::uint64_t>(i);
+    SeededRandom random(noise_.seed ^ (observation * 0x9E3779B97F4A7C15ULL) ^ (cell * 0xC2B2AE3D27D4EB4FULL));
+    const double u1 = 1.0 - random.uniform();  // (0, 1]
+    const double u2 = random.uniform();
+    const double gaussian = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+    const double noisy = std::clamp(std::round(v + noise_.terrain_sd * gaussian), 0.0,
+                                    static_cast<double>(cost::kInscribed - 1));
+    return static_cast<std::uint8_t>(noisy);
+  };
+  const auto reveal = [&](int i, int j) {
+    const std::uint8_t v = measured(i, j);
     if (known_.at(i, j) != v) {
       known_.set(i, j, v);
       lo_i = std::min(lo_i, i);
