@@ -196,6 +196,54 @@ TEST(SimRecovery, ARobotAtTheEndOfABendingPocketBacksUpTheWayItCame) {
   EXPECT_NEAR(straight.poses.back().x, driven[30].x - o.recovery_back_up_m, 1e-9);
 }
 
+TEST(SimRecovery, ATurnInPlaceNeverEndsWithinTheClearanceOfATree) {
+  // Facing north, with the goal due east: the turn it prefers is a right turn to face east. One
+  // tree cell is placed where the body clears it all through that turn and 3 m ahead, but the
+  // turn would end with the footprint closer than the 0.1 m clearance to it.
+  const RobotModel robot = RobotModel::warthog();
+  const Pose2 goal{30.0, 10.0, 0.0};
+  Pose2 at{10.0, 10.0, M_PI / 2.0};
+  sim::RunOptions o;
+  RobotModel padded = robot;
+  padded.padFootprint(o.recovery_clearance_m);
+  UnknownCellPolicy lethal_unknown;
+  lethal_unknown.kind = UnknownCellPolicy::Kind::kLethal;
+  std::optional<CostMap> grazing;
+  // Where the robot stands within its cell decides which cells its corners reach.
+  for (int offset = 0; offset < 100 && !grazing; ++offset) {
+    at.x = 10.0 + 0.02 * (offset % 10);
+    at.y = 10.0 + 0.02 * (offset / 10);
+    for (int j = 40; j < 60 && !grazing; ++j) {
+      for (int i = 40; i < 60 && !grazing; ++i) {
+        CostMap known = emptyMap(100, 100, 0.2);
+        known.set(i, j, cost::kLethal);
+        const auto map = std::make_shared<const CostMap>(known);
+        const CollisionChecker body(map, robot, lethal_unknown), clearance(map, padded, lethal_unknown);
+        bool clear = true;
+        for (double yaw = at.yaw; yaw >= -1e-9 && clear; yaw -= 0.01)
+          clear = !body.inCollision({at.x, at.y, yaw});
+        for (double a = 0.0; a <= o.recovery_clear_ahead_m && clear; a += 0.05)
+          clear = !body.inCollision({at.x + a, at.y, 0.0});
+        if (clear && clearance.inCollision({at.x, at.y, 0.0})) grazing = known;
+      }
+    }
+  }
+  ASSERT_TRUE(grazing.has_value()) << "a cell the turn clears but ends too close to";
+
+  std::vector<double> tried;
+  const sim::Recovery r = sim::planRecovery(*grazing, robot, at, goal, o, tried, {at});
+  ASSERT_EQ(r.kind, "turn");
+  EXPECT_GT(angleDistance(r.poses.back().yaw, 0.0), 0.1) << "not the turn that ends grazing the tree";
+  const CollisionChecker clearance(std::make_shared<const CostMap>(*grazing), padded, lethal_unknown);
+  EXPECT_FALSE(clearance.inCollision(r.poses.back()));
+
+  o.recovery_clearance_m = 0.0;
+  tried.clear();
+  const sim::Recovery bare = sim::planRecovery(*grazing, robot, at, goal, o, tried, {at});
+  ASSERT_EQ(bare.kind, "turn");
+  EXPECT_LT(angleDistance(bare.poses.back().yaw, 0.0), 1e-6) << "without the clearance it would turn east";
+}
+
 TEST(SimClosedLoop, ARobotReachesItsGoalThroughTheServerAndRendersItsCycles) {
   ServerProcess server(defaultConfig());
   ASSERT_TRUE(server.running()) << server.startError();

@@ -61,7 +61,11 @@ Recovery planRecovery(const CostMap& known_map, const RobotModel& robot, const P
                       const RunOptions& o, std::vector<double>& tried, const std::vector<Pose2>& driven) {
   UnknownCellPolicy lethal_unknown;
   lethal_unknown.kind = UnknownCellPolicy::Kind::kLethal;
-  const CollisionChecker known(std::make_shared<const CostMap>(known_map), robot, lethal_unknown);
+  const auto map = std::make_shared<const CostMap>(known_map);
+  const CollisionChecker known(map, robot, lethal_unknown);
+  RobotModel padded = robot;
+  padded.padFootprint(o.recovery_clearance_m);
+  const CollisionChecker known_with_clearance(map, padded, lethal_unknown);
   const double bearing = std::atan2(goal.y - at.y, goal.x - at.x);
   std::vector<std::pair<double, double>> order;  // (distance to the bearing, turn)
   for (int k = 1; k < 16; ++k) {
@@ -79,9 +83,9 @@ Recovery planRecovery(const CostMap& known_map, const RobotModel& robot, const P
     const double yaw = normalizeAngle(at.yaw + turn);
     bool clear = appendMotion(known, at, {at.x, at.y, yaw}, step_m, step_yaw, r.poses);
     const int ahead = static_cast<int>(std::ceil(o.recovery_clear_ahead_m / 0.2));
-    for (int k = 1; k <= ahead && clear; ++k) {
+    for (int k = 0; k <= ahead && clear; ++k) {
       const double a = 0.2 * k;
-      clear = !known.inCollision({at.x + a * std::cos(yaw), at.y + a * std::sin(yaw), yaw});
+      clear = !known_with_clearance.inCollision({at.x + a * std::cos(yaw), at.y + a * std::sin(yaw), yaw});
     }
     if (clear) {
       tried.push_back(yaw);
@@ -154,7 +158,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
     auto out = session->cycleWith(patch ? &*patch : nullptr, state, co, std::chrono::minutes(10));
     rec.round_trip_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    Trajectory t_now;
+    Trajectory t_now, published;
     if (!out.ok()) {
       rec.error = out.status.toString();
       rec.route = "error";
@@ -163,7 +167,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
         sum.records.push_back(rec);
         break;
       }
-      tracker.follow({});
+      tracker.brake();
     } else {
       const auto& r = out.result;
       const auto& d = r.decision();
@@ -179,9 +183,15 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
       rec.plan_ms = d.plan_ms();
       rec.cycle_ms = r.cycle_ms();
       rec.expansions = r.search().expansions();
-      tracker.follow(api::fromMessage(r.selected()));
+      // No path: it stops, steering along the trajectory it had, as its local planner would.
+      published = api::fromMessage(r.selected());
+      if (published.empty()) {
+        tracker.brake();
+      } else {
+        tracker.follow(published);
+      }
       t_now = api::fromMessage(r.t_now());
-      no_path_run = r.selected().points_size() == 0 ? no_path_run + 1 : 0;
+      no_path_run = published.empty() ? no_path_run + 1 : 0;
     }
     if (no_path_run == 0) recovery_headings_tried.clear();
     if (!o.render_dir.empty()) {
@@ -190,9 +200,8 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
       char label[160];
       std::snprintf(label, sizeof label, "%s cycle %d  %s  mhd %.2f m", o.profile.c_str(), cycle,
                     rec.route.c_str(), rec.mhd);
-      renderCycle(world, robot, state, goal, tracker.trajectory(), t_now,
-                  out.ok() ? &out.result.search() : nullptr, label,
-                  std::filesystem::path(o.render_dir) / name);
+      renderCycle(world, robot, state, goal, published, t_now, out.ok() ? &out.result.search() : nullptr,
+                  label, std::filesystem::path(o.render_dir) / name);
     }
     if (no_path_run >= o.give_up_after_no_path) {
       sum.outcome = "gave up: no path for " + std::to_string(no_path_run) + " cycles";

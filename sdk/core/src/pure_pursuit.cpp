@@ -9,6 +9,7 @@ void PurePursuit::follow(Trajectory t) {
   traj_ = std::move(t);
   segment_ = 0;
   off_track_ = 0.0;
+  braking_ = false;
 }
 
 VelocityCommand PurePursuit::command(const RobotState& s, double dt) {
@@ -28,7 +29,7 @@ VelocityCommand PurePursuit::command(const RobotState& s, double dt) {
     const double alpha = std::remainder(std::atan2(dy, dx) - s.pose.yaw, 2.0 * M_PI);
     kappa = std::clamp(2.0 * std::sin(alpha) / dist, -robot_.maxCurvature(), robot_.maxCurvature());
     v_ref = std::min(here.v, std::sqrt(2.0 * robot_.max_decel * std::max(0.0, remaining - 0.1)));
-    if (remaining < 0.15) {
+    if (remaining < 0.15 || braking_) {
       v_ref = 0.0;
     } else if (remaining > 0.5) {
       v_ref = std::max(v_ref, 0.2);  // never stall short of the end

@@ -34,8 +34,11 @@ struct RunOptions {
   double recovery_back_up_m = 1.0;      ///< how far it backs up when no turn is clear
   double recovery_back_up_speed = 0.5;  ///< m/s while backing up
   double recovery_clear_ahead_m = 3.0;  ///< straight ahead that must be clear after a turn
-  std::string render_dir;               ///< a PNG per cycle when set
-  bool render_search = false;           ///< draw open and closed nodes too
+  /// m the footprint must keep from known obstacles where a turn ends and straight ahead of it (the
+  /// planner's footprint padding): a plan from a robot that stands closer to a tree grazes it.
+  double recovery_clearance_m = 0.1;
+  std::string render_dir;      ///< a PNG per cycle when set
+  bool render_search = false;  ///< draw open and closed nodes too
 };
 
 struct CycleRecord {
@@ -90,9 +93,10 @@ struct Recovery {
   std::size_t retraced = 0;  ///< poses of `driven` a back-up undid, counted from its last
 };
 
-/// Turns in place to the heading (of 16) nearest the goal's bearing whose turn and
-/// `recovery_clear_ahead_m` straight ahead are clear on the robot's own map (unknown cells count as
-/// obstacles), skipping headings in `tried` (and adding the one it picks); if no turn is clear,
+/// Turns in place to the heading (of 16) nearest the goal's bearing that it can turn to without
+/// touching an obstacle on its own map (unknown cells count as obstacles) and that leaves the
+/// footprint `recovery_clearance_m` clear of them where the turn ends and `recovery_clear_ahead_m`
+/// straight ahead, skipping headings in `tried` (and adding the one it picks); if no turn is clear,
 /// backs up `recovery_back_up_m` along `driven`, the way it came (oldest first, ending where it
 /// stands), or straight back where that way is blocked or shorter than half of it.
 [[nodiscard]] Recovery planRecovery(const CostMap& known, const RobotModel& robot, const Pose2& at,

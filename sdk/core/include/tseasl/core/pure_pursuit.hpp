@@ -15,8 +15,11 @@ struct VelocityCommand {
 class PurePursuit {
  public:
   explicit PurePursuit(RobotModel robot) : robot_(std::move(robot)) {}
-  /// Starts following `t` (empty: brake to a stop).
+  /// Starts following `t` (empty: brake to a stop in a straight line).
   void follow(Trajectory t);
+  /// Brakes to a stop while still steering along the trajectory it follows, as a local planner
+  /// does when its guidance stops coming; the next follow() ends it.
+  void brake() { braking_ = true; }
   /// The command for the next `dt` seconds from state `s`: the trajectory's speed at the robot
   /// (never faster than stopping at its end allows), reached within the acceleration limits,
   /// steering towards a point ahead (lookahead grows with speed).
@@ -32,6 +35,7 @@ class PurePursuit {
   Trajectory traj_;
   std::size_t segment_ = 0;
   double off_track_ = 0.0;
+  bool braking_ = false;
 };
 
 /// The unicycle model: `s` driven by `cmd` for `dt` seconds (midpoint heading).
