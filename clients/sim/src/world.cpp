@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 namespace tseasl::sim {
 
@@ -29,10 +28,7 @@ std::optional<MapPatch> World::observe(const Vec2& at) {
     const auto cell = static_cast<std::uint64_t>(j) * static_cast<std::uint64_t>(truth_.width()) +
                       static_cast<std::uint64_t>(i);
     SeededRandom random(noise_.seed ^ (observation * 0x9E3779B97F4A7C15ULL) ^ (cell * 0xC2B2AE3D27D4EB4FULL));
-    const double u1 = 1.0 - random.uniform();  // (0, 1]
-    const double u2 = random.uniform();
-    const double gaussian = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
-    const double noisy = std::clamp(std::round(v + noise_.terrain_sd * gaussian), 0.0,
+    const double noisy = std::clamp(std::round(v + noise_.terrain_sd * random.gaussian()), 0.0,
                                     static_cast<double>(cost::kInscribed - 1));
     return static_cast<std::uint8_t>(noisy);
   };

@@ -15,6 +15,12 @@ std::uint64_t SeededRandom::next() {
   return z ^ (z >> 31);
 }
 
+double SeededRandom::gaussian() {
+  const double u1 = 1.0 - uniform();  // (0, 1], so the logarithm is finite
+  const double u2 = uniform();
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+}
+
 PerlinNoise::PerlinNoise(std::uint64_t seed) : perm_(512) {
   std::vector<int> p(256);
   for (int k = 0; k < 256; ++k) p[static_cast<std::size_t>(k)] = k;

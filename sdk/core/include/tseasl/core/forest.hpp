@@ -31,6 +31,8 @@ class SeededRandom {
   /// Uniform in [0, 1).
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+  /// Standard normal (Box-Muller, two draws).
+  double gaussian();
 
  private:
   std::uint64_t state_;
