@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """How the stability experiment's comparison of TSEASL alpha 0.95 with the KEASL baseline depends
-on the forest and the sensor: the same 46 worlds' seeds at other tree covers, sensor ranges and
-terrain noise, through tseasl_stability (which starts its own server), one summary table.
+on the forest, the sensor and the search: the same 46 worlds' seeds at other tree covers, sensor ranges,
+terrain noise and an expansion cap that cuts the search short, through tseasl_stability (which starts its own server), one summary table.
 
 Usage: sensitivity.py [--stability build/bin/tseasl_stability] [--out DIR] [--worlds 46]
 Writes DIR/<setting>/ (each run's table, CSV) and DIR/sensitivity.md."""
@@ -21,6 +21,9 @@ SETTINGS = [
     # A terrain classifier's costs flicker from scan to scan: does the baseline then flip more?
     ("cover 5 %, range 20 m, terrain noise 20", ["--terrain-noise", "20"]),
     ("cover 5 %, range 20 m, terrain noise 40", ["--terrain-noise", "40"]),
+    # The paper's robot planned under a time budget: ARA* cut short (half the cycles here) returns
+    # its best solution so far, which may differ from cycle to cycle more than the optimum does.
+    ("cover 5 %, range 20 m, search cut at 2,000 expansions", ["--max-expansions", "2000"]),
 ]
 BASELINE, TSEASL = "keasl_baseline", "tseasl_0.95"
 
@@ -60,7 +63,7 @@ def main():
     if not os.access(args.stability, os.X_OK):
         sys.exit(f"sensitivity.py: {args.stability} is not an executable (build the project first)")
     lines = [
-        "# Stability experiment: TSEASL alpha 0.95 against KEASL in other forests and with a noisy sensor",
+        "# Stability experiment: TSEASL alpha 0.95 against KEASL in other forests, with a noisy sensor and a cut-short search",
         "",
         f"Each row: {args.worlds} worlds (seeds from 1), both profiles, written by bench/stability/sensitivity.py.",
         "Each cell is TSEASL 0.95 / KEASL. \"sum\" is the total of the MHDs above 0.2 m (count x mean).",
