@@ -302,13 +302,16 @@ void renderCycle(const World& world, const RobotModel& robot, const RobotState& 
   }
   canvas.drawPoints(hidden, Rgb{185, 185, 200}, 0);
   if (search != nullptr) {
-    std::vector<Vec2> closed, open;
-    for (int k = 0; k + 1 < search->closed_nodes_size(); k += 2)
-      closed.emplace_back(search->closed_nodes(k), search->closed_nodes(k + 1));
-    for (int k = 0; k + 1 < search->open_nodes_size(); k += 2)
-      open.emplace_back(search->open_nodes(k), search->open_nodes(k + 1));
-    canvas.drawPoints(closed, colors::kBlue, 1);
-    canvas.drawPoints(open, colors::kRed, 1);
+    // The wire carries node positions as flat x, y pairs.
+    const auto points = [](const auto& xy) {
+      std::vector<Vec2> out;
+      for (int k = 0; k + 1 < xy.size(); k += 2) {
+        out.emplace_back(xy.Get(k), xy.Get(k + 1));
+      }
+      return out;
+    };
+    canvas.drawPoints(points(search->closed_nodes()), colors::kBlue, 1);
+    canvas.drawPoints(points(search->open_nodes()), colors::kRed, 1);
   }
   if (!t_now.empty()) canvas.drawTrajectory(t_now, colors::kGreen, 2);
   if (!selected.empty()) canvas.drawTrajectory(selected, colors::kBlack, 2);
