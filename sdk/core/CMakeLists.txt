@@ -1,11 +1,12 @@
 # tseasl::core: types and algorithms (cost maps, robot model, trajectories, lattice and control
-# sets, swaths, heuristics, ARA*, velocity profiles, MHD, map I/O, pictures).
+# sets, swaths, heuristics, ARA*, velocity profiles, MHD and route sides, map I/O, pictures).
 add_library(tseasl_core SHARED
   src/pure_pursuit.cpp
   src/ara_star.cpp
   src/costmap.cpp
   src/evaluation.cpp
   src/grid_dijkstra.cpp
+  src/homotopy.cpp
   src/lattice.cpp
   src/lattice_search.cpp
   src/map_io.cpp

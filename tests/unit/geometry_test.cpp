@@ -1,6 +1,7 @@
-// Robot model, trajectories, velocity profiles and the MHD metric.
+// Robot model, trajectories, velocity profiles, the MHD metric and the sides routes pass obstacles on.
 #include "test_support.hpp"
 #include "tseasl/core/evaluation.hpp"
+#include "tseasl/core/homotopy.hpp"
 #include "tseasl/core/mhd.hpp"
 #include "tseasl/core/robot_model.hpp"
 #include "tseasl/core/trajectory.hpp"
@@ -235,6 +236,70 @@ TEST(Mhd, KnownGeometricCases) {
   }
   EXPECT_NEAR(directedMhd(a, shortb), sum / 101.0, 1e-9);
   EXPECT_NEAR(symmetricMhd(a, shortb), sum / 101.0, 1e-9);
+}
+
+// A 40 m x 20 m map at 0.2 m with a disc of lethal cells (a tree) of `radius` at `centre`.
+CostMap mapWithTree(const Vec2& centre, double radius) {
+  GridInfo g;
+  g.resolution = 0.2;
+  g.width = 200;
+  g.height = 100;
+  CostMap map(g);
+  for (int j = 0; j < g.height; ++j) {
+    for (int i = 0; i < g.width; ++i) {
+      if ((map.cellCenter(i, j) - centre).norm() <= radius) map.set(i, j, cost::kLethal);
+    }
+  }
+  return map;
+}
+
+Trajectory route(std::initializer_list<Vec2> corners) {
+  std::vector<Pose2> poses;
+  for (const Vec2& c : corners) poses.push_back({c.x(), c.y(), 0.0});
+  return Trajectory::fromPoses(poses).resampled(0.2);
+}
+
+TEST(RouteSides, RoutesEitherSideOfATreePassItOnDifferentSides) {
+  const CostMap map = mapWithTree({20.0, 10.0}, 0.5);
+  const Trajectory above = route({{2, 10}, {15, 13}, {25, 13}, {38, 10}});
+  // The previous route began behind where the robot is now: only its part from there counts.
+  const Trajectory below = route({{-1, 10}, {2, 10}, {15, 7}, {25, 7}, {38, 10}});
+  EXPECT_TRUE(passObstaclesOnDifferentSides(map, above, below, 0.8));
+  EXPECT_TRUE(passObstaclesOnDifferentSides(map, below.trimmedFrom(3.0), above, 0.8));
+  EXPECT_FALSE(passObstaclesOnDifferentSides(map, above, above, 0.8));
+}
+
+TEST(RouteSides, ADriftOnTheSameSideIsNoSideChange) {
+  CostMap map = mapWithTree({20.0, 10.0}, 0.5);
+  const Trajectory near = route({{2, 10}, {15, 12}, {25, 12}, {38, 10}});
+  const Trajectory far = route({{2, 10}, {15, 15}, {25, 15}, {38, 10}});
+  EXPECT_GT(directedMhd(far, near), 1.0);
+  EXPECT_FALSE(passObstaclesOnDifferentSides(map, far, near, 0.8));
+  // Unknown cells between them are no obstacle either.
+  for (int j = 65; j < 70; ++j) {
+    for (int i = 90; i < 110; ++i) map.set(i, j, cost::kUnknown);
+  }
+  EXPECT_FALSE(passObstaclesOnDifferentSides(map, far, near, 0.8));
+  // A tree between them is.
+  map.set(100, 68, cost::kLethal);
+  EXPECT_TRUE(passObstaclesOnDifferentSides(map, far, near, 0.8));
+}
+
+TEST(RouteSides, ATreeARouteRunsIntoDoesNotCountWithinTheClearance) {
+  const CostMap map = mapWithTree({20.0, 10.0}, 0.5);
+  const Trajectory through = route({{2, 10}, {38, 10}});
+  const Trajectory round = route({{2, 10}, {15, 13}, {25, 13}, {38, 10}});
+  EXPECT_FALSE(passObstaclesOnDifferentSides(map, round, through, 0.8));
+  EXPECT_TRUE(passObstaclesOnDifferentSides(map, round, through, 0.0));
+}
+
+TEST(RouteSides, CrossingRoutesCountTheLobeThatHoldsATree) {
+  // a runs above b, crosses it at x = 20, then below: two lobes. A tree only in the second one.
+  const Trajectory a = route({{2, 10}, {10, 13}, {20, 10}, {30, 7}, {38, 10}});
+  const Trajectory b = route({{2, 10}, {10, 7}, {20, 10}, {30, 13}, {38, 10}});
+  EXPECT_TRUE(passObstaclesOnDifferentSides(mapWithTree({30.0, 10.0}, 0.5), a, b, 0.8));
+  EXPECT_TRUE(passObstaclesOnDifferentSides(mapWithTree({10.0, 10.0}, 0.5), a, b, 0.8));
+  EXPECT_FALSE(passObstaclesOnDifferentSides(mapWithTree({30.0, 16.0}, 0.5), a, b, 0.8));
 }
 
 }  // namespace
