@@ -61,6 +61,12 @@ struct ProfileStats {
   int mhd_defined = 0, mhd_zero = 0, mhd_above = 0;
   int mhd_above_1m = 0;  // route switches rather than drifts: shows what the mean above 0.2 m hides
   double mhd_above_mean = 0.0, mhd_mean = 0.0;
+  // The MHDs above 0.2 m split by whether the guidance the robot had still was collision-free
+  // (a change the planner chose) or collided with newly seen obstacles (one the world forced).
+  int mhd_above_free = 0, mhd_above_blocked = 0;
+  double mhd_above_free_mean = 0.0, mhd_above_blocked_mean = 0.0;
+  // Cycles whose new guidance passes a known obstacle on the other side than the guidance before.
+  int side_defined = 0, side_changes = 0, side_changes_free = 0;
   int interventions = 0, near_misses = 0, recoveries = 0;
   double distance_km = 0.0, mean_time_to_goal = 0.0, mean_path_length = 0.0;
   double plan_p50 = 0.0, plan_p95 = 0.0;
@@ -72,6 +78,7 @@ ProfileStats summarise(const std::string& profile, const std::vector<RunSummary>
   s.profile = profile;
   std::vector<double> plan;
   double above_sum = 0.0, all_sum = 0.0, time_sum = 0.0, length_sum = 0.0;
+  double free_sum = 0.0, blocked_sum = 0.0;
   for (const auto& r : runs) {
     ++s.runs;
     s.interventions += r.interventions;
@@ -91,6 +98,11 @@ ProfileStats summarise(const std::string& profile, const std::vector<RunSummary>
       ++s.cycles;
       ++s.routes[c.route];
       plan.push_back(c.plan_ms);
+      if (c.side_change >= 0) {
+        ++s.side_defined;
+        s.side_changes += c.side_change;
+        if (c.prev_blocked == 0) s.side_changes_free += c.side_change;
+      }
       if (!c.mhd_defined) continue;
       ++s.mhd_defined;
       all_sum += c.mhd;
@@ -98,12 +110,21 @@ ProfileStats summarise(const std::string& profile, const std::vector<RunSummary>
       if (c.mhd > 0.2) {
         ++s.mhd_above;
         above_sum += c.mhd;
+        if (c.prev_blocked == 1) {
+          ++s.mhd_above_blocked;
+          blocked_sum += c.mhd;
+        } else if (c.prev_blocked == 0) {
+          ++s.mhd_above_free;
+          free_sum += c.mhd;
+        }
       }
       if (c.mhd > 1.0) ++s.mhd_above_1m;
     }
   }
   s.mhd_above_mean = s.mhd_above ? above_sum / s.mhd_above : 0.0;
   s.mhd_mean = s.mhd_defined ? all_sum / s.mhd_defined : 0.0;
+  s.mhd_above_free_mean = s.mhd_above_free ? free_sum / s.mhd_above_free : 0.0;
+  s.mhd_above_blocked_mean = s.mhd_above_blocked ? blocked_sum / s.mhd_above_blocked : 0.0;
   s.mean_time_to_goal = s.reached ? time_sum / s.reached : 0.0;
   s.mean_path_length = s.reached ? length_sum / s.reached : 0.0;
   s.plan_p50 = percentile(plan, 0.5);
@@ -118,9 +139,11 @@ double perKm(int n, double km) {
 std::string table(const std::vector<ProfileStats>& stats) {
   std::ostringstream md;
   md << "| profile | cycles | mean MHD > 0.2 m (m) | MHDs > 0.2 m | MHD = 0 | MHDs > 1 m | mean MHD (m) "
+        "| MHDs > 0.2 m, t_prev free: n (mean m) | MHDs > 0.2 m, t_prev blocked: n (mean m) "
+        "| side changes (t_prev free) "
         "| interventions / km | near misses / km "
         "| reached | mean time to goal (s) | mean path (m) | plan p50 / p95 (ms) | routes |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[512];
   for (const auto& s : stats) {
     std::string routes;
@@ -129,14 +152,15 @@ std::string table(const std::vector<ProfileStats>& stats) {
                     100.0 * n / std::max(1, s.cycles));
       routes += buf;
     }
-    std::snprintf(buf, sizeof buf,
-                  "| %s | %d | %.3f | %d | %d (%.0f%%) | %d | %.3f | %.2f | %.2f | %d / %d | %.1f | %.1f | "
-                  "%.0f / %.0f | %s "
-                  "|\n",
-                  s.profile.c_str(), s.cycles, s.mhd_above_mean, s.mhd_above, s.mhd_zero,
-                  100.0 * s.mhd_zero / std::max(1, s.mhd_defined), s.mhd_above_1m, s.mhd_mean,
-                  perKm(s.interventions, s.distance_km), perKm(s.near_misses, s.distance_km), s.reached,
-                  s.runs, s.mean_time_to_goal, s.mean_path_length, s.plan_p50, s.plan_p95, routes.c_str());
+    std::snprintf(
+        buf, sizeof buf,
+        "| %s | %d | %.3f | %d | %d (%.0f%%) | %d | %.3f | %d (%.3f) | %d (%.3f) | %d (%d) | %.2f | "
+        "%.2f | %d / %d | %.1f | %.1f | %.0f / %.0f | %s |\n",
+        s.profile.c_str(), s.cycles, s.mhd_above_mean, s.mhd_above, s.mhd_zero,
+        100.0 * s.mhd_zero / std::max(1, s.mhd_defined), s.mhd_above_1m, s.mhd_mean, s.mhd_above_free,
+        s.mhd_above_free_mean, s.mhd_above_blocked, s.mhd_above_blocked_mean, s.side_changes,
+        s.side_changes_free, perKm(s.interventions, s.distance_km), perKm(s.near_misses, s.distance_km),
+        s.reached, s.runs, s.mean_time_to_goal, s.mean_path_length, s.plan_p50, s.plan_p95, routes.c_str());
     md << buf;
   }
   return md.str();
@@ -249,6 +273,13 @@ int main(int argc, char** argv) {
                  {"mhd_above_0_2_mean_m", s.mhd_above_mean},
                  {"mhd_mean_m", s.mhd_mean},
                  {"mhd_above_1m", s.mhd_above_1m},
+                 {"mhd_above_0_2_prev_free", s.mhd_above_free},
+                 {"mhd_above_0_2_prev_free_mean_m", s.mhd_above_free_mean},
+                 {"mhd_above_0_2_prev_blocked", s.mhd_above_blocked},
+                 {"mhd_above_0_2_prev_blocked_mean_m", s.mhd_above_blocked_mean},
+                 {"side_change_defined", s.side_defined},
+                 {"side_changes", s.side_changes},
+                 {"side_changes_prev_free", s.side_changes_free},
                  {"interventions", s.interventions},
                  {"near_misses", s.near_misses},
                  {"recoveries", s.recoveries},

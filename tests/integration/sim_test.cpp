@@ -205,7 +205,7 @@ TEST(SimRecovery, ATurnInPlaceNeverEndsWithinTheClearanceOfATree) {
   Pose2 at{10.0, 10.0, M_PI / 2.0};
   sim::RunOptions o;
   RobotModel padded = robot;
-  padded.padFootprint(o.recovery_clearance_m);
+  padded.padFootprint(o.planner_padding_m);
   UnknownCellPolicy lethal_unknown;
   lethal_unknown.kind = UnknownCellPolicy::Kind::kLethal;
   std::optional<CostMap> grazing;
@@ -237,7 +237,7 @@ TEST(SimRecovery, ATurnInPlaceNeverEndsWithinTheClearanceOfATree) {
   const CollisionChecker clearance(std::make_shared<const CostMap>(*grazing), padded, lethal_unknown);
   EXPECT_FALSE(clearance.inCollision(r.poses.back()));
 
-  o.recovery_clearance_m = 0.0;
+  o.planner_padding_m = 0.0;
   tried.clear();
   const sim::Recovery bare = sim::planRecovery(*grazing, robot, at, goal, o, tried, {at});
   ASSERT_EQ(bare.kind, "turn");
@@ -302,13 +302,25 @@ TEST(SimClosedLoop, AShortStabilityExperimentWritesTableCsvAndPlotsWhoseCountsAd
   }
   const auto table = nlohmann::json::parse(std::ifstream(dir / "table.json"));
   std::map<std::string, int> rows;
+  int tseasl_compared = 0, tseasl_disagree = 0;
   std::ifstream csv(dir / "cycles.csv");
   std::string line;
   std::getline(csv, line);
   while (std::getline(csv, line)) {
-    const auto a = line.find(',');
-    ++rows[line.substr(a + 1, line.find(',', a + 1) - a - 1)];
+    std::vector<std::string> field;
+    std::stringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) field.push_back(f);
+    ASSERT_GE(field.size(), 29u) << line;
+    ++rows[field[1]];
+    // The sim's own check of the guidance it had is the arbiter's: TSEASL reports the same.
+    const std::string& prev_blocked = field[field.size() - 2];
+    if (field[1] == "tseasl_0.95" && prev_blocked != "-1") {
+      ++tseasl_compared;
+      tseasl_disagree += prev_blocked != field[14] ? 1 : 0;  // prev_collided
+    }
   }
+  EXPECT_GT(tseasl_compared, 50);
+  EXPECT_EQ(tseasl_disagree, 0) << "cycles whose prev_blocked is not the arbiter's prev_collided";
   ASSERT_EQ(table["profiles"].size(), 2u);
   for (const auto& p : table["profiles"]) {
     SCOPED_TRACE(p["profile"].get<std::string>());
@@ -326,6 +338,11 @@ TEST(SimClosedLoop, AShortStabilityExperimentWritesTableCsvAndPlotsWhoseCountsAd
               cycles - p["routes"].value("first_cycle", 0) - p["routes"].value("no_path", 0))
         << "every cycle that publishes a trajectory after another";
     EXPECT_EQ(p["reached"], 2);
+    // The sim's own measures: on every cycle with an MHD, split by whether t_prev was blocked.
+    EXPECT_EQ(p["side_change_defined"].get<int>(), p["mhd_defined"].get<int>());
+    EXPECT_LE(p["side_changes_prev_free"].get<int>(), p["side_changes"].get<int>());
+    EXPECT_EQ(p["mhd_above_0_2_prev_free"].get<int>() + p["mhd_above_0_2_prev_blocked"].get<int>(),
+              p["mhd_above_0_2"].get<int>());
   }
   const auto& base = table["profiles"][0];
   const auto& tseasl = table["profiles"][1];

@@ -9,7 +9,7 @@ void writeCsvHeader(std::ostream& out) {
          "alpha,"
          "distance_to_prev,prev_collided,mhd,mhd_defined,plan_ms,cycle_ms,round_trip_ms,expansions,patch_"
          "cells,"
-         "interventions,near_misses,recovery,recoveries,error\n";
+         "interventions,near_misses,recovery,recoveries,error,prev_blocked,side_change\n";
 }
 
 void writeCsvRow(std::ostream& out, const CycleRecord& r) {
@@ -19,7 +19,8 @@ void writeCsvRow(std::ostream& out, const CycleRecord& r) {
       << ',' << (r.prev_collided ? 1 : 0) << ',' << r.mhd << ',' << (r.mhd_defined ? 1 : 0) << ','
       << r.plan_ms << ',' << r.cycle_ms << ',' << r.round_trip_ms << ',' << r.expansions << ','
       << r.patch_cells << ',' << r.interventions << ',' << r.near_misses << ',' << r.recovery << ','
-      << r.recoveries << ',' << '"' << r.error << '"' << '\n';
+      << r.recoveries << ',' << '"' << r.error << '"' << ',' << r.prev_blocked << ',' << r.side_change
+      << '\n';
 }
 
 Scenario forestScenario(std::uint64_t seed, double size_m, double tree_cover, int brush_max_cost) {

@@ -1,6 +1,7 @@
 #include "tseasl/sim/robot_run.hpp"
 
 #include "tseasl/core/evaluation.hpp"
+#include "tseasl/core/homotopy.hpp"
 #include "tseasl/core/render.hpp"
 
 #include <algorithm>
@@ -64,7 +65,7 @@ Recovery planRecovery(const CostMap& known_map, const RobotModel& robot, const P
   const auto map = std::make_shared<const CostMap>(known_map);
   const CollisionChecker known(map, robot, lethal_unknown);
   RobotModel padded = robot;
-  padded.padFootprint(o.recovery_clearance_m);
+  padded.padFootprint(o.planner_padding_m);
   const CollisionChecker known_with_clearance(map, padded, lethal_unknown);
   const double bearing = std::atan2(goal.y - at.y, goal.x - at.x);
   std::vector<std::pair<double, double>> order;  // (distance to the bearing, turn)
@@ -113,6 +114,21 @@ Recovery planRecovery(const CostMap& known_map, const RobotModel& robot, const P
   return back;
 }
 
+namespace {
+
+/// Whether `previous`, from the robot's nearest point on, collides on `known` for the footprint
+/// padded as the planner pads it (a robot inside the padding may leave it, as the arbiter allows).
+bool previousBlocked(const CostMap& known, const RobotModel& robot, double padding,
+                     const Trajectory& previous, const Pose2& at) {
+  RobotModel padded = robot;
+  padded.padFootprint(padding);
+  const CollisionChecker checker(std::make_shared<const CostMap>(known), padded, UnknownCellPolicy{});
+  const Trajectory ahead = previous.trimmedFrom(previous.project(at.position()).s);
+  return !evaluatePath(ahead, 0.0, checker).collision_free;
+}
+
+}  // namespace
+
 RunSummary runRobot(client::Client& client, World& world, const RobotModel& robot, const RobotState& start,
                     const Pose2& goal, const RunOptions& o,
                     const std::function<void(const CycleRecord&)>& on_cycle) {
@@ -137,6 +153,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
     driven.push_back(p);
   };
   bool near = false;
+  Trajectory last_published;  // the guidance the robot had before this cycle's answer
   RobotState last_safe =
       start;  // where the safety driver puts the robot when its trajectory offers no safe pose
   const int steps = std::max(1, static_cast<int>(std::lround(o.cycle_period_s / o.step_s)));
@@ -192,7 +209,20 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
       }
       t_now = api::fromMessage(r.t_now());
       no_path_run = published.empty() ? no_path_run + 1 : 0;
+      // The same questions for every profile, on the map this cycle planned on: did the new
+      // obstacles force a change, and does the new guidance pass a tree on the other side?
+      if (!published.empty() && !last_published.empty()) {
+        rec.prev_blocked =
+            previousBlocked(world.known(), robot, o.planner_padding_m, last_published, state.pose) ? 1 : 0;
+        rec.side_change =
+            passObstaclesOnDifferentSides(world.known(), published, last_published, robot.inscribedRadius())
+                ? 1
+                : 0;
+      }
     }
+    // After a cycle without guidance the server starts afresh (a first cycle, no MHD), and so do
+    // these questions.
+    last_published = published;
     if (no_path_run == 0) recovery_headings_tried.clear();
     if (!o.render_dir.empty()) {
       char name[64];

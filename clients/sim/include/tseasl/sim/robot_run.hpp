@@ -34,9 +34,10 @@ struct RunOptions {
   double recovery_back_up_m = 1.0;      ///< how far it backs up when no turn is clear
   double recovery_back_up_speed = 0.5;  ///< m/s while backing up
   double recovery_clear_ahead_m = 3.0;  ///< straight ahead that must be clear after a turn
-  /// m the footprint must keep from known obstacles where a turn ends and straight ahead of it (the
-  /// planner's footprint padding): a plan from a robot that stands closer to a tree grazes it.
-  double recovery_clearance_m = 0.1;
+  /// The footprint padding (m) the server plans with (the profiles' footprint_padding). A recovery
+  /// turn must end this clear of known obstacles, and straight ahead of it, since a plan from a
+  /// robot that stands closer to a tree grazes it; prev_blocked checks the guidance with it.
+  double planner_padding_m = 0.1;
   std::string render_dir;      ///< a PNG per cycle when set
   bool render_search = false;  ///< draw open and closed nodes too
 };
@@ -67,6 +68,10 @@ struct CycleRecord {
   std::string recovery;   ///< what the robot did for want of a path: "turn", "back_up" or ""
   int recoveries = 0;     ///< so far in the run
   std::string error;      ///< a failed cycle's status
+  // Measured by the sim, alike for every profile, when the robot had guidance and gets new
+  // guidance (-1 otherwise):
+  int prev_blocked = -1;  ///< 1: the guidance it had collides, from where it is, on this cycle's map
+  int side_change = -1;   ///< 1: the new guidance passes a known obstacle on the other side
 };
 
 struct RunSummary {
@@ -95,7 +100,7 @@ struct Recovery {
 
 /// Turns in place to the heading (of 16) nearest the goal's bearing that it can turn to without
 /// touching an obstacle on its own map (unknown cells count as obstacles) and that leaves the
-/// footprint `recovery_clearance_m` clear of them where the turn ends and `recovery_clear_ahead_m`
+/// footprint `planner_padding_m` clear of them where the turn ends and `recovery_clear_ahead_m`
 /// straight ahead, skipping headings in `tried` (and adding the one it picks); if no turn is clear,
 /// backs up `recovery_back_up_m` along `driven`, the way it came (oldest first, ending where it
 /// stands), or straight back where that way is blocked or shorter than half of it.
