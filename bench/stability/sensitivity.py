@@ -45,6 +45,9 @@ def row(label, base, ts):
         compared(ts["mhd_above_0_2_mean_m"], base["mhd_above_0_2_mean_m"], ".3f"),
         compared(total(ts), total(base), ".0f"),
         f"{ts['mhd_above_1m']} / {base['mhd_above_1m']}",
+        f"{ts['mhd_above_0_2_prev_free']} / {base['mhd_above_0_2_prev_free']}",
+        compared(ts["mhd_above_0_2_prev_blocked_mean_m"], base["mhd_above_0_2_prev_blocked_mean_m"], ".3f"),
+        f"{ts['side_changes']} ({ts['side_changes_prev_free']}) / {base['side_changes']} ({base['side_changes_prev_free']})",
         f"{ts['interventions']} / {base['interventions']}",
         f"{ts['mean_time_to_goal_s']:.1f} / {base['mean_time_to_goal_s']:.1f}",
         f"{ts['reached']} / {base['reached']} of {ts['runs']}",
@@ -67,10 +70,14 @@ def main():
         "",
         f"Each row: {args.worlds} worlds (seeds from 1), both profiles, written by bench/stability/sensitivity.py.",
         "Each cell is TSEASL 0.95 / KEASL. \"sum\" is the total of the MHDs above 0.2 m (count x mean).",
+        "The sim splits them by whether the guidance the robot had was still free (\"t_prev free\") or",
+        "collided with newly seen trees (\"blocked\", a forced change); side changes pass a known tree",
+        "on the other side than the guidance before (in brackets: with t_prev free).",
         "",
         "| setting | cycles | MHD = 0 | MHDs > 0.2 m | their mean (m) | their sum (m) | MHDs > 1 m "
+        "| MHDs > 0.2 m, t_prev free | their mean, t_prev blocked (m) | side changes (t_prev free) "
         "| interventions | time to goal (s) | reached |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for k, (label, extra) in enumerate(SETTINGS):
         out = os.path.join(args.out, f"setting{k}")
