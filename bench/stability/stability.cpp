@@ -152,16 +152,17 @@ std::string table(const std::vector<ProfileStats>& stats) {
                     100.0 * n / std::max(1, s.cycles));
       routes += buf;
     }
-    std::snprintf(
-        buf, sizeof buf,
-        "| %s | %d | %.3f | %d | %d (%.0f%%) | %d | %.3f | %d (%.3f) | %d (%.3f) | %d (%d) | %.2f | "
-        "%.2f | %d / %d | %.1f | %.1f | %.0f / %.0f | %s |\n",
-        s.profile.c_str(), s.cycles, s.mhd_above_mean, s.mhd_above, s.mhd_zero,
-        100.0 * s.mhd_zero / std::max(1, s.mhd_defined), s.mhd_above_1m, s.mhd_mean, s.mhd_above_free,
-        s.mhd_above_free_mean, s.mhd_above_blocked, s.mhd_above_blocked_mean, s.side_changes,
-        s.side_changes_free, perKm(s.interventions, s.distance_km), perKm(s.near_misses, s.distance_km),
-        s.reached, s.runs, s.mean_time_to_goal, s.mean_path_length, s.plan_p50, s.plan_p95, routes.c_str());
-    md << buf;
+    // The numbers have a bounded width; the names (the profile's and the routes') go around them.
+    std::snprintf(buf, sizeof buf,
+                  " | %d | %.3f | %d | %d (%.0f%%) | %d | %.3f | %d (%.3f) | %d (%.3f) | %d (%d) | %.2f | "
+                  "%.2f | %d / %d | %.1f | %.1f | %.0f / %.0f | ",
+                  s.cycles, s.mhd_above_mean, s.mhd_above, s.mhd_zero,
+                  100.0 * s.mhd_zero / std::max(1, s.mhd_defined), s.mhd_above_1m, s.mhd_mean,
+                  s.mhd_above_free, s.mhd_above_free_mean, s.mhd_above_blocked, s.mhd_above_blocked_mean,
+                  s.side_changes, s.side_changes_free, perKm(s.interventions, s.distance_km),
+                  perKm(s.near_misses, s.distance_km), s.reached, s.runs, s.mean_time_to_goal,
+                  s.mean_path_length, s.plan_p50, s.plan_p95);
+    md << "| " << s.profile << buf << routes << " |\n";
   }
   return md.str();
 }
