@@ -20,6 +20,9 @@ inline std::filesystem::path pluginDir() {
 inline std::filesystem::path testPluginDir() {
   return TSEASL_TEST_PLUGIN_DIR;
 }
+inline std::filesystem::path sourceDir() {
+  return TSEASL_SOURCE_DIR;
+}
 inline std::filesystem::path binary(const std::string& name) {
   return std::filesystem::path(TSEASL_BIN_DIR) / name;
 }
