@@ -98,8 +98,11 @@ class ForwardOnlyGolden : public ::testing::Test {
       plugin::PlanResult r;
       const auto pst = ctx->plan({maps_->at(q.map), {q.start, 0.0}, q.goal, false}, {}, r);
       EXPECT_TRUE(pst.ok()) << pst.toString();
-      nlohmann::json j{{"map", q.map},     {"found", r.found},        {"cost", r.cost},
-                       {"points", r.trajectory.size()}, {"length", r.trajectory.length()}};
+      nlohmann::json j{{"map", q.map},
+                       {"found", r.found},
+                       {"cost", r.cost},
+                       {"points", r.trajectory.size()},
+                       {"length", r.trajectory.length()}};
       nlohmann::json pts = nlohmann::json::array();
       for (std::size_t k = 0; k < r.trajectory.size(); ++k) {
         if (k % kPointStride != 0 && k + 1 != r.trajectory.size()) continue;
@@ -139,7 +142,8 @@ TEST_F(ForwardOnlyGolden, BothLatticesPlanTodaysTrajectoriesWithTheOptionsOff) {
     const auto& n = now.at(type);
     ASSERT_EQ(g.size(), n.size()) << type;
     for (std::size_t q = 0; q < g.size(); ++q) {
-      SCOPED_TRACE(std::string(type) + " query " + std::to_string(q) + " on " + g[q]["map"].get<std::string>());
+      SCOPED_TRACE(std::string(type) + " query " + std::to_string(q) + " on " +
+                   g[q]["map"].get<std::string>());
       ASSERT_EQ(g[q]["found"], n[q]["found"]);
       EXPECT_NEAR(g[q]["cost"].get<double>(), n[q]["cost"].get<double>(), 1e-9);
       ASSERT_EQ(g[q]["points"], n[q]["points"]);

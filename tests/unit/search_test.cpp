@@ -286,7 +286,7 @@ TEST(LatticeSearch, AraStarAtEpsOneEqualsExhaustiveDijkstra) {
         frame.id((start_cell.i - frame.origin_i) / 5, (start_cell.j - frame.origin_j) / 5, 0);
     TimeHeuristic h;
     h.reset(data, goal.position(), 0.8, kOctileAdmissibleScale);
-    PlainLatticeGraph graph(frame, data, table, h, goal, 0.8, 4.0);
+    PlainLatticeGraph graph(frame, data, table, h, {goal, 0.8, 4.0});
     AraStar ara;
     const SearchResult astar = ara.search(graph, start, {3.0, 0.5, 1.0, true}, {});
     ZeroHeuristic zero{graph};

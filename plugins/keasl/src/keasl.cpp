@@ -90,7 +90,7 @@ class KeaslGraph {
  public:
   KeaslGraph(const LatticeFrame& frame, const LatticeMapData& data, const EdgeLibrary& library,
              TimeHeuristic& h, NodeScratch& nodes, const std::vector<StartEdge>& start_edges,
-             const Pose2& goal, const LatticeSettings& settings, const RobotModel& robot)
+             const GoalRegion& goal, const RobotModel& robot)
       : frame_(frame),
         data_(data),
         library_(library),
@@ -99,8 +99,6 @@ class KeaslGraph {
         start_edges_(start_edges),
         n_adapt_(static_cast<std::uint32_t>(library.adaptations().size())),
         goal_(goal),
-        tolerance_(settings.goal_tolerance),
-        heading_tolerance_(settings.goal_heading_tolerance),
         accel_(static_cast<float>(robot.max_accel)),
         decel_(static_cast<float>(robot.max_decel)),
         max_speed_(static_cast<float>(robot.max_speed)) {
@@ -135,9 +133,7 @@ class KeaslGraph {
     if (s == virtualStart()) return false;
     const CellIndex c = adaptedCell(s);
     if (!data_.map().inBounds(c.i, c.j)) return false;
-    if ((data_.map().cellCenter(c.i, c.j) - goal_.position()).norm() > tolerance_) return false;
-    return heading_tolerance_ >= 3.14159 ||
-           angleDistance(HeadingSet::angle(frame_.heading(lattice(s))), goal_.yaw) <= heading_tolerance_;
+    return goal_.contains(data_.map().cellCenter(c.i, c.j), frame_.heading(lattice(s)));
   }
   void onAccepted(std::uint32_t t) { nodes_.set(t, pending_speed_); }
   void beginIteration() { ++nodes_.iteration; }
@@ -235,9 +231,7 @@ class KeaslGraph {
   const std::vector<StartEdge>& start_edges_;
   std::vector<std::uint32_t> in_margin_;  ///< targets of start edges that end inside the padding
   std::uint32_t n_adapt_;
-  Pose2 goal_;
-  double tolerance_;
-  double heading_tolerance_;
+  GoalRegion goal_;
   float accel_;
   float decel_;
   float max_speed_;
@@ -251,11 +245,11 @@ class KeaslGraph {
 class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
  public:
   explicit KeaslContext(std::shared_ptr<const SharedKeasl> shared)
-      : LatticeContextBase("keasl", shared->robot, shared->settings.lattice.unknown, shared->libraries),
+      : LatticeContextBase("keasl", shared->robot, shared->settings.lattice, shared->libraries),
         shared_(std::move(shared)) {}
 
   Status plan(const PlanRequest& request, const StopCondition& stop, PlanResult& result) override {
-    return guard("keasl.plan", [&] { return planImpl(request, stop, result); });
+    return guard(planName().c_str(), [&] { return planImpl(request, stop, result); });
   }
 
  private:
@@ -369,17 +363,9 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
   }
 
   Status planImpl(const PlanRequest& request, const StopCondition& caller_stop, PlanResult& result) {
-    const auto t0 = SteadyClock::now();
-    auto msSince = [](SteadyClock::time_point t) {
-      return std::chrono::duration<double, std::milli>(SteadyClock::now() - t).count();
-    };
-    result = PlanResult{};
-    if (auto st = checkPlanRequest(request, "plan"); !st.ok()) return st;
+    if (auto st = beginPlan(request, result); !st.ok()) return st;
     const CostMap& map = *request.map;
-    const LatticeSettings& settings = shared_->settings.lattice;
-    const LatticeMapData& data = mapData(request.map);
     const EdgeLibrary& lib = *tables_;
-    if (auto st = checkStartAndGoalFree(data.checker(), request, "plan"); !st.ok()) return st;
     const CellIndex start_cell = map.worldToCell(request.start.pose.x, request.start.pose.y);
     const int start_heading = HeadingSet::nearest(request.start.pose.yaw);
     const LatticeFrame frame = shared_->settings.world_anchor
@@ -389,44 +375,29 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     const std::uint32_t lattice_start = frame.id(start_lx, start_ly, start_heading);
     const CellIndex start_node = frame.cell(lattice_start);
     const std::vector<CellIndex> sources = startSources(frame, start_cell, start_node);
-    const auto th0 = SteadyClock::now();
-    heuristic_.reset(data, request.goal.position(), settings.goal_tolerance,
-                     settings.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
-    result.heuristic_ms = msSince(th0);
-    if (auto st = checkGoalRegion(heuristic_.hasSources(), request.goal, "plan"); !st.ok()) return st;
+    if (auto st = resetHeuristic(request, result); !st.ok()) return st;
     nodes_.prepare(KeaslGraph::stateCount(frame, lib), frame.numStates());
-    buildStartEdges(frame, data, request.start, start_heading, sources);
+    buildStartEdges(frame, data(), request.start, start_heading, sources);
     // Without any online start edge (a pose the spirals cannot leave), start from the lattice state.
-    const bool exact_start = !start_edges_.empty() || data.footprintBlocked(lib.startFootprint(start_heading),
-                                                                            start_node.i, start_node.j);
-    KeaslGraph graph(frame, data, lib, heuristic_, nodes_, start_edges_, request.goal, settings,
-                     shared_->robot);
+    const bool exact_start =
+        !start_edges_.empty() ||
+        data().footprintBlocked(lib.startFootprint(start_heading), start_node.i, start_node.j);
+    KeaslGraph graph(frame, data(), lib, heuristic_, nodes_, start_edges_,
+                     shared_->settings.lattice.goalRegion(request.goal), shared_->robot);
     const std::uint32_t virtual_start = graph.virtualStart();
     std::uint32_t start = virtual_start;
     if (!exact_start) {
       start = graph.id(lattice_start, lib.adaptations().zero());
       nodes_.set(start, static_cast<float>(request.start.speed));
     }
-    const double setup_ms = msSince(t0);
-    SearchResult search = ara_.search(graph, start, settings.search, settings.stopFor(caller_stop));
-    recordSearch(search, setup_ms, result);
-    if (search.found) {
-      const Trajectory path = assemble(graph, frame, map, search.path);
-      if (auto st = acceptSearchPath(path, request.start.speed, data.checker(), "keasl.plan", result);
-          !st.ok()) {
-        return st;
-      }
-    }
-    if (request.record_search_sets) {
-      for (const auto s : ara_.closedStates()) {
-        if (s != virtual_start) result.closed_nodes.push_back(worldOf(graph, map, s));
-      }
-      for (const auto s : ara_.openStates()) {
-        if (s != virtual_start) result.open_nodes.push_back(worldOf(graph, map, s));
-      }
-    }
-    result.planning_ms = msSince(t0);
-    return Status::success();
+    const auto assemble = [&](const std::vector<std::uint32_t>& states) {
+      return this->assemble(graph, frame, map, states);
+    };
+    const auto position = [&](std::uint32_t s) -> std::optional<Vec2> {
+      if (s == virtual_start) return std::nullopt;
+      return worldOf(graph, map, s);
+    };
+    return searchAndAccept(graph, start, request, caller_stop, assemble, position, result);
   }
 
   [[nodiscard]] static Vec2 worldOf(const KeaslGraph& graph, const CostMap& map, std::uint32_t s) {
@@ -491,10 +462,8 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
   }
 
   std::shared_ptr<const SharedKeasl> shared_;
-  TimeHeuristic heuristic_;
   NodeScratch nodes_;
   std::vector<StartEdge> start_edges_;
-  AraStar ara_;
 };
 
 std::vector<ParameterDescription> keaslParameters() {

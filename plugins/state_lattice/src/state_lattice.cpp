@@ -27,67 +27,40 @@ struct SharedLattice {
 class StateLatticeContext final : public LatticeContextBase<MotionTable> {
  public:
   explicit StateLatticeContext(std::shared_ptr<const SharedLattice> shared)
-      : LatticeContextBase("state_lattice", shared->robot, shared->settings.unknown, shared->tables),
+      : LatticeContextBase("state_lattice", shared->robot, shared->settings, shared->tables),
         shared_(std::move(shared)) {}
 
   Status plan(const PlanRequest& request, const StopCondition& stop, PlanResult& result) override {
-    return guard("state_lattice.plan", [&] { return planImpl(request, stop, result); });
+    return guard(planName().c_str(), [&] { return planImpl(request, stop, result); });
   }
 
  private:
   Status planImpl(const PlanRequest& request, const StopCondition& caller_stop, PlanResult& result) {
-    const auto t0 = SteadyClock::now();
-    auto msSince = [](SteadyClock::time_point t) {
-      return std::chrono::duration<double, std::milli>(SteadyClock::now() - t).count();
-    };
-    result = PlanResult{};
-    if (auto st = checkPlanRequest(request, "plan"); !st.ok()) return st;
+    if (auto st = beginPlan(request, result); !st.ok()) return st;
     const CostMap& map = *request.map;
-    const LatticeSettings& settings = shared_->settings;
-    const LatticeMapData& data = mapData(request.map);
     const CellIndex start_cell = map.worldToCell(request.start.pose.x, request.start.pose.y);
     const int start_heading = HeadingSet::nearest(request.start.pose.yaw);
-    if (auto st = checkStartAndGoalFree(data.checker(), request, "plan"); !st.ok()) return st;
-    if (data.footprintBlocked(tables_->startFootprint(start_heading), start_cell.i, start_cell.j)) {
+    // The plan starts at the lattice state the robot's pose snaps to: its footprint must be free.
+    if (data().footprintBlocked(tables_->startFootprint(start_heading), start_cell.i, start_cell.j)) {
       return invalidArgument("plan: start " + describePose(request.start.pose) + " is in collision");
     }
     const MotionTable& motions = *tables_;
     const LatticeFrame frame = LatticeFrame::anchoredAt(map, motions.cellsPerLatticeStep(), start_cell);
-    const auto th0 = SteadyClock::now();
-    heuristic_.reset(data, request.goal.position(), settings.goal_tolerance,
-                     settings.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
-    result.heuristic_ms = msSince(th0);
-    if (auto st = checkGoalRegion(heuristic_.hasSources(), request.goal, "plan"); !st.ok()) return st;
-    PlainLatticeGraph graph(frame, data, motions, heuristic_, request.goal, settings.goal_tolerance,
-                            settings.goal_heading_tolerance);
+    if (auto st = resetHeuristic(request, result); !st.ok()) return st;
+    PlainLatticeGraph graph(frame, data(), motions, heuristic_, shared_->settings.goalRegion(request.goal));
     const std::uint32_t start = frame.id((start_cell.i - frame.origin_i) / frame.step,
                                          (start_cell.j - frame.origin_j) / frame.step, start_heading);
-    const double setup_ms = msSince(t0);
-    SearchResult search = ara_.search(graph, start, settings.search, settings.stopFor(caller_stop));
-    recordSearch(search, setup_ms, result);
-    if (search.found) {
-      const auto motion_of = motionsAlong(frame, motions, search.path);
-      const Trajectory path = assembleLatticePath(map, frame, motions, search.path, motion_of);
-      if (auto st = acceptSearchPath(path, request.start.speed, data.checker(), "state_lattice.plan", result);
-          !st.ok()) {
-        return st;
-      }
-    }
-    if (request.record_search_sets) {
-      auto toWorld = [&](std::uint32_t s) {
-        const CellIndex c = frame.cell(s);
-        return map.cellCenter(c.i, c.j);
-      };
-      for (const auto s : ara_.closedStates()) result.closed_nodes.push_back(toWorld(s));
-      for (const auto s : ara_.openStates()) result.open_nodes.push_back(toWorld(s));
-    }
-    result.planning_ms = msSince(t0);
-    return Status::success();
+    const auto assemble = [&](const std::vector<std::uint32_t>& states) {
+      return assembleLatticePath(map, frame, motions, states, motionsAlong(frame, motions, states));
+    };
+    const auto position = [&](std::uint32_t s) -> std::optional<Vec2> {
+      const CellIndex c = frame.cell(s);
+      return map.cellCenter(c.i, c.j);
+    };
+    return searchAndAccept(graph, start, request, caller_stop, assemble, position, result);
   }
 
   std::shared_ptr<const SharedLattice> shared_;
-  TimeHeuristic heuristic_;
-  AraStar ara_;
 };
 
 class StateLattice final : public SearchSpace {

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <numbers>
 #include <vector>
 
 namespace tseasl {
@@ -102,21 +103,30 @@ class TimeHeuristic {
   int sources_ = 0;
 };
 
+/// Where a lattice search may end: lattice points within `tolerance` metres of the goal, at a
+/// lattice heading within `heading_tolerance` of the goal's (any heading when that is pi or more).
+struct GoalRegion {
+  Pose2 goal;
+  double tolerance = 1.0;
+  double heading_tolerance = std::numbers::pi;
+
+  /// Tolerances at or above this accept any heading (the parameters' "pi ignores it").
+  static constexpr double kAnyHeading = std::numbers::pi - 1e-5;
+  [[nodiscard]] bool contains(const Vec2& position, int heading) const {
+    if ((position - goal.position()).norm() > tolerance) return false;
+    return heading_tolerance >= kAnyHeading ||
+           angleDistance(HeadingSet::angle(heading), goal.yaw) <= heading_tolerance;
+  }
+};
+
 /// The plain lattice as a graph for AraStar: states (x, y, heading), successors by the motion
-/// table, edge cost = motionCost, heuristic from a TimeHeuristic, goal region = lattice points
-/// within `tolerance` of the goal (and within `heading_tolerance` of its heading unless that is
-/// pi or more).
+/// table, edge cost = motionCost, heuristic from a TimeHeuristic, goal states those in the goal
+/// region.
 class PlainLatticeGraph {
  public:
   PlainLatticeGraph(const LatticeFrame& frame, const LatticeMapData& data, const MotionTable& motions,
-                    TimeHeuristic& heuristic, const Pose2& goal, double tolerance, double heading_tolerance)
-      : frame_(frame),
-        data_(data),
-        motions_(motions),
-        heuristic_(heuristic),
-        goal_(goal),
-        tolerance_(tolerance),
-        heading_tolerance_(heading_tolerance) {}
+                    TimeHeuristic& heuristic, const GoalRegion& goal)
+      : frame_(frame), data_(data), motions_(motions), heuristic_(heuristic), goal_(goal) {}
 
   [[nodiscard]] std::size_t numStates() const { return frame_.numStates(); }
   double heuristic(std::uint32_t s) {
@@ -125,9 +135,7 @@ class PlainLatticeGraph {
   }
   [[nodiscard]] bool isGoal(std::uint32_t s) const {
     const CellIndex c = frame_.cell(s);
-    if ((data_.map().cellCenter(c.i, c.j) - goal_.position()).norm() > tolerance_) return false;
-    return heading_tolerance_ >= 3.14159 ||
-           angleDistance(HeadingSet::angle(frame_.heading(s)), goal_.yaw) <= heading_tolerance_;
+    return goal_.contains(data_.map().cellCenter(c.i, c.j), frame_.heading(s));
   }
   template <class F>
   void forEachSuccessor(std::uint32_t s, F&& f) {
@@ -155,9 +163,7 @@ class PlainLatticeGraph {
   const LatticeMapData& data_;
   const MotionTable& motions_;
   TimeHeuristic& heuristic_;
-  Pose2 goal_;
-  double tolerance_;
-  double heading_tolerance_;
+  GoalRegion goal_;
 };
 
 /// 8-connected grid paths are up to 1.0824 x longer than straight lines (at 22.5 degrees):

@@ -5,6 +5,7 @@
 #include "tseasl/core/ara_star.hpp"
 #include "tseasl/core/costmap.hpp"
 #include "tseasl/core/lattice.hpp"
+#include "tseasl/core/lattice_search.hpp"
 #include "tseasl/plugin/parameters.hpp"
 
 #include <chrono>
@@ -26,6 +27,10 @@ struct LatticeSettings {
 
   /// The caller's stop condition tightened by the time budget and the expansion cap.
   [[nodiscard]] StopCondition stopFor(const StopCondition& caller) const;
+  /// The goal region around `goal` by goal_tolerance and goal_heading_tolerance.
+  [[nodiscard]] GoalRegion goalRegion(const Pose2& goal) const {
+    return {goal, goal_tolerance, goal_heading_tolerance};
+  }
 };
 
 /// Descriptions of the shared lattice parameters.

@@ -6,6 +6,7 @@
 #include "tseasl/plugin/lattice_parameters.hpp"
 #include "tseasl/plugin/search_space.hpp"
 
+#include <chrono>
 #include <functional>
 #include <map>
 #include <memory>
@@ -67,10 +68,21 @@ class PerResolution {
 [[nodiscard]] Status repairOnLattice(const RepairRequest& request, const CollisionChecker& checker,
                                      const StopCondition& stop, PlanResult& result);
 
+/// Copies ARA*'s outcome into the result: stop reason, exhaustion, expansions, the anytime
+/// solutions (their times shifted by the setup time before the search) and the proven bound.
+void recordSearch(const SearchResult& search, double setup_ms, PlanResult& result);
+
+/// Times the path a search found (evaluatePath from the start speed) into the result. The pose by
+/// pose check must agree with the search's swaths: a path that collides on the map it was planned
+/// on is never returned, but reported as an internal error naming the first colliding pose.
+Status acceptSearchPath(const Trajectory& path, double start_speed, const CollisionChecker& checker,
+                        const std::string& caller, PlanResult& result);
+
 /// The part of a lattice search space's context that does not depend on its graph: the per-map
 /// data (collision checker, speed tables) and the per-resolution tables, rebuilt only when the
-/// map object changes; evaluate(), repair() and reset(). A plugin's context derives from it and
-/// implements plan().
+/// map object changes; evaluate(), repair() and reset(); and the plan pipeline every lattice
+/// shares (beginPlan, resetHeuristic, searchAndAccept). A plugin's context derives from it and
+/// implements plan() with its own graph between those steps.
 template <class Tables>
 class LatticeContextBase : public SearchContext {
  public:
@@ -93,43 +105,92 @@ class LatticeContextBase : public SearchContext {
   }
 
  protected:
-  LatticeContextBase(const std::string& plugin, const RobotModel& robot, const UnknownCellPolicy& policy,
+  LatticeContextBase(const std::string& plugin, const RobotModel& robot, const LatticeSettings& settings,
                      const PerResolution<Tables>& tables)
-      : evaluate_name_(plugin + ".evaluate"),
+      : plan_name_(plugin + ".plan"),
+        evaluate_name_(plugin + ".evaluate"),
         repair_name_(plugin + ".repair"),
         robot_(robot),
-        policy_(policy),
+        settings_(settings),
         per_resolution_(tables) {}
   /// The data of this map (and tables_ for its resolution), built on first use.
   const LatticeMapData& mapData(const std::shared_ptr<const CostMap>& map) {
     if (map_ != map || !data_) {
       auto tables = per_resolution_.get(map->resolution());
-      data_ = std::make_unique<LatticeMapData>(map, robot_, policy_);
+      data_ = std::make_unique<LatticeMapData>(map, robot_, settings_.unknown);
       tables_ = std::move(tables);
       map_ = map;
     }
     return *data_;
   }
+
+  /// The first steps of every plan: clears the result, checks the request (map, finite and on the
+  /// map) and that the start's body and the goal's footprint are free; the map's data (and
+  /// tables_) are ready afterwards.
+  Status beginPlan(const PlanRequest& request, PlanResult& result) {
+    started_ = SteadyClock::now();
+    result = PlanResult{};
+    if (auto st = checkPlanRequest(request, "plan"); !st.ok()) return st;
+    return checkStartAndGoalFree(mapData(request.map).checker(), request, "plan");
+  }
+  /// The time heuristic towards the request's goal (its time in result.heuristic_ms);
+  /// INVALID_ARGUMENT when the goal region has no free cell.
+  Status resetHeuristic(const PlanRequest& request, PlanResult& result) {
+    const auto t0 = SteadyClock::now();
+    heuristic_.reset(*data_, request.goal.position(), settings_.goal_tolerance,
+                     settings_.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
+    result.heuristic_ms = msSince(t0);
+    return checkGoalRegion(heuristic_.hasSources(), request.goal, "plan");
+  }
+  /// ARA* over `graph` from `start` under the caller's stop condition (tightened by the
+  /// settings); its outcome in `result`; the path `assemble(search path)` makes, timed and
+  /// checked (acceptSearchPath); the open and closed states by `position(state)` (which returns
+  /// nullopt for states that have none, such as a virtual start) when the request asks.
+  template <class Graph, class Assemble, class Position>
+  Status searchAndAccept(Graph& graph, std::uint32_t start, const PlanRequest& request,
+                         const StopCondition& caller_stop, Assemble&& assemble, Position&& position,
+                         PlanResult& result) {
+    const double setup_ms = msSince(started_);
+    const SearchResult search = ara_.search(graph, start, settings_.search, settings_.stopFor(caller_stop));
+    recordSearch(search, setup_ms, result);
+    if (search.found) {
+      const Trajectory path = assemble(search.path);
+      if (auto st = acceptSearchPath(path, request.start.speed, data_->checker(), plan_name_, result);
+          !st.ok())
+        return st;
+    }
+    if (request.record_search_sets) {
+      const auto collect = [&](const std::vector<std::uint32_t>& states, std::vector<Vec2>& out) {
+        for (const auto s : states) {
+          if (const std::optional<Vec2> p = position(s)) out.push_back(*p);
+        }
+      };
+      collect(ara_.closedStates(), result.closed_nodes);
+      collect(ara_.openStates(), result.open_nodes);
+    }
+    result.planning_ms = msSince(started_);
+    return Status::success();
+  }
+  [[nodiscard]] static double msSince(SteadyClock::time_point t) {
+    return std::chrono::duration<double, std::milli>(SteadyClock::now() - t).count();
+  }
+  [[nodiscard]] const LatticeMapData& data() const { return *data_; }
+  [[nodiscard]] const std::string& planName() const { return plan_name_; }
+
   std::shared_ptr<const Tables> tables_;
+  TimeHeuristic heuristic_;
 
  private:
+  std::string plan_name_;
   std::string evaluate_name_;
   std::string repair_name_;
   const RobotModel& robot_;
-  UnknownCellPolicy policy_;
+  const LatticeSettings& settings_;
   const PerResolution<Tables>& per_resolution_;
   std::shared_ptr<const CostMap> map_;
   std::unique_ptr<LatticeMapData> data_;
+  AraStar ara_;
+  SteadyClock::time_point started_;
 };
-
-/// Copies ARA*'s outcome into the result: stop reason, exhaustion, expansions, the anytime
-/// solutions (their times shifted by the setup time before the search) and the proven bound.
-void recordSearch(const SearchResult& search, double setup_ms, PlanResult& result);
-
-/// Times the path a search found (evaluatePath from the start speed) into the result. The pose by
-/// pose check must agree with the search's swaths: a path that collides on the map it was planned
-/// on is never returned, but reported as an internal error naming the first colliding pose.
-Status acceptSearchPath(const Trajectory& path, double start_speed, const CollisionChecker& checker,
-                        const std::string& caller, PlanResult& result);
 
 }  // namespace tseasl::plugin
