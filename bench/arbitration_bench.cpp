@@ -132,8 +132,8 @@ void BM_ArbitrationOverhead(benchmark::State& state) {
   std::vector<double> us;
   for (auto _ : state) {
     const auto t0 = SteadyClock::now();
-    const auto proj = previous.project(robot.position(), 0);
-    const Trajectory trimmed = previous.trimmedFrom(proj.s);
+    const auto proj = previous.project(robot.pose(), 0);
+    const Trajectory trimmed = previous.trimmedAt(proj);
     PathEvaluation updated;
     (void)k.context->evaluate({map, trimmed, robot.v}, updated);
     const double mhd = directedMhd(updated.trajectory, previous);

@@ -106,7 +106,7 @@ void NavigateStream::handleHello(const v1::ClientMessage& message) {
   try {
     api::MapLimits limits;
     limits.max_cells = service_.options().max_map_cells;
-    session = std::make_unique<Session>(robot_id, *profile, limits);
+    session = std::make_unique<Session>(robot_id, *profile, limits, api::fromMessage(message.hello().motions()));
   } catch (const std::exception& e) {
     refuse(grpc::StatusCode::INTERNAL,
            std::string("hello: cannot create the session's plugin contexts: ") + e.what());
@@ -137,6 +137,7 @@ void NavigateStream::handleHello(const v1::ClientMessage& message) {
   a->set_arbiter(profile->arbiter_id);
   a->set_robot(profile->robot_id);
   a->set_replaced_previous(claim.replaced != nullptr);
+  api::toMessage(session_->motions(), *a->mutable_motions());
   enqueueLocked(std::move(ack));
   if (draining_) finishLocked(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
 }

@@ -143,6 +143,7 @@ grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* cont
       return fail(grpc::StatusCode::INVALID_ARGUMENT, e.what());
     }
     req.record_search_sets = request->record_search_sets();
+    req.motions = api::fromMessage(request->motions());
     StopCondition stop;
     if (rpc_deadline != std::chrono::system_clock::time_point::max()) {
       stop.deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(

@@ -28,12 +28,15 @@ grpc::StatusCode toGrpcCode(plugin::StatusCode code) {
   return grpc::StatusCode::UNKNOWN;
 }
 
-Session::Session(std::string robot_id, const host::ResolvedProfile& profile, api::MapLimits limits)
+Session::Session(std::string robot_id, const host::ResolvedProfile& profile, api::MapLimits limits,
+                 MotionFilter motions)
     : robot_id_(std::move(robot_id)),
       profile_(profile),
       limits_(limits),
       search_(host::makeContext(profile.search_space)),
-      arbiter_(host::makeContext(profile.arbiter)) {}
+      arbiter_(host::makeContext(profile.arbiter)),
+      motions_{motions.reverse && profile.robot.reverse.enabled,
+               motions.turn_in_place && profile.robot.turn_in_place} {}
 
 namespace {
 /// Runs `f`, turning the conversion layer's exceptions into the error they name.
@@ -145,6 +148,7 @@ std::variant<CycleJob, MessageError> Session::prepareCycle(const v1::CycleReques
   job.input.goal_id = goal_serial_;
   job.input.cycle = ++cycle_;
   job.input.record_search_sets = request.record_search_sets();
+  job.input.motions = motions_;
   return job;
 }
 
@@ -239,6 +243,7 @@ void toMessage(const plugin::Decision& d, v1::Decision& out) {
   out.set_plan_ms(d.plan_ms);
   out.set_update_ms(d.update_ms);
   out.set_repair_ms(d.repair_ms);
+  out.set_repair_note(d.repair_note);
 }
 
 }  // namespace tseasl::server

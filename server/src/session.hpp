@@ -43,11 +43,16 @@ struct CycleJob {
 class Session {
  public:
   /// Creates the session's contexts from the profile; throws tseasl::Error when a plugin cannot.
-  Session(std::string robot_id, const host::ResolvedProfile& profile, api::MapLimits limits);
+  /// `motions`: what the robot said it can follow; its plans use those of them the profile's robot
+  /// model allows (motions()).
+  Session(std::string robot_id, const host::ResolvedProfile& profile, api::MapLimits limits,
+          MotionFilter motions = {false, false});
 
   [[nodiscard]] const std::string& robotId() const { return robot_id_; }
   [[nodiscard]] const host::ResolvedProfile& profile() const { return profile_; }
   [[nodiscard]] std::uint64_t cycles() const { return cycle_; }
+  /// The skid-steer motions this session's plans may use.
+  [[nodiscard]] const MotionFilter& motions() const { return motions_; }
 
   /// Applies a map, patch, state or goal message; an error leaves the session as it was.
   [[nodiscard]] std::optional<MessageError> apply(const v1::ClientMessage& message);
@@ -75,6 +80,7 @@ class Session {
   api::MapLimits limits_;
   std::shared_ptr<plugin::SearchContext> search_;
   std::shared_ptr<plugin::ArbiterContext> arbiter_;
+  MotionFilter motions_;
 
   std::shared_ptr<const CostMap> map_;
   std::uint64_t map_version_ = 0;

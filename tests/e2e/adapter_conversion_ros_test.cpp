@@ -39,21 +39,29 @@ TEST(AdapterRos, OccupancyGridAndItsUpdateBecomePlainData) {
 }
 
 TEST(AdapterRos, PathStampsAreTheStartPlusTheTrajectorysTimes) {
-  const std::vector<PathPoint> pts = {
-      {0, 0, 0, 0, 0.0, 0.0}, {1, 0, 0, 0.1, 1.0, 1.5}, {2, 0.1, 0.2, 0.2, 2.0, 2.25}};
+  // Forward, then back in reverse (the body still facing +x), then a turn in place.
+  const std::vector<PathPoint> pts = {{0, 0, 0, 0, 0.0, 0.0, 0.0},      {1, 0, 0, 0.1, 1.0, 1.5, 0.1},
+                                      {2, 0.1, 0.2, 0.2, 2.0, 2.25, 0.4}, {1.5, 0.1, 0.2, 0.0, -0.8, 3.5, 0.0},
+                                      {1.5, 0.1, 0.9, 0.0, 0.0, 5.0, 0.6}};
   const ros::Time start(1000.0);
   const nav_msgs::Path path = toPath(pts, "odom", start);
-  ASSERT_EQ(path.poses.size(), 3u);
+  ASSERT_EQ(path.poses.size(), 5u);
   EXPECT_EQ(path.header.frame_id, "odom");
   EXPECT_EQ(path.poses[0].header.stamp, start);
   EXPECT_NEAR((path.poses[2].header.stamp - start).toSec(), 2.25, 1e-9);
   EXPECT_NEAR(yawOf(path.poses[2].pose.orientation), 0.2, 1e-12);
 
+  EXPECT_NEAR(yawOf(path.poses[3].pose.orientation), 0.2, 1e-12) << "the body's heading, also in reverse";
+
   const auto traj = toMultiDof(pts, "odom", "base_link", start);
-  ASSERT_EQ(traj.points.size(), 3u);
+  ASSERT_EQ(traj.points.size(), 5u);
   EXPECT_EQ(traj.joint_names, std::vector<std::string>{"base_link"});
   EXPECT_DOUBLE_EQ(traj.points[2].velocities[0].linear.x, 2.0);
-  EXPECT_DOUBLE_EQ(traj.points[2].velocities[0].angular.z, 2.0 * 0.2);
+  EXPECT_DOUBLE_EQ(traj.points[2].velocities[0].angular.z, 0.4);
+  EXPECT_DOUBLE_EQ(traj.points[3].velocities[0].linear.x, -0.8) << "signed in reverse";
+  EXPECT_DOUBLE_EQ(traj.points[4].velocities[0].linear.x, 0.0) << "a turn in place";
+  EXPECT_DOUBLE_EQ(traj.points[4].velocities[0].angular.z, 0.6);
+  EXPECT_NEAR(yawOf(traj.points[4].transforms[0].rotation), 0.9, 1e-12);
   EXPECT_NEAR(traj.points[1].time_from_start.toSec(), 1.5, 1e-9);
   EXPECT_DOUBLE_EQ(traj.points[1].transforms[0].translation.x, 1.0);
 }

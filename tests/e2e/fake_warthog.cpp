@@ -90,12 +90,14 @@ void emit(const std::string& line) {
 int main(int argc, char** argv) {
   ros::init(argc, argv, "fake_warthog");
   const World world = loadRaw(sarg(argc, argv, "--world"), arg(argc, argv, "--resolution", 0.2));
-  double x = arg(argc, argv, "--x", 4.0), y = arg(argc, argv, "--y", 20.0), yaw = 0.0, v = 0.0, w = 0.0;
+  double x = arg(argc, argv, "--x", 4.0), y = arg(argc, argv, "--y", 20.0), v = 0.0, w = 0.0;
   const double gx = arg(argc, argv, "--goal-x", 36.0), gy = arg(argc, argv, "--goal-y", 20.0);
   const double estop_at = arg(argc, argv, "--estop-at", -1.0),
                estop_for = arg(argc, argv, "--estop-for", 0.0);
-  const double max_speed = 2.0, max_accel = 1.0, max_decel = 2.0, max_yaw_rate = 4.0;
+  const double max_speed = 2.0, max_reverse = 1.0, max_accel = 1.0, max_decel = 2.0, max_yaw_rate = 4.0;
+  double yaw0 = arg(argc, argv, "--yaw", 0.0);
 
+  double yaw = yaw0;
   ros::NodeHandle nh;
   auto odom_pub = nh.advertise<nav_msgs::Odometry>("/odometry/filtered", 10);
   auto map_pub = nh.advertise<nav_msgs::OccupancyGrid>("/move_base/local_costmap/costmap", 2);
@@ -131,17 +133,20 @@ int main(int argc, char** argv) {
       "/tseasl/trajectory", 10, [&](const trajectory_msgs::MultiDOFJointTrajectory::ConstPtr& m) {
         std::string why;
         if (m->header.frame_id != "odom") why = "frame";
-        double vmax = 0.0;
+        double vmax = 0.0, vmin = 0.0, spin = 0.0;  // spin: the fastest yaw rate at rest (a turn in place)
         for (const auto& p : m->points) {
-          if (p.velocities.size() != 1 || p.transforms.size() != 1)
+          if (p.velocities.size() != 1 || p.transforms.size() != 1) {
             why = "shape";
-          else
+          } else {
             vmax = std::max(vmax, p.velocities[0].linear.x);
+            vmin = std::min(vmin, p.velocities[0].linear.x);
+            if (p.velocities[0].linear.x == 0.0) spin = std::max(spin, std::abs(p.velocities[0].angular.z));
+          }
         }
-        if (vmax > max_speed + 1e-6) why = "too_fast";
+        if (vmax > max_speed + 1e-6 || vmin < -max_reverse - 1e-6) why = "too_fast";
         std::ostringstream s;
         s << "traj " << since() << " " << m->points.size() << " " << (why.empty() ? 1 : 0) << " "
-          << (why.empty() ? "-" : why) << " " << vmax;
+          << (why.empty() ? "-" : why) << " " << vmax << " " << vmin << " " << spin;
         emit(s.str());
       });
   ros::AsyncSpinner spinner(2);
@@ -183,9 +188,12 @@ int main(int argc, char** argv) {
         cw = cmd_w;
       }
     }
-    // The unicycle within the Warthog's limits.
-    const double target = std::clamp(cv, 0.0, max_speed);
-    v = std::clamp(target, v - max_decel * dt, v + max_accel * dt);
+    // The unicycle within the Warthog's limits: speeding up at max_accel, slowing at max_decel,
+    // either way.
+    const double target = std::clamp(cv, -max_reverse, max_speed);
+    const bool faster = std::abs(target) > std::abs(v) && target * v >= 0.0;
+    const double step = (faster ? max_accel : max_decel) * dt;
+    v = std::clamp(target, v - step, v + step);
     w = std::clamp(cw, -max_yaw_rate, max_yaw_rate);
     yaw = std::remainder(yaw + w * dt, 2 * M_PI);
     x += v * std::cos(yaw) * dt;

@@ -265,26 +265,59 @@ TEST(SimClosedLoop, ARobotReachesItsGoalThroughTheServerAndRendersItsCycles) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(SimClosedLoop, ARobotFacingTheMapEdgeTurnsInPlaceWhenNoPathLeavesItsPose) {
+/// The CSV's rows as maps from column name to value.
+std::vector<std::map<std::string, std::string>> readCsv(const std::filesystem::path& file) {
+  std::ifstream csv(file);
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> names;
+  std::stringstream header(line);
+  for (std::string f; std::getline(header, f, ',');) names.push_back(f);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(csv, line)) {
+    std::map<std::string, std::string> row;
+    std::stringstream fields(line);
+    std::size_t k = 0;
+    for (std::string f; std::getline(fields, f, ',') && k < names.size(); ++k) row[names[k]] = f;
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+TEST(SimClosedLoop, ARobotFacingTheMapEdgeTurnsInPlaceAsPlannedOrAsALastResortWhenItCannotFollowTurns) {
   ServerProcess server(defaultConfig());
   ASSERT_TRUE(server.running()) << server.startError();
-  // An empty world; the robot starts 1 m from the west edge facing it, the goal behind it: the
-  // forward-only lattice has no way out of that pose.
+  // An empty world; the robot starts 1 m from the west edge facing it, the goal behind it: no
+  // forward motion leaves that pose.
   const std::string sim = binary("tseasl-sim").string() + " --server " + server.address() +
                           " --profile default --size 40 --tree-cover 0 --start 1.2,20,3.1416 --goal 30,20,0";
   const auto dir = scratchDir("sim-recovery");
+  // A Warthog that turns in place: the plan turns it, no recovery is needed.
   const auto out = run(sim + " --csv " + (dir / "cycles.csv").string());
   EXPECT_EQ(out.exit_code, 0) << out.output;
   EXPECT_NE(out.output.find("reached the goal"), std::string::npos) << out.output;
   EXPECT_NE(out.output.find(" 0 interventions"), std::string::npos) << out.output;
-  std::ifstream csv(dir / "cycles.csv");
-  std::string line;
-  std::getline(csv, line);
-  std::getline(csv, line);
-  EXPECT_NE(line.find(",no_path,"), std::string::npos) << "the first cycle finds no path: " << line;
-  EXPECT_NE(line.find(",turn,1,"), std::string::npos) << "and the robot turns in place: " << line;
+  EXPECT_NE(out.output.find(" 0 recoveries"), std::string::npos) << out.output;
+  auto rows = readCsv(dir / "cycles.csv");
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows.front()["route"], "first_cycle") << "the first cycle has a path";
+  EXPECT_GE(std::stoi(rows.front()["planned_turns"]) + (std::stod(rows.front()["planned_reverse_m"]) > 0 ? 1 : 0),
+            1)
+      << "that turns in place or backs away from the edge";
+  // A robot that cannot follow turns or reverse gets forward-only plans: none leaves the pose, and
+  // it recovers by itself (counted apart from planned manoeuvres).
+  const auto old = run(sim + " --forward-only --csv " + (dir / "old.csv").string());
+  EXPECT_EQ(old.exit_code, 0) << old.output;
+  rows = readCsv(dir / "old.csv");
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows.front()["route"], "no_path") << "the first cycle finds no path";
+  EXPECT_EQ(rows.front()["recovery"], "turn") << "and the robot turns in place by itself";
+  for (const auto& row : rows) {
+    EXPECT_EQ(row.at("planned_turns"), "0");
+    EXPECT_EQ(std::stod(row.at("planned_reverse_m")), 0.0);
+  }
   // Without the recovery it stays where it is until it gives up.
-  const auto stuck = run(sim + " --no-recovery --max-cycles 20");
+  const auto stuck = run(sim + " --forward-only --no-recovery --max-cycles 20");
   EXPECT_NE(stuck.exit_code, 0) << stuck.output;
   EXPECT_NE(stuck.output.find("gave up: no path"), std::string::npos) << stuck.output;
   std::filesystem::remove_all(dir);
@@ -310,10 +343,10 @@ TEST(SimClosedLoop, AShortStabilityExperimentWritesTableCsvAndPlotsWhoseCountsAd
     std::vector<std::string> field;
     std::stringstream fields(line);
     for (std::string f; std::getline(fields, f, ',');) field.push_back(f);
-    ASSERT_GE(field.size(), 29u) << line;
+    ASSERT_GE(field.size(), 31u) << line;
     ++rows[field[1]];
     // The sim's own check of the guidance it had is the arbiter's: TSEASL reports the same.
-    const std::string& prev_blocked = field[field.size() - 2];
+    const std::string& prev_blocked = field[field.size() - 4];
     if (field[1] == "tseasl_0.95" && prev_blocked != "-1") {
       ++tseasl_compared;
       tseasl_disagree += prev_blocked != field[14] ? 1 : 0;  // prev_collided

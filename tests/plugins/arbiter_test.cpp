@@ -44,7 +44,7 @@ class ScriptedSearch final : public plugin::SearchContext {
   plugin::Status evaluate(const plugin::EvaluateRequest& req, PathEvaluation& out) override {
     out = {};
     out.trajectory = req.path;
-    out.duration = prev_cost;
+    out.duration = out.cost = prev_cost;
     out.collision_free = !prev_collides;
     return {};
   }

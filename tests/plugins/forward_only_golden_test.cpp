@@ -84,7 +84,7 @@ class ForwardOnlyGolden : public ::testing::Test {
   }
 
   /// The forward-only Warthog (the robot model the golden file was recorded with).
-  static RobotModel forwardOnly() { return RobotModel::warthog(); }
+  static RobotModel forwardOnly() { return RobotModel::warthog().forwardOnly(); }
 
   static nlohmann::json planAll(const std::string& type) {
     host::PluginLoader loader({test::pluginDir()});

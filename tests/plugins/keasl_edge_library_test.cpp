@@ -1,5 +1,5 @@
 // KEASL's edge library and edge timing, compiled from the plugin's sources: the lower bound the
-// search prunes with never exceeds the timed duration.
+// search prunes with never exceeds the cost it charges, forwards, in reverse and turning in place.
 #include "edge_library.hpp"
 #include "test_support.hpp"
 
@@ -11,8 +11,11 @@
 namespace tseasl::keasl {
 namespace {
 
-TEST(KeaslEdgeLibrary, MinDurationBoundsTheTimingFromAnyEntrySpeedOnAnyTerrain) {
-  const ControlSet controls = ControlSet::generate({});
+TEST(KeaslEdgeLibrary, MinCostBoundsTheCostFromAnyEntrySpeedOnAnyTerrainForEveryDirection) {
+  ControlSetOptions options;
+  options.reverse = true;
+  options.turn_in_place = true;
+  const ControlSet controls = ControlSet::generate(options);
   const RobotModel robot = RobotModel::warthog();
   const AdaptationSet adaptations({-2, 0, 2}, {0});
   const EdgeLibrary library(controls, adaptations, robot, 0.2);
@@ -35,13 +38,21 @@ TEST(KeaslEdgeLibrary, MinDurationBoundsTheTimingFromAnyEntrySpeedOnAnyTerrain) 
           for (int b = 0; b < adaptations.size(); ++b) {
             const AdaptedEdge& e = library.edge(k, p, a, b);
             if (!e.feasible) continue;
-            EXPECT_GT(e.min_duration, 0.0F);
+            EXPECT_GT(e.min_cost, 0.0F);
+            if (e.motion.direction == Direction::kTurnInPlace) {
+              // The search charges a turn its duration (it is never timed as a drive).
+              EXPECT_LE(e.min_cost, e.motion.turn_duration);
+              EXPECT_EQ(e.motion.swath.empty(), false) << "a turn sweeps cells its start pose does not cover";
+              continue;
+            }
             for (const float v_in : {0.0F, 0.3F, 1.0F, 1.4F, 1.9F, 2.0F}) {
               const Timing t =
                   timeMotion(e.motion, centre, map.width(), *data, v_in, static_cast<float>(robot.max_accel),
                              static_cast<float>(robot.max_decel), v, ds);
               ASSERT_TRUE(std::isfinite(t.duration));
-              EXPECT_LE(static_cast<double>(e.min_duration), t.duration)
+              // What the search charges: reverse time weighted by its factor.
+              const double cost = static_cast<double>(e.motion.cost_factor) * t.duration;
+              EXPECT_LE(static_cast<double>(e.min_cost), cost)
                   << "heading " << k << " primitive " << p << " adaptations " << a << "->" << b << " v_in "
                   << v_in;
               ++timed;
@@ -54,7 +65,7 @@ TEST(KeaslEdgeLibrary, MinDurationBoundsTheTimingFromAnyEntrySpeedOnAnyTerrain) 
   EXPECT_GT(timed, 10000);
 }
 
-TEST(KeaslEdgeLibrary, MinDurationIsTightForAStraightEdgeAtFullSpeed) {
+TEST(KeaslEdgeLibrary, MinCostIsTightForAStraightEdgeAtFullSpeed) {
   const ControlSet controls = ControlSet::generate({});
   const RobotModel robot = RobotModel::warthog();
   const AdaptationSet adaptations({-2, 0, 2}, {0});
@@ -71,7 +82,7 @@ TEST(KeaslEdgeLibrary, MinDurationIsTightForAStraightEdgeAtFullSpeed) {
         timeMotion(e.motion, data.map().cells().data() + data.map().index(40, 40), data.map().width(), data,
                    static_cast<float>(robot.max_speed), static_cast<float>(robot.max_accel),
                    static_cast<float>(robot.max_decel), v, ds);
-    EXPECT_NEAR(static_cast<double>(e.min_duration), t.duration, 1e-3 * t.duration);
+    EXPECT_NEAR(static_cast<double>(e.min_cost), t.duration, 1e-3 * t.duration);
     EXPECT_NEAR(t.duration, e.motion.length / robot.max_speed, 1e-4);
     ++straight;
   }

@@ -162,7 +162,7 @@ TEST_P(Repair, JoinsTheNewPlansWayRoundBackToTheReference) {
   // where the new plan itself, heading straight for the goal, is still off it.
   EXPECT_LT(rejoined_at, 21.9 + 30.0 + 1.0);
   const double plan_y_there =
-      plan.trajectory.interpolateAtArcLength(plan.trajectory.project({rejoined_at, 10.0}).s).y;
+      plan.trajectory.interpolateAtArcLength(plan.trajectory.project({rejoined_at, 10.0, 0.0}).s).y;
   EXPECT_GT(std::abs(plan_y_there - 10.0), 0.5);
   EXPECT_NEAR(r.cost, t.duration(), 1e-9);
   // Without a detour, or with no room to rejoin, there is no repair.

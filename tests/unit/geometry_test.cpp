@@ -85,11 +85,11 @@ TEST(Trajectory, ProjectionIsMonotonicFromAHintAndTrimmingRestartsTime) {
   Trajectory t = Trajectory::fromPoses(
       {{0, 0, 0}, {10, 0, 0}, {10, 10, std::numbers::pi / 2}, {0, 10, std::numbers::pi}});
   for (std::size_t k = 0; k < t.size(); ++k) t.points[k].t = static_cast<double>(k);
-  const auto p = t.project({5.0, 9.0});
+  const auto p = t.project({5.0, 9.0, 0.0});
   EXPECT_EQ(p.segment, 2U);
-  const auto from_start = t.project({5.0, 1.0}, 0);
+  const auto from_start = t.project({5.0, 1.0, 0.0}, 0);
   EXPECT_EQ(from_start.segment, 0U);
-  const auto later = t.project({5.0, 1.0}, 1);
+  const auto later = t.project({5.0, 1.0, 0.0}, 1);
   EXPECT_GE(later.segment, 1U);
   const Trajectory cut = t.trimmedFrom(5.0);
   EXPECT_DOUBLE_EQ(cut.front().x, 5.0);

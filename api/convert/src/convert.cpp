@@ -5,6 +5,11 @@
 
 namespace tseasl::api {
 
+static_assert(static_cast<int>(Direction::kForward) == v1::DIRECTION_FORWARD &&
+                  static_cast<int>(Direction::kReverse) == v1::DIRECTION_REVERSE &&
+                  static_cast<int>(Direction::kTurnInPlace) == v1::DIRECTION_TURN_IN_PLACE,
+              "tseasl::Direction and tseasl.v1.Direction must number the directions alike");
+
 namespace {
 
 double finite(double v, const std::string& field) {
@@ -59,7 +64,18 @@ void toMessage(const Trajectory& trajectory, v1::Trajectory& out) {
     m->set_s(p.s);
     m->set_v(p.v);
     m->set_t(p.t);
+    m->set_omega(p.omega);
+    m->set_direction(static_cast<v1::Direction>(static_cast<int>(p.direction)));
   }
+}
+
+void toMessage(const MotionFilter& motions, v1::MotionCapabilities& out) {
+  out.set_reverse(motions.reverse);
+  out.set_turn_in_place(motions.turn_in_place);
+}
+
+MotionFilter fromMessage(const v1::MotionCapabilities& msg) {
+  return {msg.reverse(), msg.turn_in_place()};
 }
 
 Pose2 fromMessage(const v1::Pose2& msg, const std::string& field) {
@@ -71,7 +87,6 @@ RobotState fromMessage(const v1::RobotState& msg, const std::string& field) {
   RobotState s;
   s.pose = fromMessage(msg.pose(), field + ".pose");
   s.speed = finite(msg.speed(), field + ".speed");
-  if (s.speed < 0.0) throw WireError(field + ".speed", "must be >= 0 m/s (the planners drive forward)");
   return s;
 }
 
@@ -144,8 +159,13 @@ MapPatch fromMessage(const v1::MapPatch& msg, const std::string& field, const Gr
 Trajectory fromMessage(const v1::Trajectory& msg) {
   Trajectory t;
   t.points.reserve(static_cast<std::size_t>(msg.points_size()));
-  for (const auto& m : msg.points())
-    t.points.push_back({m.x(), m.y(), m.yaw(), m.kappa(), m.s(), m.v(), m.t()});
+  for (const auto& m : msg.points()) {
+    // An unknown direction (a newer server's) is read as a forward step.
+    const auto d = m.direction() == v1::DIRECTION_REVERSE         ? Direction::kReverse
+                   : m.direction() == v1::DIRECTION_TURN_IN_PLACE ? Direction::kTurnInPlace
+                                                                  : Direction::kForward;
+    t.points.push_back({m.x(), m.y(), m.yaw(), m.kappa(), m.s(), m.v(), m.t(), m.omega(), d});
+  }
   return t;
 }
 

@@ -87,8 +87,12 @@ void drawPicture(const PlanOptions& o, const CostMap& map, const RobotModel& rob
   std::ostringstream label;
   label << std::fixed << std::setprecision(2);
   if (res.found) {
-    label << "duration " << res.cost << " s, length " << res.trajectory.length() << " m, " << res.planning_ms
-          << " ms";
+    label << "duration " << res.trajectory.duration() << " s, length " << res.trajectory.length() << " m";
+    if (!res.trajectory.forwardOnly()) {
+      label << " (" << res.trajectory.reverseLength() << " m reverse, dashed; " << res.trajectory.turnsInPlace()
+            << " turns in place, rings)";
+    }
+    label << ", " << res.planning_ms << " ms";
   } else {
     label << "no path";
   }
@@ -104,8 +108,7 @@ Runner addPlanCommand(CLI::App& app) {
   cmd->add_option("--map", opt->map, "Map: ROS map_server .yaml or Moving AI .map")->required();
   cmd->add_option("--start", opt->start, "Start pose x,y,yaw (m, m, rad) in the map frame")->required();
   cmd->add_option("--goal", opt->goal, "Goal pose x,y,yaw (m, m, rad)")->required();
-  cmd->add_option("--start-speed", opt->start_speed, "Robot speed at the start (m/s)")
-      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--start-speed", opt->start_speed, "Robot speed at the start (m/s, negative reversing)");
   cmd->add_option("--search-space", opt->setup.search_space,
                   "Search space: a plugin type, or with --config an id in its search_spaces")
       ->capture_default_str();
@@ -147,6 +150,7 @@ Runner addPlanCommand(CLI::App& app) {
       api::toMessage(req.start, *request.mutable_start());
       api::toMessage(req.goal, *request.mutable_goal());
       request.set_record_search_sets(req.record_search_sets);
+      api::toMessage(req.motions, *request.mutable_motions());  // every motion the robot model has, as offline
       v1::PlanResponse response;
       if (auto st = client.plan(request, response); !st.ok()) throw Error(opt->server + ": " + st.toString());
       res = fromResponse(response);
@@ -175,8 +179,12 @@ Runner addPlanCommand(CLI::App& app) {
       j["resolution"] = map->resolution();
       j["start"] = {start.x, start.y, start.yaw};
       j["goal"] = {goal.x, goal.y, goal.yaw};
-      j["duration_s"] = res.found ? nlohmann::json(res.cost) : nlohmann::json(nullptr);
-      j["length_m"] = res.found ? nlohmann::json(res.trajectory.length()) : nlohmann::json(nullptr);
+      const auto ifFound = [&](auto value) { return res.found ? nlohmann::json(value) : nlohmann::json(nullptr); };
+      j["duration_s"] = ifFound(res.trajectory.duration());
+      j["cost_s"] = ifFound(res.cost);
+      j["length_m"] = ifFound(res.trajectory.length());
+      j["reverse_m"] = ifFound(res.trajectory.reverseLength());
+      j["turns_in_place"] = ifFound(res.trajectory.turnsInPlace());
       j["first_solution_ms"] = res.found ? nlohmann::json(res.first_solution_ms) : nlohmann::json(nullptr);
       j["planning_ms"] = res.planning_ms;
       j["heuristic_ms"] = res.heuristic_ms;
@@ -194,8 +202,10 @@ Runner addPlanCommand(CLI::App& app) {
       j["solutions"] = sols;
       if (opt->json_trajectory) {
         nlohmann::json pts = nlohmann::json::array();
-        for (const auto& p : res.trajectory.points) pts.push_back({p.x, p.y, p.yaw, p.kappa, p.s, p.v, p.t});
-        j["trajectory"] = {{"fields", {"x", "y", "yaw", "kappa", "s", "v", "t"}}, {"points", pts}};
+        for (const auto& p : res.trajectory.points)
+          pts.push_back({p.x, p.y, p.yaw, p.kappa, p.s, p.v, p.t, p.omega, toString(p.direction)});
+        j["trajectory"] = {{"fields", {"x", "y", "yaw", "kappa", "s", "v", "t", "omega", "direction"}},
+                           {"points", pts}};
       }
       std::cout << j.dump() << "\n";
     } else {
@@ -204,8 +214,9 @@ Runner addPlanCommand(CLI::App& app) {
                 << map->height() << " cells at " << map->resolution() << " m\n";
       if (res.found) {
         std::cout << "status        ok, collision " << (collision_free ? "free" : "IN COLLISION") << "\n"
-                  << "duration      " << res.cost << " s\n"
-                  << "length        " << res.trajectory.length() << " m\n"
+                  << "duration      " << res.trajectory.duration() << " s (cost " << res.cost << " s)\n"
+                  << "length        " << res.trajectory.length() << " m (" << res.trajectory.reverseLength()
+                  << " m in reverse, " << res.trajectory.turnsInPlace() << " turns in place)\n"
                   << "first sol.    " << res.first_solution_ms << " ms (eps " << res.solutions.front().eps
                   << ")\n"
                   << "planning      " << res.planning_ms << " ms (final eps " << res.final_eps << ", "

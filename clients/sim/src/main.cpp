@@ -70,12 +70,16 @@ int main(int argc, char** argv) {
   app.add_option("--render", o.run.render_dir, "Write a PNG per cycle into this folder");
   app.add_flag("--render-search", o.run.render_search, "Draw open (red) and closed (blue) nodes");
   app.add_option("--csv", o.csv, "Write the per-cycle records as CSV");
+  bool forward_only = false;
+  app.add_flag("--forward-only", forward_only,
+               "Act as a robot that cannot reverse or turn in place: its hello asks for forward-only plans");
   bool no_recovery = false;
   app.add_flag("--no-recovery", no_recovery,
                "Without a path, stand still instead of turning in place or backing up");
   app.add_flag("--quiet", o.quiet, "Only the summary");
   CLI11_PARSE(app, argc, argv);
   o.run.recovery = !no_recovery;
+  if (forward_only) o.run.motions = {false, false};
 
   const tseasl::RobotModel robot = tseasl::RobotModel::warthog();
   std::vector<tseasl::sim::Scenario> scenarios;
@@ -157,11 +161,11 @@ int main(int argc, char** argv) {
     }
     std::printf(
         "  %s: %s after %d cycles, %.1f s, %.1f m; %d interventions (%d collisions, %d off track), %d near "
-        "misses, %d recoveries; MHD exactly 0 on %d of %d cycles, %d above 0.2 m (mean %.2f m); %d side "
-        "changes\n",
+        "misses, %d recoveries, %.1f m in reverse and %d turns in place as planned; MHD exactly 0 on %d of "
+        "%d cycles, %d above 0.2 m (mean %.2f m); %d side changes\n",
         r.robot_id.c_str(), r.outcome.c_str(), r.cycles, r.time_s, r.distance_m, r.interventions,
-        r.collisions, r.off_track, r.near_misses, r.recoveries, zero, defined, above,
-        above ? sum_above / above : 0.0, side_changes);
+        r.collisions, r.off_track, r.near_misses, r.recoveries, r.reverse_driven_m, r.turns_driven, zero,
+        defined, above, above ? sum_above / above : 0.0, side_changes);
     all = all && r.reached_goal;
   }
   if (!o.run.render_dir.empty()) std::printf("pictures in %s\n", o.run.render_dir.c_str());

@@ -9,7 +9,8 @@ void writeCsvHeader(std::ostream& out) {
          "alpha,"
          "distance_to_prev,prev_collided,mhd,mhd_defined,plan_ms,cycle_ms,round_trip_ms,expansions,patch_"
          "cells,"
-         "interventions,near_misses,recovery,recoveries,error,prev_blocked,side_change\n";
+         "interventions,near_misses,recovery,recoveries,error,prev_blocked,side_change,planned_reverse_m,"
+         "planned_turns\n";
 }
 
 void writeCsvRow(std::ostream& out, const CycleRecord& r) {
@@ -19,8 +20,8 @@ void writeCsvRow(std::ostream& out, const CycleRecord& r) {
       << ',' << (r.prev_collided ? 1 : 0) << ',' << r.mhd << ',' << (r.mhd_defined ? 1 : 0) << ','
       << r.plan_ms << ',' << r.cycle_ms << ',' << r.round_trip_ms << ',' << r.expansions << ','
       << r.patch_cells << ',' << r.interventions << ',' << r.near_misses << ',' << r.recovery << ','
-      << r.recoveries << ',' << '"' << r.error << '"' << ',' << r.prev_blocked << ',' << r.side_change
-      << '\n';
+      << r.recoveries << ',' << '"' << r.error << '"' << ',' << r.prev_blocked << ',' << r.side_change << ','
+      << r.planned_reverse_m << ',' << r.planned_turns << '\n';
 }
 
 Scenario forestScenario(std::uint64_t seed, double size_m, double tree_cover, int brush_max_cost) {

@@ -123,7 +123,7 @@ bool previousBlocked(const CostMap& known, const RobotModel& robot, double paddi
   RobotModel padded = robot;
   padded.padFootprint(padding);
   const CollisionChecker checker(std::make_shared<const CostMap>(known), padded, UnknownCellPolicy{});
-  const Trajectory ahead = previous.trimmedFrom(previous.project(at.position()).s);
+  const Trajectory ahead = previous.trimmedAt(previous.project(at));
   return !evaluatePath(ahead, 0.0, checker).collision_free;
 }
 
@@ -136,7 +136,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
   sum.robot_id = o.robot_id;
   sum.profile = o.profile;
   std::unique_ptr<client::Session> session;
-  if (auto st = client.tryNavigate(o.robot_id, o.profile, session); !st.ok()) {
+  if (auto st = client.tryNavigate(o.robot_id, o.profile, session, {o.motions}); !st.ok()) {
     sum.outcome = "gave up: the server refused the session: " + st.toString();
     return sum;
   }
@@ -153,6 +153,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
     driven.push_back(p);
   };
   bool near = false;
+  bool was_spinning = false;
   Trajectory last_published;  // the guidance the robot had before this cycle's answer
   RobotState last_safe =
       start;  // where the safety driver puts the robot when its trajectory offers no safe pose
@@ -202,6 +203,8 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
       rec.expansions = r.search().expansions();
       // No path: it stops, steering along the trajectory it had, as its local planner would.
       published = api::fromMessage(r.selected());
+      rec.planned_reverse_m = published.reverseLength();
+      rec.planned_turns = published.turnsInPlace();
       if (published.empty()) {
         tracker.brake();
       } else {
@@ -271,7 +274,13 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
     // Follow the answer for one period of simulated time.
     for (int k = 0; k < steps && rec.recovery.empty(); ++k) {
       const RobotState next = tracker.step(state, o.step_s);
-      sum.distance_m += std::hypot(next.pose.x - state.pose.x, next.pose.y - state.pose.y);
+      const double step_m = std::hypot(next.pose.x - state.pose.x, next.pose.y - state.pose.y);
+      sum.distance_m += step_m;
+      if (next.speed < 0.0) sum.reverse_driven_m += step_m;
+      // A turn in place begins when the robot at rest starts to spin.
+      const bool spinning = step_m < 1e-9 && std::abs(normalizeAngle(next.pose.yaw - state.pose.yaw)) > 1e-9;
+      if (spinning && !was_spinning) ++sum.turns_driven;
+      was_spinning = spinning;
       state = next;
       drove(state.pose);
       sum.time_s += o.step_s;

@@ -46,6 +46,8 @@ AdapterConfig loadAdapterConfig(const std::filesystem::path& file) {
       {"max_decel", {&c.robot.max_decel, {0.01, 10.0}}},
       {"max_lateral_accel", {&c.robot.max_lateral_accel, {0.01, 10.0}}},
       {"max_yaw_rate", {&c.robot.max_yaw_rate, {0.01, 4.0}}},
+      {"max_yaw_accel", {&c.robot.max_yaw_accel, {0.01, 20.0}}},
+      {"reverse_max_speed", {&c.robot.reverse.max_speed, {0.01, 5.0}}},
       {"min_turning_radius", {&c.robot.min_turning_radius, {0.0, 50.0}}}};
   for (const auto& kv : root) {
     const auto key = kv.first.as<std::string>();
@@ -63,6 +65,10 @@ AdapterConfig loadAdapterConfig(const std::filesystem::path& file) {
         *n->second.first = v;
       } else if (key == "track") {
         c.track = kv.second.as<bool>();
+      } else if (key == "reverse") {
+        c.motions.reverse = kv.second.as<bool>();
+      } else if (key == "turn_in_place") {
+        c.motions.turn_in_place = kv.second.as<bool>();
       } else {
         throw Error(where + ": unknown key");
       }
@@ -94,7 +100,7 @@ void Adapter::onOdometry(const OdometryData& m) {
     return;
   }
   std::lock_guard lock(mutex_);
-  state_ = RobotState{{m.x, m.y, m.yaw}, std::max(0.0, m.v)};
+  state_ = RobotState{{m.x, m.y, m.yaw}, m.v};  // negative while reversing
 }
 
 void Adapter::onCostmap(const GridData& m) {
@@ -153,7 +159,8 @@ bool Adapter::ensureSession(double now) {
   // A restarted server gets the same robot id; reconnect() resends the map, state and goal.
   const client::CallStatus st =
       session_ ? session_->reconnect(std::chrono::seconds(2))
-               : client_.tryNavigate(config_.robot_id, config_.profile, session_, std::chrono::seconds(2));
+               : client_.tryNavigate(config_.robot_id, config_.profile, session_, {config_.motions},
+                                     std::chrono::seconds(2));
   if (st.ok() && session_) {
     RosIo::info("connected to " + config_.server + " as '" + config_.robot_id + "' (profile " +
                 config_.profile + ")");

@@ -64,7 +64,7 @@ MapPatch fromGridUpdate(const GridUpdateData& u, const GridInfo& info) {
 std::vector<PathPoint> toPathPoints(const Trajectory& t) {
   std::vector<PathPoint> out;
   out.reserve(t.size());
-  for (const auto& p : t.points) out.push_back({p.x, p.y, p.yaw, p.kappa, p.v, p.t});
+  for (const auto& p : t.points) out.push_back({p.x, p.y, p.yaw, p.kappa, p.v, p.t, p.omega});
   return out;
 }
 

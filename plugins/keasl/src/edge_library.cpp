@@ -4,6 +4,7 @@
 #include "tseasl/core/spiral.hpp"
 
 #include <cmath>
+#include <numbers>
 
 namespace tseasl::keasl {
 
@@ -29,8 +30,20 @@ AdaptationSet::AdaptationSet(const std::vector<int>& lateral_cells,
   }
 }
 
-std::vector<Primitive::Sample> connect(const Pose2& start, const Pose2& end, double max_curvature,
-                                       double resolution, double* length) {
+std::vector<Primitive::Sample> connect(const Pose2& start_pose, const Pose2& end_pose, double max_curvature,
+                                       double resolution, double* length, bool reverse) {
+  if (reverse) {
+    // Backwards the robot travels opposite to its heading: the same curve along the way it goes.
+    const double pi = std::numbers::pi;
+    auto out = connect({start_pose.x, start_pose.y, normalizeAngle(start_pose.yaw + pi)},
+                       {end_pose.x, end_pose.y, normalizeAngle(end_pose.yaw + pi)}, max_curvature, resolution,
+                       length, false);
+    for (auto& p : out) p.pose.yaw = normalizeAngle(p.pose.yaw + pi);
+    if (!out.empty()) out.back().pose.yaw = normalizeAngle(end_pose.yaw);
+    return out;
+  }
+  const Pose2& start = start_pose;
+  const Pose2& end = end_pose;
   const double c = std::cos(start.yaw);
   const double s = std::sin(start.yaw);
   const double ex = end.x - start.x;
@@ -63,7 +76,8 @@ namespace {
 /// its two) can give a motion: a pair of length ds with cap c, entered at v <= max_speed and left
 /// at <= c, lasts at least 2 ds / (max_speed + c); terrain only lowers c. Shaved by 1e-4 against
 /// float rounding, so it never exceeds the timed duration.
-float minDuration(const Motion& m, float max_speed) {
+float minCost(const Motion& m, float max_speed) {
+  if (m.direction == Direction::kTurnInPlace) return m.turn_duration * (1.0F - 1e-4F);
   const std::size_t n = m.samples.size();
   float t = 0.0F;
   for (std::size_t k = 0; 2 * k < n; ++k) {
@@ -75,7 +89,7 @@ float minDuration(const Motion& m, float max_speed) {
     }
     t += 2.0F * ds / (max_speed + std::min(cap, max_speed));
   }
-  return t * (1.0F - 1e-4F);
+  return m.cost_factor * t * (1.0F - 1e-4F);
 }
 }  // namespace
 
@@ -110,20 +124,30 @@ EdgeLibrary::EdgeLibrary(const ControlSet& controls, const AdaptationSet& adapta
                                     static_cast<std::size_t>(n) +
                                 static_cast<std::size_t>(b)];
           double len = 0.0;
-          auto poses =
-              a == adaptations_.zero() && b == adaptations_.zero()
-                  ? prim.sample(std::max(1, static_cast<int>(std::ceil(prim.length / (resolution * 0.5)))),
-                                spacing)
-                  : connect(start, end, robot.maxCurvature(), resolution, &len);
-          if (a == adaptations_.zero() && b == adaptations_.zero()) len = prim.length;
+          std::vector<Primitive::Sample> poses;
+          if (prim.direction == Direction::kTurnInPlace) {
+            // A turn in place stays where it is: only between adaptations at the same position.
+            if (oa.i != ob.i || oa.j != ob.j) continue;
+            poses = prim.sample(sampleCount(prim, robot, resolution), spacing);
+            for (auto& q : poses) {
+              q.pose.x += start.x;
+              q.pose.y += start.y;
+            }
+          } else if (a == adaptations_.zero() && b == adaptations_.zero()) {
+            poses = prim.sample(sampleCount(prim, robot, resolution), spacing);
+            len = prim.length;
+          } else {
+            poses = connect(start, end, robot.maxCurvature(), resolution, &len,
+                            prim.direction == Direction::kReverse);
+          }
           if (poses.empty()) continue;
-          e.motion = makeMotion(std::move(poses), len, robot, resolution);
+          e.motion = makeMotion(std::move(poses), len, robot, resolution, prim.direction);
           e.motion.end_heading = prim.end_heading;
           e.motion.dx = prim.dx;
           e.motion.dy = prim.dy;
           e.motion.end_di = prim.dx * cells_per_step_ + ob.i;
           e.motion.end_dj = prim.dy * cells_per_step_ + ob.j;
-          e.min_duration = minDuration(e.motion, static_cast<float>(robot.max_speed));
+          e.min_cost = minCost(e.motion, static_cast<float>(robot.max_speed));
           e.feasible = true;
         }
       }

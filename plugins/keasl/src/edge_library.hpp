@@ -35,10 +35,11 @@ class AdaptationSet {
 
 struct AdaptedEdge {
   bool feasible = false;
-  /// A lower bound of the edge's duration from any entry speed up to max_speed on any terrain
-  /// (the search's pairwise timing, each pair entered at max_speed at most): an edge to a
-  /// successor whose g is already below g + min_duration need not be checked or timed.
-  float min_duration = 0.0F;
+  /// A lower bound of the edge's cost from any entry speed up to max_speed on any terrain (the
+  /// search's pairwise timing, each pair entered at max_speed at most, times the reverse cost
+  /// factor; a turn in place's duration): an edge to a successor whose g is already below
+  /// g + min_cost need not be checked or timed.
+  float min_cost = 0.0F;
   Motion motion;  ///< relative to the start lattice point's cell (not the adapted pose)
 };
 
@@ -75,18 +76,21 @@ class EdgeLibrary {
 
 /// Solves a curvature-limited spiral from `start` to `end` (both relative to one origin) and
 /// samples it every <= resolution / 2. Empty when it does not converge, loops (longer than 1.5 x
-/// the distance) or exceeds the curvature limit.
+/// the distance) or exceeds the curvature limit. `reverse`: the robot drives it backwards (the
+/// spiral is solved along the way it travels, its body facing the other way).
 [[nodiscard]] std::vector<Primitive::Sample> connect(const Pose2& start, const Pose2& end,
-                                                     double max_curvature, double resolution, double* length);
+                                                     double max_curvature, double resolution, double* length,
+                                                     bool reverse = false);
 
 /// An edge's duration and its exit speed.
 struct Timing {
   double duration;
   float v_end;
 };
-/// Duration of a motion from speed v_in: a forward pass under max_accel and the speed caps (max
-/// speed, lateral acceleration, terrain), then a backward pass inside the edge under max_decel so
-/// every cap within the edge can be met. The search times edges on pairs of samples (about one
+/// Duration of a motion from speed v_in (>= 0, along the way it drives): a forward pass under
+/// max_accel and the speed caps (max speed, reverse.max_speed backwards, lateral acceleration,
+/// terrain), then a backward pass inside the edge under max_decel so every cap within the edge can
+/// be met. The search times edges on pairs of samples (about one
 /// map cell) with the lower cap of the two, which halves the work of this hot loop and only ever
 /// overestimates; the output trajectory is re-timed exactly at full resolution. +inf for an
 /// impassable cap. `cells` points at the map cell the motion's offsets are relative to, `width`

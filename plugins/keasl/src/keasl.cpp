@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <unordered_map>
 
 namespace tseasl::keasl {
@@ -67,12 +68,35 @@ struct NodeScratch {
   [[nodiscard]] float get(std::uint32_t s) const { return stamp[s] == search ? speed[s] : 0.0F; }
 };
 
-/// An edge from the robot's exact pose to an adapted lattice state, solved online (first
-/// expansion only).
+/// Time lost stopping from `speed` at the end of the edge before a change of direction instead of
+/// going on at it: braking from v to rest takes v / d seconds over v^2 / (2 d) metres that would
+/// take v / (2 d) at speed. Exact when the braking fits within that edge; the output trajectory
+/// is re-timed exactly.
+[[nodiscard]] double stopPenalty(float speed, double decel) {
+  return std::abs(static_cast<double>(speed)) / (2.0 * decel);
+}
+
+/// What a motion in `direction` costs to start from a state reached at signed `speed`: the stop
+/// when it changes direction (a turn in place always starts at rest), and the entry speed left.
+struct Entry {
+  double penalty = 0.0;
+  float v_in = 0.0F;
+};
+[[nodiscard]] Entry entryFor(Direction direction, float speed, double decel) {
+  if (direction == Direction::kForward && speed >= 0.0F) return {0.0, speed};
+  if (direction == Direction::kReverse && speed <= 0.0F) return {0.0, -speed};
+  return {stopPenalty(speed, decel), 0.0F};
+}
+
+/// An edge solved online from a virtual state: the robot's exact pose (forward and reverse spirals
+/// to adapted lattice states, or a turn in place to each lattice heading) or that pose turned in
+/// place (spirals from there).
 struct StartEdge {
+  std::uint32_t from = 0;
   std::uint32_t target = 0;
-  double duration = 0.0;
-  float v_end = 0.0F;
+  double cost = 0.0;
+  float v_end = 0.0F;  ///< signed: negative after a reverse edge
+  Direction direction = Direction::kForward;
   std::vector<Primitive::Sample> poses;  ///< world coordinates
   /// Its last pose is still inside the footprint padding (the robot started there): edges out of
   /// `target` must be checked pose by pose, since their swaths leave out the cells of the padded
@@ -80,38 +104,298 @@ struct StartEdge {
   bool ends_in_margin = false;
 };
 
+/// The online edges of one plan. The robot's exact pose is the virtual start; turning in place
+/// there to lattice heading k reaches virtual state `turned(k)`, whose spirals are solved only
+/// when the search expands it and only towards states they could still improve.
+class StartEdges {
+ public:
+  struct Context {
+    const LatticeFrame* frame = nullptr;
+    const LatticeMapData* data = nullptr;
+    const EdgeLibrary* library = nullptr;
+    TimeHeuristic* heuristic = nullptr;
+    const RobotModel* robot = nullptr;
+    RobotState start;
+    int start_heading = 0;
+    std::vector<CellIndex> sources;  ///< lattice points the spirals go from (their primitives)
+    MotionFilter filter;
+    std::uint32_t lattice_ids = 0;  ///< adapted lattice state ids below this; virtual ones from it
+    int turn_max_bins = kNumHeadings / 2;
+  };
+
+  void reset(Context context) {
+    c_ = std::move(context);
+    edges_.clear();
+    in_margin_.clear();
+  }
+  /// The robot's exact pose: the search's start.
+  [[nodiscard]] std::uint32_t virtualStart() const { return c_.lattice_ids; }
+  /// The exact pose, about to drive backwards (the stop it takes first charged on the way in).
+  [[nodiscard]] std::uint32_t reverseStart() const { return c_.lattice_ids + 1; }
+  /// The exact position turned in place to lattice heading k, at rest.
+  [[nodiscard]] std::uint32_t turned(int k) const { return c_.lattice_ids + 2 + static_cast<std::uint32_t>(k); }
+  [[nodiscard]] static std::uint32_t virtualCount() { return 2 + kNumHeadings; }
+
+  /// The edges from the robot's exact pose, solved up front: forward spirals from the pose, each
+  /// to the adaptation that minimises free-ground duration + heuristic among the clear ones (the
+  /// fastest kept per state), turns in place to the lattice headings, and the way into
+  /// reverseStart(). Spirals driven backwards, and those after a turn, are solved only when the
+  /// search expands their virtual state (expandVirtual): most plans never need them.
+  void buildFromRobot() {
+    std::unordered_map<std::uint32_t, std::size_t> by_target;
+    for (const CellIndex& source : c_.sources) {
+      addSpirals(virtualStart(), c_.start.pose, c_.start.speed, c_.start_heading, source, by_target,
+                 Direction::kForward, [](std::uint32_t, double) { return true; });
+    }
+    if (c_.filter.reverse && c_.robot->reverse.enabled) {
+      StartEdge edge;
+      edge.from = virtualStart();
+      edge.target = reverseStart();
+      edge.direction = Direction::kReverse;
+      edge.cost = entryFor(Direction::kReverse, static_cast<float>(c_.start.speed), c_.robot->max_decel).penalty;
+      edge.v_end = static_cast<float>(std::min(0.0, c_.start.speed));
+      edge.poses.push_back({c_.start.pose, 0.0, 0.0});
+      edges_.push_back(std::move(edge));
+    }
+    if (!c_.filter.turn_in_place || !c_.robot->turn_in_place) return;
+    for (int k = 0; k < kNumHeadings; ++k) {
+      const int bins = std::abs(((k - c_.start_heading) % kNumHeadings + kNumHeadings + kNumHeadings / 2) %
+                                    kNumHeadings -
+                                kNumHeadings / 2);
+      if (bins > c_.turn_max_bins) continue;
+      addTurn(k);
+    }
+  }
+
+  /// The spirals from a virtual state other than the start: backwards from the exact pose
+  /// (reverseStart), or forwards and backwards from the pose turned to heading k (at rest), to
+  /// the successors of the source lattice points, each solved only when `wanted(target, lower
+  /// bound of its cost)`.
+  template <class Wanted, class Emit>
+  void expandVirtual(std::uint32_t s, Wanted&& wanted, Emit&& emit) {
+    std::unordered_map<std::uint32_t, std::size_t> by_target;
+    const std::size_t first = edges_.size();
+    if (s == reverseStart()) {
+      for (const CellIndex& source : c_.sources) {
+        addSpirals(s, c_.start.pose, std::min(0.0, c_.start.speed), c_.start_heading, source, by_target,
+                   Direction::kReverse, wanted);
+      }
+    } else {
+      const int k = static_cast<int>(s - turned(0));
+      const Pose2 pose{c_.start.pose.x, c_.start.pose.y, HeadingSet::angle(k)};
+      for (const Direction d : {Direction::kForward, Direction::kReverse}) {
+        for (const CellIndex& source : c_.sources) addSpirals(s, pose, 0.0, k, source, by_target, d, wanted);
+      }
+    }
+    for (std::size_t e = first; e < edges_.size(); ++e) emit(edges_[e]);
+  }
+
+  /// The edges leaving the virtual start (built by buildFromRobot).
+  template <class Emit>
+  void expandStart(Emit&& emit) const {
+    for (const auto& e : edges_) {
+      if (e.from == virtualStart()) emit(e);
+    }
+  }
+  [[nodiscard]] bool empty() const { return edges_.empty(); }
+  [[nodiscard]] bool endsInMargin(std::uint32_t s) const {
+    return std::find(in_margin_.begin(), in_margin_.end(), s) != in_margin_.end();
+  }
+  /// The cheapest edge from `from` to `to` (what ARA* kept), or nullptr.
+  [[nodiscard]] const StartEdge* find(std::uint32_t from, std::uint32_t to) const {
+    const StartEdge* best = nullptr;
+    for (const auto& e : edges_) {
+      if (e.from == from && e.target == to && (best == nullptr || e.cost < best->cost)) best = &e;
+    }
+    return best;
+  }
+  /// A lower bound of the heuristic anywhere in the robot's cell (admissible at its exact pose).
+  [[nodiscard]] double startHeuristic() const {
+    const CostMap& map = c_.data->map();
+    const CellIndex cell = map.worldToCell(c_.start.pose.x, c_.start.pose.y);
+    const double h = c_.heuristic->at(cell.i, cell.j);
+    const double slack = std::numbers::sqrt2 * map.resolution() / c_.robot->max_speed;
+    return std::isfinite(h) ? std::max(0.0, h - slack) : 0.0;
+  }
+
+ private:
+  void keep(StartEdge edge, std::unordered_map<std::uint32_t, std::size_t>& by_target) {
+    if (edge.ends_in_margin) in_margin_.push_back(edge.target);
+    if (const auto it = by_target.find(edge.target); it == by_target.end()) {
+      by_target.emplace(edge.target, edges_.size());
+      edges_.push_back(std::move(edge));
+    } else if (edge.cost < edges_[it->second].cost) {
+      edges_[it->second] = std::move(edge);
+    }
+  }
+
+  /// A turn in place at the exact pose to lattice heading k: virtual state turned(k).
+  void addTurn(int k) {
+    const double total = normalizeAngle(HeadingSet::angle(k) - c_.start.pose.yaw);
+    if (std::abs(total) < 1e-9) return;
+    const double step = 0.25 * c_.data->map().resolution() / std::max(1e-3, c_.robot->circumscribedRadius());
+    const int count = std::max(1, static_cast<int>(std::ceil(std::abs(total) / step)));
+    StartEdge edge;
+    edge.from = virtualStart();
+    edge.target = turned(k);
+    edge.direction = Direction::kTurnInPlace;
+    MarginExit margin(c_.data->checker());
+    for (int i = 0; i <= count; ++i) {
+      const Pose2 p{c_.start.pose.x, c_.start.pose.y, normalizeAngle(c_.start.pose.yaw + total * i / count)};
+      if (margin.blocked(p)) return;
+      edge.poses.push_back({p, 0.0, 0.0});
+    }
+    edge.cost = stopPenalty(static_cast<float>(c_.start.speed), c_.robot->max_decel) +
+                c_.robot->turnInPlaceDuration(total);
+    edge.ends_in_margin = c_.data->checker().inCollision(edge.poses.back().pose);
+    edges_.push_back(std::move(edge));
+  }
+
+  /// Spirals from `pose` (world, at signed `speed`) along the forward and reverse primitives of
+  /// lattice point `source` at `heading` (the pose taken relative to it), each kept unless a
+  /// cheaper one reaches the same state.
+  /// A lower bound of the time to drive `distance` metres from `v_in` under max_accel and at most
+  /// `cap` m/s (without having to stop).
+  [[nodiscard]] double leastTime(double distance, double v_in, double cap) const {
+    const double a = c_.robot->max_accel;
+    if (v_in >= cap) return distance / cap;
+    const double ramp = (cap * cap - v_in * v_in) / (2.0 * a);
+    if (distance <= ramp) return (std::sqrt(v_in * v_in + 2.0 * a * distance) - v_in) / a;
+    return (cap - v_in) / a + (distance - ramp) / cap;
+  }
+
+  template <class Wanted>
+  void addSpirals(std::uint32_t from, const Pose2& pose, double speed, int heading, CellIndex source,
+                  std::unordered_map<std::uint32_t, std::size_t>& by_target, Direction direction,
+                  Wanted&& wanted) {
+    const LatticeFrame& frame = *c_.frame;
+    const CostMap& map = c_.data->map();
+    const EdgeLibrary& lib = *c_.library;
+    const RobotModel& robot = *c_.robot;
+    const Vec2 origin = map.cellCenter(source.i, source.j);
+    const Pose2 rel{pose.x - origin.x(), pose.y - origin.y(), pose.yaw};
+    const double spacing = lib.controls().options().lattice_spacing;
+    const double r = map.resolution();
+    const int lx = (source.i - frame.origin_i) / frame.step;
+    const int ly = (source.j - frame.origin_j) / frame.step;
+    const int zero = lib.adaptations().zero();
+    const auto n_adapt = static_cast<std::uint32_t>(lib.adaptations().size());
+    const std::uint8_t* cells = map.cells().data() + static_cast<std::ptrdiff_t>(map.index(source.i, source.j));
+    for (const auto& prim : lib.controls().forHeading(heading)) {
+      if (prim.direction != direction || !c_.filter.allows(prim.direction)) continue;
+      const int nx = lx + prim.dx;
+      const int ny = ly + prim.dy;
+      if (!frame.contains(nx, ny)) continue;
+      const bool reverse = prim.direction == Direction::kReverse;
+      const Entry entry = entryFor(prim.direction, static_cast<float>(speed), robot.max_decel);
+      const CellIndex tc = frame.cell(frame.id(nx, ny, prim.end_heading));
+      order_.clear();
+      for (int b = 0; b < lib.adaptations().size(); ++b) {
+        const CellIndex o = lib.adaptations().offset(prim.end_heading, b);
+        const double h = c_.heuristic->at(tc.i + o.i, tc.j + o.j);
+        if (std::isfinite(h)) order_.push_back({h, b});
+      }
+      std::sort(order_.begin(), order_.end());
+      bool best_done = false;
+      for (const auto& [h, b] : order_) {
+        if (best_done && b != zero) continue;
+        const CellIndex o = lib.adaptations().offset(prim.end_heading, b);
+        const Pose2 to{prim.dx * spacing + o.i * r, prim.dy * spacing + o.j * r,
+                       HeadingSet::angle(prim.end_heading)};
+        const std::uint32_t target = frame.id(nx, ny, prim.end_heading) * n_adapt + static_cast<std::uint32_t>(b);
+        // Whatever the spiral, it covers at least the chord, from the entry speed at the speed limit.
+        const double chord = std::hypot(to.x - rel.x, to.y - rel.y);
+        const double bound =
+            entry.penalty + (reverse ? robot.reverse.cost_factor : 1.0) *
+                                leastTime(chord, entry.v_in, reverse ? robot.reverse.max_speed : robot.max_speed);
+        if (!wanted(target, bound)) {
+          if (b == zero) break;
+          best_done = true;
+          continue;
+        }
+        double length = 0.0;
+        auto poses = connect(rel, to, robot.maxCurvature(), r, &length, reverse);
+        if (poses.empty()) continue;
+        bool clear = true;
+        MarginExit margin(c_.data->checker());
+        for (auto& p : poses) {
+          p.pose.x += origin.x();
+          p.pose.y += origin.y();
+          clear = clear && !margin.blocked(p.pose);
+        }
+        if (!clear) continue;
+        // Timed with the same forward / backward pass as library edges.
+        Motion m;
+        for (std::size_t i = 1; i < poses.size(); ++i) {
+          const CellIndex cc = map.worldToCell(poses[i].pose.x, poses[i].pose.y);
+          const double cap = reverse ? robot.reverseSpeedCap(poses[i].kappa) : robot.curvatureSpeedCap(poses[i].kappa);
+          m.samples.push_back({static_cast<std::int16_t>(cc.i - source.i), static_cast<std::int16_t>(cc.j - source.j),
+                               static_cast<float>(length / static_cast<double>(poses.size() - 1)),
+                               static_cast<float>(1.0 / cap), static_cast<float>(cap)});
+        }
+        const Timing timing = timeMotion(m, cells, map.width(), *c_.data, entry.v_in, static_cast<float>(robot.max_accel),
+                                         static_cast<float>(robot.max_decel), speeds_, steps_);
+        if (!std::isfinite(timing.duration)) continue;
+        StartEdge edge;
+        edge.from = from;
+        edge.target = target;
+        edge.cost = entry.penalty + (reverse ? robot.reverse.cost_factor : 1.0) * timing.duration;
+        edge.v_end = reverse ? -timing.v_end : timing.v_end;
+        edge.direction = prim.direction;
+        edge.ends_in_margin = c_.data->checker().inCollision(poses.back().pose);
+        edge.poses = std::move(poses);
+        keep(std::move(edge), by_target);
+        if (b == zero) break;
+        best_done = true;
+      }
+    }
+  }
+
+  Context c_;
+  std::vector<StartEdge> edges_;
+  std::vector<std::uint32_t> in_margin_;  ///< targets of online edges that end inside the padding
+  std::vector<std::pair<double, int>> order_;
+  std::vector<float> speeds_;
+  std::vector<float> steps_;
+};
+
 /// KEASL's search graph. A state is a lattice state with one of its adaptations, id =
-/// lattice id * |O| + adaptation (plus one virtual state for the robot's exact pose). From each
-/// state every primitive leads to the end adaptation that minimises the edge's free-ground
-/// duration plus the heuristic at the adapted pose among the clear ones (the unadapted end
-/// included, so every plain-lattice transition that is clear has an edge). Geometry never changes
-/// once a state exists, so anytime paths stay continuous.
+/// lattice id * |O| + adaptation, plus the virtual states of StartEdges (the robot's exact pose,
+/// and that pose turned in place to each lattice heading). From each state every primitive the
+/// filter allows leads to the end adaptation that minimises the edge's free-ground cost plus the
+/// heuristic at the adapted pose among the clear ones (the unadapted end included, so every
+/// plain-lattice transition that is clear has an edge); a turn in place only to an adaptation at
+/// the same position. Geometry never changes once a state exists, so anytime paths stay
+/// continuous. A state carries its signed arrival speed; a motion that changes direction starts
+/// at rest, after the time it takes to stop.
 class KeaslGraph {
  public:
   KeaslGraph(const LatticeFrame& frame, const LatticeMapData& data, const EdgeLibrary& library,
-             TimeHeuristic& h, NodeScratch& nodes, const std::vector<StartEdge>& start_edges,
-             const GoalRegion& goal, const RobotModel& robot)
+             TimeHeuristic& h, NodeScratch& nodes, StartEdges& starts, const GoalRegion& goal,
+             const RobotModel& robot, MotionFilter filter)
       : frame_(frame),
         data_(data),
         library_(library),
         heuristic_(h),
         nodes_(nodes),
-        start_edges_(start_edges),
+        starts_(starts),
         n_adapt_(static_cast<std::uint32_t>(library.adaptations().size())),
         goal_(goal),
+        filter_(filter),
         accel_(static_cast<float>(robot.max_accel)),
         decel_(static_cast<float>(robot.max_decel)),
-        max_speed_(static_cast<float>(robot.max_speed)) {
-    for (const auto& e : start_edges) {
-      if (e.ends_in_margin) in_margin_.push_back(e.target);
-    }
-  }
+        max_speed_(static_cast<float>(robot.max_speed)),
+        start_h_(starts.startHeuristic()) {}
 
   [[nodiscard]] static std::size_t stateCount(const LatticeFrame& frame, const EdgeLibrary& library) {
-    return frame.numStates() * static_cast<std::size_t>(library.adaptations().size()) + 1;
+    return latticeIds(frame, library) + StartEdges::virtualCount();
+  }
+  [[nodiscard]] static std::uint32_t latticeIds(const LatticeFrame& frame, const EdgeLibrary& library) {
+    return static_cast<std::uint32_t>(frame.numStates() * static_cast<std::size_t>(library.adaptations().size()));
   }
   [[nodiscard]] std::size_t numStates() const { return stateCount(frame_, library_); }
-  [[nodiscard]] std::uint32_t virtualStart() const { return static_cast<std::uint32_t>(numStates() - 1); }
+  [[nodiscard]] std::uint32_t virtualStart() const { return starts_.virtualStart(); }
+  [[nodiscard]] bool isVirtual(std::uint32_t s) const { return s >= starts_.virtualStart(); }
   [[nodiscard]] std::uint32_t id(std::uint32_t lattice, int a) const {
     return lattice * n_adapt_ + static_cast<std::uint32_t>(a);
   }
@@ -126,11 +410,12 @@ class KeaslGraph {
   }
   double heuristic(std::uint32_t s) {
     if (s == virtualStart()) return 0.0;
+    if (isVirtual(s)) return start_h_;
     const CellIndex c = adaptedCell(s);
     return heuristic_.at(c.i, c.j);
   }
   [[nodiscard]] bool isGoal(std::uint32_t s) const {
-    if (s == virtualStart()) return false;
+    if (isVirtual(s)) return false;
     const CellIndex c = adaptedCell(s);
     if (!data_.map().inBounds(c.i, c.j)) return false;
     return goal_.contains(data_.map().cellCenter(c.i, c.j), frame_.heading(lattice(s)));
@@ -144,7 +429,7 @@ class KeaslGraph {
   /// 1.25 x the time, bench/keasl_bench.cpp.)
   void onExpand(std::uint32_t s, double g) {
     skip_ = false;
-    if (s == virtualStart()) return;
+    if (isVirtual(s)) return;
     const std::uint32_t l = lattice(s);
     const bool seen = nodes_.expanded_stamp[l] == nodes_.iteration;
     if (seen && nodes_.expanded_g[l] <= g) {
@@ -159,11 +444,16 @@ class KeaslGraph {
 
   template <class F>
   void forEachSuccessor(std::uint32_t s, F&& f) {
+    const auto emit = [&](const StartEdge& e) {
+      pending_speed_ = e.v_end;
+      f(e.target, e.cost);
+    };
     if (s == virtualStart()) {
-      for (const auto& e : start_edges_) {
-        pending_speed_ = e.v_end;
-        f(e.target, e.duration);
-      }
+      starts_.expandStart(emit);
+      return;
+    }
+    if (isVirtual(s)) {
+      starts_.expandVirtual(s, [&](std::uint32_t t, double bound) { return f.improves(t, bound); }, emit);
       return;
     }
     if (skip_) return;
@@ -172,41 +462,49 @@ class KeaslGraph {
     const int lx = frame_.lx(l);
     const int ly = frame_.ly(l);
     const int a = adaptation(s);
-    const float v_in = nodes_.get(s);
-    // min_duration bounds edges entered at up to max_speed.
-    const bool may_skip = v_in <= max_speed_;
+    const float v_arrival = nodes_.get(s);
     const CellIndex c = frame_.cell(l);
-    const bool in_margin = std::find(in_margin_.begin(), in_margin_.end(), s) != in_margin_.end();
+    const bool in_margin = starts_.endsInMargin(s);
     const CostMap& map = data_.map();
     const std::uint8_t* cells = map.cells().data() + static_cast<std::ptrdiff_t>(map.index(c.i, c.j));
     const auto w = static_cast<std::ptrdiff_t>(map.width());
     const auto& prims = library_.controls().forHeading(k);
     for (std::size_t p = 0; p < prims.size(); ++p) {
+      if (!filter_.allows(prims[p].direction)) continue;
       const int nx = lx + prims[p].dx;
       const int ny = ly + prims[p].dy;
       if (!frame_.contains(nx, ny)) continue;
+      const Entry entry = entryFor(prims[p].direction, v_arrival, decel_);
+      // min_cost bounds edges entered at up to max_speed.
+      const bool may_skip = entry.v_in <= max_speed_;
       const std::uint32_t tl = frame_.id(nx, ny, prims[p].end_heading);
       const CellIndex tc = frame_.cell(tl);
+      // The best adaptation among those whose edge could still lower the successor's g (an edge
+      // that cannot is neither scored, checked nor timed) and is clear.
       candidates_.clear();
       for (int b = 0; b < static_cast<int>(n_adapt_); ++b) {
         const AdaptedEdge& e = library_.edge(k, p, a, b);
         if (!e.feasible) continue;
+        if (may_skip && !f.improves(id(tl, b), entry.penalty + static_cast<double>(e.min_cost))) continue;
         const CellIndex o = library_.adaptations().offset(prims[p].end_heading, b);
         const double h = heuristic_.at(tc.i + o.i, tc.j + o.j);
         if (std::isfinite(h)) candidates_.push_back({static_cast<double>(e.motion.free_cost) + h, b});
       }
       std::sort(candidates_.begin(), candidates_.end());
-      // The best adaptation among those whose edge is clear and could still lower the
-      // successor's g (an edge that cannot is neither checked nor timed).
       for (const auto& [score, b] : candidates_) {
         const AdaptedEdge& e = library_.edge(k, p, a, b);
-        if (may_skip && !f.improves(id(tl, b), static_cast<double>(e.min_duration))) continue;
         const Motion& m = e.motion;
         if (in_margin ? leavingMarginBlocked(m, c) : data_.motionBlocked(m, c.i, c.j)) continue;
-        const Timing timing = timeMotion(m, cells, w, data_, v_in, accel_, decel_, speeds_, steps_);
+        if (m.direction == Direction::kTurnInPlace) {
+          pending_speed_ = 0.0F;
+          f(id(tl, b), entry.penalty + static_cast<double>(m.turn_duration));
+          break;
+        }
+        const Timing timing = timeMotion(m, cells, w, data_, entry.v_in, accel_, decel_, speeds_, steps_);
         if (std::isfinite(timing.duration)) {
-          pending_speed_ = timing.v_end;
-          f(id(tl, b), timing.duration);
+          const bool reverse = m.direction == Direction::kReverse;
+          pending_speed_ = reverse ? -timing.v_end : timing.v_end;
+          f(id(tl, b), entry.penalty + static_cast<double>(m.cost_factor) * timing.duration);
         }
         break;
       }
@@ -228,13 +526,14 @@ class KeaslGraph {
   const EdgeLibrary& library_;
   TimeHeuristic& heuristic_;
   NodeScratch& nodes_;
-  const std::vector<StartEdge>& start_edges_;
-  std::vector<std::uint32_t> in_margin_;  ///< targets of start edges that end inside the padding
+  StartEdges& starts_;
   std::uint32_t n_adapt_;
   GoalRegion goal_;
+  MotionFilter filter_;
   float accel_;
   float decel_;
   float max_speed_;
+  double start_h_;
   float pending_speed_ = 0.0F;
   bool skip_ = false;
   std::vector<std::pair<double, int>> candidates_;
@@ -253,96 +552,6 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
   }
 
  private:
-  /// Online edges from the robot's exact pose to the successors of the lattice points `sources`,
-  /// each to the adaptation that minimises free-ground duration + heuristic among the clear ones,
-  /// the fastest kept where two reach the same state.
-  void buildStartEdges(const LatticeFrame& frame, const LatticeMapData& data, const RobotState& start,
-                       int start_heading, const std::vector<CellIndex>& sources) {
-    start_edges_.clear();
-    std::unordered_map<std::uint32_t, std::size_t> by_target;  // the fastest edge to each state
-    for (const CellIndex& source : sources)
-      addStartEdges(frame, data, start, start_heading, source, by_target);
-  }
-
-  /// The online edges along the primitives of lattice point `start_cell` (the robot's pose taken
-  /// relative to it), each kept unless a faster one reaches the same state.
-  void addStartEdges(const LatticeFrame& frame, const LatticeMapData& data, const RobotState& start,
-                     int start_heading, CellIndex start_cell,
-                     std::unordered_map<std::uint32_t, std::size_t>& by_target) {
-    const CostMap& map = data.map();
-    const EdgeLibrary& lib = *tables_;
-    const Vec2 origin = map.cellCenter(start_cell.i, start_cell.j);
-    const Pose2 from{start.pose.x - origin.x(), start.pose.y - origin.y(), start.pose.yaw};
-    const double spacing = lib.controls().options().lattice_spacing;
-    const double r = map.resolution();
-    const RobotModel& robot = shared_->robot;
-    const int lx = (start_cell.i - frame.origin_i) / frame.step;
-    const int ly = (start_cell.j - frame.origin_j) / frame.step;
-    std::vector<float> speeds;
-    std::vector<float> steps;
-    for (const auto& prim : lib.controls().forHeading(start_heading)) {
-      const int nx = lx + prim.dx;
-      const int ny = ly + prim.dy;
-      if (!frame.contains(nx, ny)) continue;
-      const CellIndex tc = frame.cell(frame.id(nx, ny, prim.end_heading));
-      std::vector<std::pair<double, int>> order;
-      for (int b = 0; b < lib.adaptations().size(); ++b) {
-        const CellIndex o = lib.adaptations().offset(prim.end_heading, b);
-        const double h = heuristic_.at(tc.i + o.i, tc.j + o.j);
-        if (std::isfinite(h)) order.push_back({h, b});
-      }
-      std::sort(order.begin(), order.end());
-      const int zero = lib.adaptations().zero();
-      bool best_done = false;
-      for (const auto& [h, b] : order) {
-        if (best_done && b != zero) continue;
-        const CellIndex o = lib.adaptations().offset(prim.end_heading, b);
-        const Pose2 to{prim.dx * spacing + o.i * r, prim.dy * spacing + o.j * r,
-                       HeadingSet::angle(prim.end_heading)};
-        double length = 0.0;
-        auto poses = connect(from, to, robot.maxCurvature(), r, &length);
-        if (poses.empty()) continue;
-        bool clear = true;
-        MarginExit margin(data.checker());
-        for (auto& p : poses) {
-          p.pose.x += origin.x();
-          p.pose.y += origin.y();
-          clear = clear && !margin.blocked(p.pose);
-        }
-        if (!clear) continue;
-        // Time it with the same forward / backward pass as library edges.
-        Motion m;
-        for (std::size_t i = 1; i < poses.size(); ++i) {
-          const CellIndex cc = map.worldToCell(poses[i].pose.x, poses[i].pose.y);
-          m.samples.push_back({static_cast<std::int16_t>(cc.i - start_cell.i),
-                               static_cast<std::int16_t>(cc.j - start_cell.j),
-                               static_cast<float>(length / static_cast<double>(poses.size() - 1)),
-                               static_cast<float>(1.0 / robot.curvatureSpeedCap(poses[i].kappa)),
-                               static_cast<float>(robot.curvatureSpeedCap(poses[i].kappa))});
-        }
-        const std::uint8_t* cells =
-            map.cells().data() + static_cast<std::ptrdiff_t>(map.index(start_cell.i, start_cell.j));
-        const Timing timing = timeMotion(m, cells, map.width(), data, static_cast<float>(start.speed),
-                                         static_cast<float>(robot.max_accel),
-                                         static_cast<float>(robot.max_decel), speeds, steps);
-        if (!std::isfinite(timing.duration)) continue;
-        const std::uint32_t target =
-            frame.id(nx, ny, prim.end_heading) * static_cast<std::uint32_t>(lib.adaptations().size()) +
-            static_cast<std::uint32_t>(b);
-        const bool ends_in_margin = data.checker().inCollision(poses.back().pose);
-        StartEdge edge{target, timing.duration, timing.v_end, std::move(poses), ends_in_margin};
-        if (const auto it = by_target.find(target); it == by_target.end()) {
-          by_target.emplace(target, start_edges_.size());
-          start_edges_.push_back(std::move(edge));
-        } else if (edge.duration < start_edges_[it->second].duration) {
-          start_edges_[it->second] = std::move(edge);
-        }
-        if (b == zero) break;
-        best_done = true;
-      }
-    }
-  }
-
   /// The lattice points the robot's online start edges leave from: its own cell when that is one;
   /// off the lattice (world-anchored) the nearest and the others of the 2 x 2 block around it, as
   /// from a pose up to 0.7 m off a point fewer spirals to that point's successors close.
@@ -374,18 +583,28 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     const auto [start_lx, start_ly] = frame.nearestPoint(start_cell);
     const std::uint32_t lattice_start = frame.id(start_lx, start_ly, start_heading);
     const CellIndex start_node = frame.cell(lattice_start);
-    const std::vector<CellIndex> sources = startSources(frame, start_cell, start_node);
     if (auto st = resetHeuristic(request, result); !st.ok()) return st;
     nodes_.prepare(KeaslGraph::stateCount(frame, lib), frame.numStates());
-    buildStartEdges(frame, data(), request.start, start_heading, sources);
+    StartEdges::Context sc;
+    sc.frame = &frame;
+    sc.data = &data();
+    sc.library = &lib;
+    sc.heuristic = &heuristic_;
+    sc.robot = &shared_->robot;
+    sc.start = request.start;
+    sc.start_heading = start_heading;
+    sc.sources = startSources(frame, start_cell, start_node);
+    sc.filter = request.motions;
+    sc.lattice_ids = KeaslGraph::latticeIds(frame, lib);
+    sc.turn_max_bins = shared_->settings.lattice.controls.turn_max_bins;
+    starts_.reset(std::move(sc));
+    starts_.buildFromRobot();
     // Without any online start edge (a pose the spirals cannot leave), start from the lattice state.
     const bool exact_start =
-        !start_edges_.empty() ||
-        data().footprintBlocked(lib.startFootprint(start_heading), start_node.i, start_node.j);
-    KeaslGraph graph(frame, data(), lib, heuristic_, nodes_, start_edges_,
-                     shared_->settings.lattice.goalRegion(request.goal), shared_->robot);
-    const std::uint32_t virtual_start = graph.virtualStart();
-    std::uint32_t start = virtual_start;
+        !starts_.empty() || data().footprintBlocked(lib.startFootprint(start_heading), start_node.i, start_node.j);
+    KeaslGraph graph(frame, data(), lib, heuristic_, nodes_, starts_,
+                     shared_->settings.lattice.goalRegion(request.goal), shared_->robot, request.motions);
+    std::uint32_t start = graph.virtualStart();
     if (!exact_start) {
       start = graph.id(lattice_start, lib.adaptations().zero());
       nodes_.set(start, static_cast<float>(request.start.speed));
@@ -394,7 +613,7 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
       return this->assemble(graph, frame, map, states);
     };
     const auto position = [&](std::uint32_t s) -> std::optional<Vec2> {
-      if (s == virtual_start) return std::nullopt;
+      if (graph.isVirtual(s)) return std::nullopt;
       return worldOf(graph, map, s);
     };
     return searchAndAccept(graph, start, request, caller_stop, assemble, position, result);
@@ -405,13 +624,13 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     return map.cellCenter(c.i, c.j);
   }
 
-  /// The adapted path's poses in world coordinates, with arc length and curvature.
+  /// The adapted path's poses in world coordinates, with arc length, curvature and direction.
   Trajectory assemble(const KeaslGraph& graph, const LatticeFrame& frame, const CostMap& map,
                       const std::vector<std::uint32_t>& states) const {
     const EdgeLibrary& lib = *tables_;
     Trajectory traj;
     double s0 = 0.0;
-    auto append = [&](const std::vector<Primitive::Sample>& poses, const Vec2& at) {
+    auto append = [&](const std::vector<Primitive::Sample>& poses, const Vec2& at, Direction direction) {
       for (std::size_t p = traj.points.empty() ? 0 : 1; p < poses.size(); ++p) {
         TrajectoryPoint q;
         q.x = at.x() + poses[p].pose.x;
@@ -419,6 +638,7 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
         q.yaw = poses[p].pose.yaw;
         q.kappa = poses[p].kappa;
         q.s = s0 + poses[p].s;
+        q.direction = direction;
         traj.points.push_back(q);
       }
       s0 = traj.points.back().s;
@@ -426,13 +646,8 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     for (std::size_t k = 0; k + 1 < states.size(); ++k) {
       const std::uint32_t from = states[k];
       const std::uint32_t to = states[k + 1];
-      if (from == graph.virtualStart()) {
-        for (const auto& e : start_edges_) {
-          if (e.target == to) {
-            append(e.poses, Vec2::Zero());
-            break;
-          }
-        }
+      if (graph.isVirtual(from)) {
+        if (const StartEdge* e = starts_.find(from, to)) append(e->poses, Vec2::Zero(), e->direction);
         continue;
       }
       const std::uint32_t lf = graph.lattice(from);
@@ -446,11 +661,11 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
         }
         const auto& e = lib.edge(heading, p, graph.adaptation(from), graph.adaptation(to));
         const CellIndex c = frame.cell(lf);
-        append(e.motion.poses, map.cellCenter(c.i, c.j));
+        append(e.motion.poses, map.cellCenter(c.i, c.j), e.motion.direction);
         break;
       }
     }
-    if (traj.points.empty() && !states.empty() && states.front() != graph.virtualStart()) {
+    if (traj.points.empty() && !states.empty() && !graph.isVirtual(states.front())) {
       TrajectoryPoint q;
       const Vec2 c = worldOf(graph, map, states.front());
       q.x = c.x();
@@ -463,7 +678,7 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
 
   std::shared_ptr<const SharedKeasl> shared_;
   NodeScratch nodes_;
-  std::vector<StartEdge> start_edges_;
+  StartEdges starts_;
 };
 
 std::vector<ParameterDescription> keaslParameters() {
@@ -537,7 +752,7 @@ class Keasl final : public SearchSpace {
       if (const double v = values.getDouble("min_terrain_speed"); v > 0.0)
         shared->robot.min_terrain_speed = v;
       if (auto problem = shared->robot.validate(); !problem.empty()) return invalidArgument(problem);
-      shared->settings.lattice = parseLatticeSettings(values, robot.min_turning_radius);
+      shared->settings.lattice = parseLatticeSettings(values, shared->robot);
       shared->settings.world_anchor = values.getString("lattice_anchor") == "world";
       shared->settings.lateral_cells = wholeCells(values.getDoubleList("lateral_offsets"), "lateral_offsets");
       shared->settings.longitudinal_cells =

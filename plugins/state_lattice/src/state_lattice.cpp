@@ -47,7 +47,8 @@ class StateLatticeContext final : public LatticeContextBase<MotionTable> {
     const MotionTable& motions = *tables_;
     const LatticeFrame frame = LatticeFrame::anchoredAt(map, motions.cellsPerLatticeStep(), start_cell);
     if (auto st = resetHeuristic(request, result); !st.ok()) return st;
-    PlainLatticeGraph graph(frame, data(), motions, heuristic_, shared_->settings.goalRegion(request.goal));
+    PlainLatticeGraph graph(frame, data(), motions, heuristic_, shared_->settings.goalRegion(request.goal),
+                            request.motions);
     const std::uint32_t start = frame.id((start_cell.i - frame.origin_i) / frame.step,
                                          (start_cell.j - frame.origin_j) / frame.step, start_heading);
     const auto assemble = [&](const std::vector<std::uint32_t>& states) {
@@ -79,7 +80,7 @@ class StateLattice final : public SearchSpace {
         return st;
       auto shared = std::make_shared<SharedLattice>();
       shared->robot = robot;
-      shared->settings = parseLatticeSettings(*values, robot.min_turning_radius);
+      shared->settings = parseLatticeSettings(*values, robot);
       shared->controls = ControlSet::generate(shared->settings.controls);
       if (auto st = checkPrecomputeResolution(shared->settings); !st.ok()) return st;
       if (const double r = shared->settings.precompute_resolution; r > 0.0) (void)shared->tables.get(r);

@@ -24,8 +24,12 @@ std::string CallStatus::toString() const {
 
 // ---- Session ----------------------------------------------------------------------------------
 
-Session::Session(std::shared_ptr<v1::Planner::Stub> stub, std::string robot_id, std::string profile)
-    : stub_(std::move(stub)), robot_id_(std::move(robot_id)), profile_(std::move(profile)) {}
+Session::Session(std::shared_ptr<v1::Planner::Stub> stub, std::string robot_id, std::string profile,
+                 SessionOptions options)
+    : stub_(std::move(stub)),
+      robot_id_(std::move(robot_id)),
+      profile_(std::move(profile)),
+      options_(std::move(options)) {}
 
 Session::~Session() {
   shutdownStream();
@@ -56,6 +60,7 @@ CallStatus Session::open(std::chrono::milliseconds timeout) {
   v1::ClientMessage hello;
   hello.mutable_hello()->set_robot_id(robot_id_);
   hello.mutable_hello()->set_profile(profile_);
+  api::toMessage(options_.motions, *hello.mutable_hello()->mutable_motions());
   if (auto st = write(hello); !st.ok()) {
     // The reason is the stream's status, which the reader collects.
     if (auto end = waitEnded(timeout)) return *end;
@@ -299,17 +304,18 @@ Client::Client(std::shared_ptr<grpc::Channel> channel)
     : channel_(std::move(channel)), stub_(v1::Planner::NewStub(channel_)) {}
 
 CallStatus Client::tryNavigate(const std::string& robot_id, const std::string& profile,
-                               std::unique_ptr<Session>& session, std::chrono::milliseconds timeout) {
-  session.reset(new Session(stub_, robot_id, profile));
+                               std::unique_ptr<Session>& session, const SessionOptions& options,
+                               std::chrono::milliseconds timeout) {
+  session.reset(new Session(stub_, robot_id, profile, options));
   auto st = session->open(timeout);
   if (!st.ok()) session.reset();
   return st;
 }
 
 std::unique_ptr<Session> Client::navigate(const std::string& robot_id, const std::string& profile,
-                                          std::chrono::milliseconds timeout) {
+                                          const SessionOptions& options, std::chrono::milliseconds timeout) {
   std::unique_ptr<Session> session;
-  if (auto st = tryNavigate(robot_id, profile, session, timeout); !st.ok()) throw ClientError(st);
+  if (auto st = tryNavigate(robot_id, profile, session, options, timeout); !st.ok()) throw ClientError(st);
   return session;
 }
 

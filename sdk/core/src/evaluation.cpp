@@ -91,48 +91,142 @@ bool CollisionChecker::shapeInCollision(const Shape& shape, const Pose2& pose) c
                              });
 }
 
-double applyVelocityProfile(Trajectory& traj, const std::vector<double>& caps, double v_start, double v_end,
-                            double accel, double decel) {
-  auto& pts = traj.points;
-  const std::size_t n = pts.size();
-  if (n == 0) return 0.0;
-  std::vector<double> v(n);
-  v[0] = std::min(std::max(v_start, 0.0), caps[0]);
-  for (std::size_t k = 1; k < n; ++k) {
-    const double ds = std::max(0.0, pts[k].s - pts[k - 1].s);
-    v[k] = std::min(caps[k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * accel * ds));
-  }
-  v[n - 1] = std::min(v[n - 1], std::max(v_end, 0.0));
-  for (std::size_t k = n - 1; k-- > 0;) {
-    const double ds = std::max(0.0, pts[k + 1].s - pts[k].s);
-    v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * decel * ds));
-  }
-  double t = 0.0;
-  pts[0].v = v[0];
-  pts[0].t = 0.0;
-  for (std::size_t k = 1; k < n; ++k) {
-    const double ds = std::max(0.0, pts[k].s - pts[k - 1].s);
-    const double mean = v[k] + v[k - 1];
-    if (ds > 0.0) t += mean > 0.0 ? 2.0 * ds / mean : std::numeric_limits<double>::infinity();
-    pts[k].v = v[k];
-    pts[k].t = t;
-  }
-  return t;
-}
-
 std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& checker) {
   std::vector<double> caps;
   caps.reserve(traj.size());
   const auto& map = checker.map();
+  const RobotModel& robot = checker.robot();
   for (const auto& p : traj.points) {
-    double cap = checker.robot().curvatureSpeedCap(p.kappa);
+    if (p.direction == Direction::kTurnInPlace) {
+      caps.push_back(0.0);
+      continue;
+    }
+    double cap = p.direction == Direction::kReverse ? robot.reverseSpeedCap(p.kappa)
+                                                    : robot.curvatureSpeedCap(p.kappa);
     const CellIndex c = map.worldToCell(p.x, p.y);
-    cap = map.inBounds(c.i, c.j)
-              ? std::min(cap, checker.robot().terrainSpeed(map.at(c.i, c.j), checker.policy()))
-              : 0.0;
+    cap = map.inBounds(c.i, c.j) ? std::min(cap, robot.terrainSpeed(map.at(c.i, c.j), checker.policy())) : 0.0;
     caps.push_back(cap);
   }
   return caps;
+}
+
+namespace {
+
+/// The forward-backward profile over points first..last (one segment that drives), from v_start
+/// to v_end, times from t0; speeds written unsigned. Returns the segment's duration.
+double profileSegment(std::vector<TrajectoryPoint>& pts, std::size_t first, std::size_t last,
+                      const std::vector<double>& caps, double v_start, double v_end, double accel, double decel,
+                      double t0) {
+  const std::size_t n = last - first + 1;
+  std::vector<double> v(n);
+  v[0] = std::min(std::max(v_start, 0.0), caps[first]);
+  for (std::size_t k = 1; k < n; ++k) {
+    const double ds = std::max(0.0, pts[first + k].s - pts[first + k - 1].s);
+    v[k] = std::min(caps[first + k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * accel * ds));
+  }
+  v[n - 1] = std::min(v[n - 1], std::max(v_end, 0.0));
+  for (std::size_t k = n - 1; k-- > 0;) {
+    const double ds = std::max(0.0, pts[first + k + 1].s - pts[first + k].s);
+    v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * decel * ds));
+  }
+  double t = 0.0;
+  pts[first].v = v[0];
+  pts[first].t = t0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const double ds = std::max(0.0, pts[first + k].s - pts[first + k - 1].s);
+    const double mean = v[k] + v[k - 1];
+    if (ds > 0.0) t += mean > 0.0 ? 2.0 * ds / mean : std::numeric_limits<double>::infinity();
+    pts[first + k].v = v[k];
+    pts[first + k].t = t0 + t;
+  }
+  return t;
+}
+
+/// Times a turn in place over points first..last by the robot's yaw-rate profile, from t0.
+double profileTurn(std::vector<TrajectoryPoint>& pts, std::size_t first, std::size_t last,
+                   const RobotModel& robot, double t0) {
+  double total = 0.0;
+  for (std::size_t k = first; k < last; ++k) total += std::abs(normalizeAngle(pts[k + 1].yaw - pts[k].yaw));
+  const double sense = normalizeAngle(pts[last].yaw - pts[first].yaw) >= 0.0 ? 1.0 : -1.0;
+  double turned = 0.0;
+  for (std::size_t k = first; k <= last; ++k) {
+    if (k > first) turned += std::abs(normalizeAngle(pts[k].yaw - pts[k - 1].yaw));
+    const auto at = robot.turnInPlaceAt(total, turned);
+    pts[k].v = 0.0;
+    pts[k].omega = sense * at.omega;
+    pts[k].t = t0 + at.t;
+  }
+  return robot.turnInPlaceDuration(total);
+}
+
+}  // namespace
+
+double applyVelocityProfile(Trajectory& traj, const std::vector<double>& caps, double v_start, double v_end,
+                            double accel, double decel) {
+  if (traj.points.empty()) return 0.0;
+  return profileSegment(traj.points, 0, traj.points.size() - 1, caps, v_start, v_end, accel, decel, 0.0);
+}
+
+double timeTrajectory(Trajectory& traj, const std::vector<double>& caps, double start_speed,
+                      const RobotModel& robot, double* cost) {
+  auto& pts = traj.points;
+  if (pts.empty()) {
+    if (cost != nullptr) *cost = 0.0;
+    return 0.0;
+  }
+  if (traj.forwardOnly()) {
+    // One segment: the profile from the robot's speed (at rest when it reverses now).
+    const double t = profileSegment(pts, 0, pts.size() - 1, caps, std::max(0.0, start_speed), 0.0,
+                                    robot.max_accel, robot.max_decel, 0.0);
+    for (auto& p : pts) p.omega = p.kappa * p.v;
+    if (cost != nullptr) *cost = t;
+    return t;
+  }
+  double t = 0.0;
+  double weighted = 0.0;
+  bool first_segment = true;
+  for (const auto& seg : traj.segments()) {
+    double dt = 0.0;
+    if (seg.direction == Direction::kTurnInPlace) {
+      dt = profileTurn(pts, seg.first, seg.last, robot, t);
+    } else {
+      const bool reverse = seg.direction == Direction::kReverse;
+      // The robot's speed carries into the first segment only when it already moves that way.
+      const double carried = first_segment ? (reverse ? -start_speed : start_speed) : 0.0;
+      dt = profileSegment(pts, seg.first, seg.last, caps, std::max(0.0, carried), 0.0, robot.max_accel,
+                          robot.max_decel, t);
+      for (std::size_t k = seg.first; k <= seg.last; ++k) {
+        pts[k].omega = pts[k].kappa * pts[k].v;
+        if (reverse && k > seg.first) pts[k].v = -pts[k].v;
+      }
+      if (reverse && first_segment) pts[seg.first].v = -pts[seg.first].v;
+      if (reverse) weighted += (robot.reverse.cost_factor - 1.0) * dt;
+    }
+    t += dt;
+    first_segment = false;
+  }
+  if (cost != nullptr) *cost = t + weighted;
+  return t;
+}
+
+Trajectory densifyTurns(const Trajectory& path, double max_yaw_step) {
+  if (path.forwardOnly() || !(max_yaw_step > 0.0)) return path;
+  Trajectory out;
+  out.points.reserve(path.size());
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    if (k > 0 && path.points[k].direction == Direction::kTurnInPlace) {
+      const double delta = normalizeAngle(path.points[k].yaw - path.points[k - 1].yaw);
+      const int steps = static_cast<int>(std::ceil(std::abs(delta) / max_yaw_step));
+      for (int i = 1; i < steps; ++i) {
+        TrajectoryPoint q = path.points[k - 1];
+        q.yaw = normalizeAngle(q.yaw + delta * i / steps);
+        q.direction = Direction::kTurnInPlace;
+        out.points.push_back(q);
+      }
+    }
+    out.points.push_back(path.points[k]);
+  }
+  return out;
 }
 
 PathEvaluation evaluatePath(const Trajectory& path, double start_speed, const CollisionChecker& checker,
@@ -143,6 +237,10 @@ PathEvaluation evaluatePath(const Trajectory& path, double start_speed, const Co
     dense = path.points[k].s - path.points[k - 1].s <= max_sample_step + 1e-9;
   }
   out.trajectory = dense ? path : path.resampled(max_sample_step);
+  // A turn in place sweeps the footprint round: check it at headings close enough that its
+  // farthest corner moves no more than a sample step between them.
+  out.trajectory = densifyTurns(out.trajectory,
+                                max_sample_step / std::max(1e-3, checker.robot().circumscribedRadius()));
   MarginExit margin(checker);
   for (std::size_t k = 0; k < out.trajectory.size(); ++k) {
     if (margin.blocked(out.trajectory.points[k].pose())) {
@@ -151,9 +249,8 @@ PathEvaluation evaluatePath(const Trajectory& path, double start_speed, const Co
       break;
     }
   }
-  const auto& robot = checker.robot();
-  out.duration = applyVelocityProfile(out.trajectory, speedCaps(out.trajectory, checker), start_speed, 0.0,
-                                      robot.max_accel, robot.max_decel);
+  out.duration =
+      timeTrajectory(out.trajectory, speedCaps(out.trajectory, checker), start_speed, checker.robot(), &out.cost);
   return out;
 }
 

@@ -30,7 +30,7 @@ std::vector<cv::Point> toPixels(const CostMap& map, const Trajectory& t) {
 bool passObstaclesOnDifferentSides(const CostMap& map, const Trajectory& a, const Trajectory& b,
                                    double clearance) {
   if (a.size() < 2 || b.size() < 2 || map.width() == 0 || map.height() == 0) return false;
-  const Trajectory rest = b.trimmedFrom(b.project(a.front().position()).s);
+  const Trajectory rest = b.trimmedAt(b.project(a.front().pose()));
   const std::vector<cv::Point> pa = toPixels(map, a);
   const std::vector<cv::Point> pb = toPixels(map, rest);
   // The ring a, then b backwards: where the two cross, it encloses one lobe per side change.

@@ -55,7 +55,11 @@ int HeadingSet::exact(double yaw, double tol) {
 
 std::string ControlSetOptions::validate() const {
   std::ostringstream out;
-  if (!(lattice_spacing > 0.0 && std::isfinite(lattice_spacing))) {
+  if (turn_max_bins < 1 || turn_max_bins > kNumHeadings / 2) {
+    out << "turn_in_place_max_bins must be between 1 and " << kNumHeadings / 2 << ", got " << turn_max_bins;
+  } else if (!(reverse_max_length >= 0.0)) {
+    out << "reverse_max_length must not be negative, got " << reverse_max_length;
+  } else if (!(lattice_spacing > 0.0 && std::isfinite(lattice_spacing))) {
     out << "lattice_spacing must be positive, got " << lattice_spacing;
   } else if (!(max_length >= lattice_spacing * std::sqrt(5.0))) {
     out << "max_primitive_length must be at least sqrt(5) x lattice_spacing = "
@@ -74,6 +78,23 @@ std::string ControlSetOptions::validate() const {
 std::vector<Primitive::Sample> Primitive::sample(int count, double lattice_spacing) const {
   std::vector<Sample> out;
   out.reserve(static_cast<std::size_t>(count) + 1);
+  if (direction == Direction::kTurnInPlace) {
+    const double yaw0 = HeadingSet::angle(start_heading);
+    for (int k = 0; k <= count; ++k) out.push_back({{0.0, 0.0, normalizeAngle(yaw0 + turn * k / count)}, 0.0, 0.0});
+    out.back().pose.yaw = HeadingSet::angle(end_heading);
+    return out;
+  }
+  if (direction == Direction::kReverse) {
+    // The forward primitive of the opposite heading, with the body turned round.
+    Primitive forward = *this;
+    forward.direction = Direction::kForward;
+    forward.start_heading = wrapHeading(start_heading + kNumHeadings / 2);
+    forward.end_heading = wrapHeading(end_heading + kNumHeadings / 2);
+    out = forward.sample(count, lattice_spacing);
+    for (auto& p : out) p.pose.yaw = normalizeAngle(p.pose.yaw + std::numbers::pi);
+    out.back().pose.yaw = HeadingSet::angle(end_heading);
+    return out;
+  }
   const double c0 = std::cos(canonical_yaw);
   const double s0 = std::sin(canonical_yaw);
   for (const auto& sp : spiral.sample(count)) {
@@ -221,7 +242,40 @@ ControlSet ControlSet::generate(const ControlSetOptions& options) {
       list.push_back(q);
     }
   }
+  set.addSkidSteerMotions();
   return set;
+}
+
+void ControlSet::addSkidSteerMotions() {
+  const auto forward = by_heading_;  // the pruned forward set of every heading
+  for (int k = 0; k < kNumHeadings; ++k) {
+    auto& list = by_heading_[static_cast<std::size_t>(k)];
+    if (options_.reverse) {
+      // Driving backwards from heading k is driving forwards at k + 8 with the body turned round.
+      for (Primitive q : forward[static_cast<std::size_t>(wrapHeading(k + kNumHeadings / 2))]) {
+        if (q.length > options_.reverse_max_length + 1e-9) continue;
+        q.direction = Direction::kReverse;
+        q.start_heading = k;
+        q.end_heading = wrapHeading(q.end_heading + kNumHeadings / 2);
+        list.push_back(q);
+      }
+    }
+    if (options_.turn_in_place) {
+      for (int d = 1; d <= options_.turn_max_bins; ++d) {
+        for (const int sense : {1, -1}) {
+          if (d == kNumHeadings / 2 && sense < 0) continue;  // half a turn once (anticlockwise)
+          Primitive q;
+          q.direction = Direction::kTurnInPlace;
+          q.start_heading = k;
+          q.end_heading = wrapHeading(k + sense * d);
+          double turn = normalizeAngle(HeadingSet::angle(q.end_heading) - HeadingSet::angle(k));
+          if (d == kNumHeadings / 2) turn = std::numbers::pi;
+          q.turn = turn;
+          list.push_back(q);
+        }
+      }
+    }
+  }
 }
 
 std::size_t ControlSet::size() const {
@@ -254,8 +308,8 @@ MotionTable::MotionTable(const ControlSet& controls, const RobotModel& robot, do
   }
   for (int k = 0; k < kNumHeadings; ++k) {
     for (const auto& prim : controls.forHeading(k)) {
-      const int count = std::max(1, static_cast<int>(std::ceil(prim.length / (resolution * 0.5))));
-      Motion m = makeMotion(prim.sample(count, spacing), prim.length, robot, resolution);
+      Motion m = makeMotion(prim.sample(sampleCount(prim, robot, resolution), spacing), prim.length, robot,
+                            resolution, prim.direction);
       m.end_heading = prim.end_heading;
       m.dx = prim.dx;
       m.dy = prim.dy;
@@ -266,11 +320,28 @@ MotionTable::MotionTable(const ControlSet& controls, const RobotModel& robot, do
   }
 }
 
+int sampleCount(const Primitive& primitive, const RobotModel& robot, double resolution) {
+  if (primitive.direction == Direction::kTurnInPlace) {
+    const double step = 0.25 * resolution / std::max(1e-3, robot.circumscribedRadius());
+    return std::max(1, static_cast<int>(std::ceil(std::abs(primitive.turn) / step)));
+  }
+  return std::max(1, static_cast<int>(std::ceil(primitive.length / (resolution * 0.5))));
+}
+
 Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const RobotModel& robot,
-                  double resolution) {
+                  double resolution, Direction direction) {
   Motion m;
   m.length = length;
   m.poses = std::move(poses);
+  m.direction = direction;
+  const bool turn = direction == Direction::kTurnInPlace;
+  if (direction == Direction::kReverse) m.cost_factor = static_cast<float>(robot.reverse.cost_factor);
+  if (turn) {
+    double angle = 0.0;
+    for (std::size_t k = 1; k < m.poses.size(); ++k)
+      angle += std::abs(normalizeAngle(m.poses[k].pose.yaw - m.poses[k - 1].pose.yaw));
+    m.turn_duration = static_cast<float>(robot.turnInPlaceDuration(angle));
+  }
   auto cellOf = [resolution](double v) { return static_cast<int>(std::floor(v / resolution + 0.5)); };
   const auto count = static_cast<double>(m.poses.size() - 1);
   const double ds = length / std::max(1.0, count);
@@ -294,10 +365,14 @@ Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const Rob
   };
   for (std::size_t s = 0; s < m.poses.size(); ++s) {
     const auto& p = m.poses[s];
-    if (s > 0) {
-      const double cap = robot.curvatureSpeedCap(p.kappa);
+    // A turn in place stays in its cell: one centre-line sample (for the distance-field test) that
+    // covers no distance.
+    if (s > 0 && !(turn && s > 1)) {
+      const double cap = direction == Direction::kReverse ? robot.reverseSpeedCap(p.kappa)
+                         : turn                           ? robot.max_speed
+                                                          : robot.curvatureSpeedCap(p.kappa);
       m.samples.push_back({static_cast<std::int16_t>(cellOf(p.pose.x)),
-                           static_cast<std::int16_t>(cellOf(p.pose.y)), static_cast<float>(ds),
+                           static_cast<std::int16_t>(cellOf(p.pose.y)), static_cast<float>(turn ? 0.0 : ds),
                            static_cast<float>(1.0 / cap), static_cast<float>(cap)});
     }
     for (const auto& c : footprintCells(robot.footprint, p.pose, resolution)) slot(c.i, c.j) = 1;
@@ -322,6 +397,8 @@ Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const Rob
   for (const auto& c : start_cells) extend(c.i, c.j);
   // Summed in motionCost's order, so that it never exceeds motionCost in float arithmetic.
   for (const auto& sample : m.samples) m.free_cost += sample.ds * sample.inv_curvature_cap;
+  if (direction == Direction::kReverse) m.free_cost *= m.cost_factor;
+  if (turn) m.free_cost = m.turn_duration;
   return m;
 }
 

@@ -72,6 +72,8 @@ double LatticeMapData::motionCost(const Motion& m, int i, int j) const {
   float cost = 0.0F;
   for (const auto& s : m.samples)
     cost += s.ds * std::max(s.inv_curvature_cap, inv_speed_[cells[s.di + s.dj * w]]);
+  // A turn in place costs its duration; reverse time its factor (both exact no-ops forwards).
+  cost = m.turn_duration + m.cost_factor * cost;
   return std::isfinite(cost) ? static_cast<double>(cost) : std::numeric_limits<double>::infinity();
 }
 
@@ -141,13 +143,14 @@ Trajectory assembleLatticePath(const CostMap& map, const LatticeFrame& frame, co
                                const std::vector<std::size_t>& motion_of) {
   Trajectory traj;
   if (states.empty()) return traj;
-  auto pushPoint = [&traj](const Vec2& at, const Primitive::Sample& p, double s0) {
+  auto pushPoint = [&traj](const Vec2& at, const Primitive::Sample& p, double s0, Direction direction) {
     TrajectoryPoint q;
     q.x = at.x() + p.pose.x;
     q.y = at.y() + p.pose.y;
     q.yaw = p.pose.yaw;
     q.kappa = p.kappa;
     q.s = s0 + p.s;
+    q.direction = direction;
     traj.points.push_back(q);
   };
   const CellIndex c0 = frame.cell(states.front());
@@ -156,6 +159,7 @@ Trajectory assembleLatticePath(const CostMap& map, const LatticeFrame& frame, co
   first.x = origin0.x();
   first.y = origin0.y();
   first.yaw = HeadingSet::angle(frame.heading(states.front()));
+  if (!motion_of.empty()) first.direction = motions.forHeading(frame.heading(states.front()))[motion_of[0]].direction;
   traj.points.push_back(first);
   double s = 0.0;
   for (std::size_t k = 0; k + 1 < states.size(); ++k) {
@@ -163,7 +167,7 @@ Trajectory assembleLatticePath(const CostMap& map, const LatticeFrame& frame, co
     const Motion& m = motions.forHeading(heading)[motion_of[k]];
     const CellIndex c = frame.cell(states[k]);
     const Vec2 at = map.cellCenter(c.i, c.j);
-    for (std::size_t p = 1; p < m.poses.size(); ++p) pushPoint(at, m.poses[p], s);
+    for (std::size_t p = 1; p < m.poses.size(); ++p) pushPoint(at, m.poses[p], s, m.direction);
     s += m.length;
   }
   return traj;

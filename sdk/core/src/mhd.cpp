@@ -80,7 +80,8 @@ class PolylineIndex {
 double directedMhd(const Trajectory& a, const Trajectory& b, double sample_step) {
   if (a.empty()) return 0.0;
   if (b.empty()) return std::numeric_limits<double>::infinity();
-  const Trajectory samples = a.size() > 1 ? a.resampled(sample_step) : a;
+  // By distance travelled: a turn in place adds no samples (the robot stays where it is).
+  const Trajectory samples = a.size() > 1 ? a.resampled(sample_step, false) : a;
   double sum = 0.0;
   if (b.size() == 1) {
     for (const auto& p : samples.points) {

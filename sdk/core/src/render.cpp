@@ -67,10 +67,33 @@ void MapCanvas::drawPoints(const std::vector<Vec2>& points, Rgb color, int radiu
 }
 
 void MapCanvas::drawTrajectory(const Trajectory& traj, Rgb color, int thickness_px) {
-  std::vector<cv::Point> pts;
-  pts.reserve(traj.size());
-  for (const auto& p : traj.points) pts.push_back(impl_->toPixel(p.position()));
-  if (pts.size() >= 2) cv::polylines(impl_->image, pts, false, Impl::bgr(color), thickness_px, cv::LINE_AA);
+  const cv::Scalar bgr = Impl::bgr(color);
+  if (traj.forwardOnly()) {
+    std::vector<cv::Point> pts;
+    pts.reserve(traj.size());
+    for (const auto& p : traj.points) pts.push_back(impl_->toPixel(p.position()));
+    if (pts.size() >= 2) cv::polylines(impl_->image, pts, false, bgr, thickness_px, cv::LINE_AA);
+    return;
+  }
+  // Forward solid, reverse dashed (0.3 m on, 0.3 m off), a ring where the robot turns in place.
+  constexpr double kDash = 0.3;
+  for (const auto& seg : traj.segments()) {
+    if (seg.direction == Direction::kTurnInPlace) {
+      const int r = std::max(3, static_cast<int>(std::lround(0.35 / impl_->info.resolution * impl_->scale)));
+      cv::circle(impl_->image, impl_->toPixel(traj.points[seg.first].position()), r, bgr, 1, cv::LINE_AA);
+      continue;
+    }
+    for (std::size_t k = seg.first; k < seg.last; ++k) {
+      const auto& a = traj.points[k];
+      const auto& b = traj.points[k + 1];
+      const bool on = seg.direction == Direction::kForward ||
+                      static_cast<long>(std::floor(0.5 * (a.s + b.s) / kDash)) % 2 == 0;
+      if (on) {
+        cv::line(impl_->image, impl_->toPixel(a.position()), impl_->toPixel(b.position()), bgr, thickness_px,
+                 cv::LINE_AA);
+      }
+    }
+  }
 }
 
 void MapCanvas::drawPolygon(const std::vector<Vec2>& polygon, Rgb color, int thickness_px) {

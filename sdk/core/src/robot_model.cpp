@@ -40,6 +40,17 @@ std::string RobotModel::validate() const {
   if (out.str().empty() && min_terrain_speed > max_speed) {
     out << "min_terrain_speed (" << min_terrain_speed << ") must not exceed max_speed (" << max_speed << ")";
   }
+  positive(max_yaw_accel, "max_yaw_accel");
+  if (out.str().empty() && reverse.enabled &&
+      !(std::isfinite(reverse.max_speed) && reverse.max_speed > 0.0 && reverse.max_speed <= max_speed)) {
+    out << "reverse.max_speed must be in (0, max_speed = " << max_speed << "], got " << reverse.max_speed;
+  }
+  // Below 1, reverse time would cost less than the time heuristic assumes (it would no longer be
+  // admissible) and reverse would win over forward at equal time.
+  if (out.str().empty() && reverse.enabled &&
+      !(std::isfinite(reverse.cost_factor) && reverse.cost_factor >= 1.0 && reverse.cost_factor <= 100.0)) {
+    out << "reverse.cost_factor must be in [1, 100], got " << reverse.cost_factor;
+  }
   if (out.str().empty() && !pointInPolygon(footprint, Vec2::Zero())) {
     out << "footprint must contain the robot's origin (0, 0)";
   }
@@ -83,6 +94,31 @@ double RobotModel::curvatureSpeedCap(double kappa) const {
   const double k = std::abs(kappa);
   if (k < 1e-9) return max_speed;
   return std::min(max_speed, std::sqrt(max_lateral_accel / k));
+}
+
+double RobotModel::turnInPlaceDuration(double angle) const {
+  const double a = std::abs(angle);
+  const double ramp = max_yaw_rate * max_yaw_rate / max_yaw_accel;  // angle turned reaching the rate and back
+  if (a <= ramp) return 2.0 * std::sqrt(a / max_yaw_accel);
+  return 2.0 * max_yaw_rate / max_yaw_accel + (a - ramp) / max_yaw_rate;
+}
+
+RobotModel::TurnSample RobotModel::turnInPlaceAt(double total, double turned) const {
+  const double a = std::abs(total);
+  const double x = std::clamp(std::abs(turned), 0.0, a);
+  const double duration = turnInPlaceDuration(a);
+  // The peak rate and the angle of each ramp: the rate is reached, or the turn is a triangle.
+  const double peak = std::min(max_yaw_rate, std::sqrt(a * max_yaw_accel));
+  const double ramp = 0.5 * peak * peak / max_yaw_accel;
+  if (x <= ramp) {
+    const double t = std::sqrt(2.0 * x / max_yaw_accel);
+    return {t, max_yaw_accel * t};
+  }
+  if (x >= a - ramp) {
+    const double left = std::sqrt(2.0 * (a - x) / max_yaw_accel);
+    return {duration - left, max_yaw_accel * left};
+  }
+  return {peak / max_yaw_accel + (x - ramp) / peak, peak};
 }
 
 std::vector<Vec2> RobotModel::bodyFootprint() const {

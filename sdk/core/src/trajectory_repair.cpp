@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <unordered_map>
@@ -33,6 +34,40 @@ std::string RepairOptions::validate() const {
 
 namespace {
 
+/// How the reference being repaired is driven: forwards from the robot (a trajectory that never
+/// changes direction), or one segment of one that does: perhaps backwards (its points then in the
+/// frame of travel, the body turned by pi against it) and perhaps not starting where the robot is
+/// (no leave to start inside the footprint padding).
+struct Stretch {
+  bool reverse = false;
+  bool from_robot = true;
+  [[nodiscard]] Pose2 body(const TrajectoryPoint& p) const {
+    return {p.x, p.y, reverse ? normalizeAngle(p.yaw + std::numbers::pi) : p.yaw};
+  }
+  [[nodiscard]] double cap(const RobotModel& robot, double kappa) const {
+    return reverse ? robot.reverseSpeedCap(kappa) : robot.curvatureSpeedCap(kappa);
+  }
+  [[nodiscard]] double factor(const RobotModel& robot) const { return reverse ? robot.reverse.cost_factor : 1.0; }
+};
+
+/// Blocked-pose checks along a stretch, in order: from the robot the leading poses may be inside
+/// the footprint padding (MarginExit); elsewhere the padded footprint counts from the first pose.
+class StretchChecker {
+ public:
+  StretchChecker(const CollisionChecker& checker, const Stretch& stretch) : checker_(checker), stretch_(stretch) {
+    if (stretch.from_robot) margin_.emplace(checker);
+  }
+  [[nodiscard]] bool blocked(const TrajectoryPoint& p) {
+    const Pose2 pose = stretch_.body(p);
+    return margin_ ? margin_->blocked(pose) : checker_.inCollision(pose);
+  }
+
+ private:
+  const CollisionChecker& checker_;
+  Stretch stretch_;
+  std::optional<MarginExit> margin_;
+};
+
 /// Samples of `path` every `step` metres, the largest step up to h that divides its length.
 struct Samples {
   std::vector<TrajectoryPoint> points;
@@ -52,12 +87,12 @@ Samples sampleEvery(const Trajectory& path, double h) {
 /// Indices of the first and last blocked samples, checked from the robot (MarginExit); first is
 /// samples.size() when none is.
 std::pair<std::size_t, std::size_t> collidingSpan(const std::vector<TrajectoryPoint>& samples,
-                                                  const CollisionChecker& checker) {
+                                                  const CollisionChecker& checker, const Stretch& stretch) {
   std::size_t first = samples.size();
   std::size_t last = 0;
-  MarginExit margin(checker);
+  StretchChecker margin(checker, stretch);
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    if (margin.blocked(samples[i].pose())) {
+    if (margin.blocked(samples[i])) {
       first = std::min(first, i);
       last = i;
     }
@@ -77,7 +112,7 @@ struct Reference {
 /// Samples the reference every ~h metres; stations every `station_spacing` over the window from
 /// `approach` metres before its first colliding sample to `rejoin` metres past its last one (the
 /// whole reference when none collides).
-Reference sampleReference(const Trajectory& reference, const CollisionChecker& checker,
+Reference sampleReference(const Trajectory& reference, const CollisionChecker& checker, const Stretch& stretch,
                           double station_spacing, double approach, double rejoin, double h) {
   Reference ref;
   Samples sampled = sampleEvery(reference, h);
@@ -85,7 +120,7 @@ Reference sampleReference(const Trajectory& reference, const CollisionChecker& c
   const std::size_t n = ref.samples.size() - 1;
   const double step = sampled.step;
   ref.h = step;
-  const auto [first_collision, last_collision] = collidingSpan(ref.samples, checker);
+  const auto [first_collision, last_collision] = collidingSpan(ref.samples, checker, stretch);
   const bool collides = first_collision <= n;
   const auto samplesOver = [step](double metres) {
     return static_cast<std::size_t>(std::ceil(metres / step));
@@ -148,10 +183,11 @@ class QuinticConnector {
 
 class RepairGraph {
  public:
-  RepairGraph(const Reference& ref, const CollisionChecker& checker, const RepairOptions& o)
+  RepairGraph(const Reference& ref, const CollisionChecker& checker, const RepairOptions& o, const Stretch& stretch)
       : ref_(ref),
         checker_(checker),
         o_(o),
+        stretch_(stretch),
         offsets_(static_cast<int>(std::lround(o.lateral_range / o.lateral_step))) {}
 
   [[nodiscard]] int lateralCount() const { return 2 * offsets_ + 1; }
@@ -227,7 +263,8 @@ class RepairGraph {
     // From the robot's projection (the reference's first sample) the path may start inside the
     // padding.
     std::optional<MarginExit> margin;
-    if (ia == 0) margin.emplace(checker_);
+    if (ia == 0 && stretch_.from_robot) margin.emplace(checker_);
+    const double factor = stretch_.factor(robot);
     for (std::size_t i = ia; i <= ib; ++i) {
       const auto& r = ref_.samples[i];
       const double t = static_cast<double>(i - ia) / static_cast<double>(ib - ia);
@@ -243,14 +280,14 @@ class RepairGraph {
         p.kappa = normalizeAngle(p.yaw - prev_yaw) / ds;
         if (i > ia + 1 && std::abs(p.kappa) > robot.maxCurvature() * 1.05)
           return std::numeric_limits<double>::infinity();
-        const Pose2 pose{p.x, p.y, p.yaw};
+        const Pose2 pose = stretch_.body(p);
         if (margin ? margin->blocked(pose) : checker_.inCollision(pose))
           return std::numeric_limits<double>::infinity();
         const CellIndex c = map.worldToCell(p.x, p.y);
-        const double v = std::min(robot.curvatureSpeedCap(p.kappa),
-                                  robot.terrainSpeed(map.at(c.i, c.j), checker_.policy()));
+        const double v =
+            std::min(stretch_.cap(robot, p.kappa), robot.terrainSpeed(map.at(c.i, c.j), checker_.policy()));
         if (!(v > 0.0)) return std::numeric_limits<double>::infinity();
-        cost += ds / v + o_.deviation_weight * std::abs(d) * ds;
+        cost += factor * ds / v + o_.deviation_weight * std::abs(d) * ds;
         prev_yaw = p.yaw;
       } else {
         // The first heading follows the reference with the transition's slope (zero at the ends).
@@ -268,21 +305,20 @@ class RepairGraph {
   const Reference& ref_;
   const CollisionChecker& checker_;
   const RepairOptions& o_;
+  Stretch stretch_;
   int offsets_;
   mutable std::unordered_map<std::uint64_t, double> cache_;
 };
 
-}  // namespace
-
-RepairOutcome repairAlongReference(const Trajectory& reference, const CollisionChecker& checker,
-                                   const RepairOptions& options, const StopCondition& stop) {
+RepairOutcome repairStretch(const Trajectory& reference, const CollisionChecker& checker,
+                            const RepairOptions& options, const StopCondition& stop, const Stretch& stretch) {
   RepairOutcome out;
   if (reference.size() < 2 || reference.length() < 1e-6) return out;
   const Reference ref =
-      sampleReference(reference, checker, options.station_spacing, options.approach_distance,
+      sampleReference(reference, checker, stretch, options.station_spacing, options.approach_distance,
                       options.rejoin_distance, checker.map().resolution() * 0.5);
   if (ref.stations.size() < 2) return out;
-  RepairGraph graph(ref, checker, options);
+  RepairGraph graph(ref, checker, options, stretch);
   AraStar ara;
   out.search = ara.search(graph, graph.start(), options.search, stop);
   if (!out.search.found) return out;
@@ -307,14 +343,14 @@ RepairOutcome repairAlongReference(const Trajectory& reference, const CollisionC
   return out;
 }
 
-RepairOutcome rejoinFromDetour(const Trajectory& reference, const Trajectory& detour,
-                               const CollisionChecker& checker, const RepairOptions& options,
-                               const StopCondition& stop) {
+RepairOutcome rejoinStretch(const Trajectory& reference, const Trajectory& detour,
+                            const CollisionChecker& checker, const RepairOptions& options, const StopCondition& stop,
+                            const Stretch& stretch) {
   RepairOutcome out;
   if (reference.size() < 2 || detour.size() < 2 || !(options.detour_rejoin_distance > 0.0)) return out;
   const double h = checker.map().resolution() * 0.5;
   const Samples ref = sampleEvery(reference, h);
-  const auto [first_collision, last_collision] = collidingSpan(ref.points, checker);
+  const auto [first_collision, last_collision] = collidingSpan(ref.points, checker, stretch);
   if (first_collision >= ref.points.size()) return out;  // nothing to get round
   const RobotModel& robot = checker.robot();
   const double max_kappa = robot.maxCurvature();
@@ -411,7 +447,7 @@ RepairOutcome rejoinFromDetour(const Trajectory& reference, const Trajectory& de
     constexpr std::size_t kStride = 8;
     for (std::size_t offset = 0; offset < kStride && ok; ++offset) {
       for (std::size_t i = offset; i < connector.size() && ok; i += kStride)
-        ok = !checker.inCollision(connector[i].pose());
+        ok = !checker.inCollision(stretch.body(connector[i]));
     }
     if (!ok) continue;
     std::vector<TrajectoryPoint> pts;
@@ -428,6 +464,148 @@ RepairOutcome rejoinFromDetour(const Trajectory& reference, const Trajectory& de
     out.found = true;
     return out;
   }
+  return out;
+}
+
+
+/// A trajectory that changes direction, cut into its motion segments, each as a stretch driven
+/// forwards in its frame of travel, so the forward machinery above repairs one of them.
+struct SegmentedPath {
+  const Trajectory& path;
+  std::vector<Trajectory::Segment> segments;
+
+  explicit SegmentedPath(const Trajectory& p) : path(p), segments(p.segments()) {}
+  /// Segment k's points (s from 0) with their headings along the way the robot travels.
+  [[nodiscard]] Trajectory travelFrame(std::size_t k) const {
+    const auto& seg = segments[k];
+    Trajectory out(std::vector<TrajectoryPoint>(path.points.begin() + static_cast<std::ptrdiff_t>(seg.first),
+                                                path.points.begin() + static_cast<std::ptrdiff_t>(seg.last) + 1));
+    const double s0 = out.points.front().s;
+    for (auto& p : out.points) {
+      p.s -= s0;
+      p.t = 0.0;
+      p.v = 0.0;
+      p.direction = Direction::kForward;
+      if (seg.direction == Direction::kReverse) p.yaw = normalizeAngle(p.yaw + std::numbers::pi);
+    }
+    return out;
+  }
+  [[nodiscard]] Stretch stretch(std::size_t k) const {
+    return {segments[k].direction == Direction::kReverse, segments[k].first == 0};
+  }
+  /// The index of the one segment whose poses collide (drives only), or nullopt when none does,
+  /// several do, or a turn in place does (a window that holds a cusp or a turn is not repaired:
+  /// `cannot` says so).
+  [[nodiscard]] std::optional<std::size_t> collidingSegment(const CollisionChecker& checker, double h,
+                                                            std::string& cannot) const {
+    std::optional<std::size_t> found;
+    MarginExit margin(checker);
+    const double yaw_step = h / std::max(1e-3, checker.robot().circumscribedRadius());
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+      const Trajectory dense =
+          densifyTurns(Trajectory(std::vector<TrajectoryPoint>(
+                           path.points.begin() + static_cast<std::ptrdiff_t>(segments[k].first),
+                           path.points.begin() + static_cast<std::ptrdiff_t>(segments[k].last) + 1))
+                           .resampled(h),
+                       yaw_step);
+      bool hit = false;
+      for (const auto& p : dense.points) hit = margin.blocked(p.pose()) || hit;
+      if (!hit) continue;
+      if (segments[k].direction == Direction::kTurnInPlace) {
+        cannot = "a turn in place of the reference collides";
+        return std::nullopt;
+      }
+      if (found) {
+        cannot = "the reference collides on both sides of a cusp";
+        return std::nullopt;
+      }
+      found = k;
+    }
+    return found;
+  }
+};
+
+/// `repaired` (a travel-frame stretch that replaces segment k of `whole`), back in the body
+/// frame with k's direction, between the points of `whole` before and after segment k.
+Trajectory spliceSegment(const SegmentedPath& whole, std::size_t k, Trajectory repaired,
+                         std::size_t keep_after) {
+  const auto& seg = whole.segments[k];
+  std::vector<TrajectoryPoint> pts(whole.path.points.begin(),
+                                   whole.path.points.begin() + static_cast<std::ptrdiff_t>(seg.first));
+  for (auto& p : repaired.points) {
+    if (seg.direction == Direction::kReverse) p.yaw = normalizeAngle(p.yaw + std::numbers::pi);
+    p.direction = seg.direction;
+  }
+  if (!pts.empty()) repaired.points.front().direction = pts.back().direction;
+  pts.insert(pts.end(), repaired.points.begin(), repaired.points.end());
+  pts.insert(pts.end(), whole.path.points.begin() + static_cast<std::ptrdiff_t>(keep_after),
+             whole.path.points.end());
+  if (seg.first == 0 && !pts.empty()) pts.front().direction = seg.direction;
+  for (auto& p : pts) p.v = p.t = p.omega = 0.0;
+  Trajectory out(std::move(pts));
+  out.recomputeArcLength();
+  out.recomputeCurvature();
+  return out;
+}
+
+}  // namespace
+
+RepairOutcome repairAlongReference(const Trajectory& reference, const CollisionChecker& checker,
+                                   const RepairOptions& options, const StopCondition& stop) {
+  if (reference.forwardOnly()) return repairStretch(reference, checker, options, stop, Stretch{});
+  // A reference that changes direction: only the one drive segment that collides is repaired.
+  const SegmentedPath whole(reference);
+  RepairOutcome out;
+  const auto k = whole.collidingSegment(checker, checker.map().resolution() * 0.5, out.cannot);
+  if (!k) return out;
+  RepairOutcome part = repairStretch(whole.travelFrame(*k), checker, options, stop, whole.stretch(*k));
+  if (!part.found) return part;
+  part.path = spliceSegment(whole, *k, std::move(part.path), whole.segments[*k].last + 1);
+  return part;
+}
+
+RepairOutcome rejoinFromDetour(const Trajectory& reference, const Trajectory& detour,
+                               const CollisionChecker& checker, const RepairOptions& options,
+                               const StopCondition& stop) {
+  if (reference.forwardOnly() && detour.forwardOnly())
+    return rejoinStretch(reference, detour, checker, options, stop, Stretch{});
+  // The collision lies in one drive segment of the reference; the detour joins it from one of its
+  // own segments driven the same way, the detour kept point for point up to there and the
+  // reference after the join.
+  RepairOutcome out;
+  const SegmentedPath ref(reference);
+  const auto k = ref.collidingSegment(checker, checker.map().resolution() * 0.5, out.cannot);
+  if (!k) return out;
+  const Direction way = ref.segments[*k].direction;
+  const SegmentedPath det(detour);
+  const Trajectory ref_part = ref.travelFrame(*k);
+  for (std::size_t d = 0; d < det.segments.size(); ++d) {
+    if (det.segments[d].direction != way) continue;
+    Stretch stretch = ref.stretch(*k);
+    stretch.from_robot = stretch.from_robot && det.segments[d].first == 0;
+    RepairOutcome joined = rejoinStretch(ref_part, det.travelFrame(d), checker, options, stop, stretch);
+    if (!joined.found) continue;
+    // The detour's points before segment d, the join (in segment d's way), the reference after k.
+    std::vector<TrajectoryPoint> pts(detour.points.begin(),
+                                     detour.points.begin() + static_cast<std::ptrdiff_t>(det.segments[d].first));
+    for (auto& p : joined.path.points) {
+      if (way == Direction::kReverse) p.yaw = normalizeAngle(p.yaw + std::numbers::pi);
+      p.direction = way;
+    }
+    if (!pts.empty()) joined.path.points.front().direction = pts.back().direction;
+    pts.insert(pts.end(), joined.path.points.begin(), joined.path.points.end());
+    pts.insert(pts.end(), reference.points.begin() + static_cast<std::ptrdiff_t>(ref.segments[*k].last) + 1,
+               reference.points.end());
+    if (!pts.empty() && det.segments[d].first == 0) pts.front().direction = way;
+    for (auto& p : pts) p.v = p.t = p.omega = 0.0;
+    out.path = Trajectory(std::move(pts));
+    out.path.recomputeArcLength();
+    out.path.recomputeCurvature();
+    out.found = true;
+    out.search = std::move(joined.search);
+    return out;
+  }
+  out.cannot = "no segment of the detour drives the way the colliding stretch does and joins it";
   return out;
 }
 

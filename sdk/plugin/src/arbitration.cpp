@@ -54,8 +54,8 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
 
   // 1. t_now.
   auto t0 = SteadyClock::now();
-  if (auto st =
-          search.plan({input.map, input.state, input.goal, input.record_search_sets}, stop, result.plan);
+  if (auto st = search.plan({input.map, input.state, input.goal, input.record_search_sets, input.motions}, stop,
+                            result.plan);
       !st.ok()) {
     return st;
   }
@@ -80,10 +80,10 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
     // re-time on the new map from the robot's speed.
     t0 = SteadyClock::now();
     const Trajectory& prev = *previous_;
-    const auto proj = prev.project(input.state.pose.position(), progress_segment_);
+    const auto proj = prev.project(input.state.pose, progress_segment_);
     progress_segment_ = proj.segment;
     d.distance_to_prev = proj.distance;
-    const Trajectory trimmed = prev.trimmedFrom(proj.s);
+    const Trajectory trimmed = prev.trimmedAt(proj);
     PathEvaluation updated;
     if (trimmed.size() >= 2) {
       if (auto st = search.evaluate({input.map, trimmed, input.state.speed}, updated); !st.ok()) return st;
@@ -92,7 +92,7 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
     }
     d.update_ms = msSince(t0);
     d.prev_collided = !updated.collision_free;
-    if (updated.collision_free) d.cost_prev_updated = updated.duration;
+    if (updated.collision_free) d.cost_prev_updated = updated.cost;
     if (options.adaptive.enabled) {
       d.alpha = options.adaptive.alpha_open -
                 (options.adaptive.alpha_open - options.adaptive.alpha_clutter) *
@@ -115,6 +115,7 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
       }
       const Status st = search.repair(request, stop, repaired);
       d.repair_ms += msSince(tr);
+      if (st.ok() && !repaired.found) d.repair_note = repaired.cannot;
       if (!st.ok() || !repaired.found) return std::nullopt;  // UNIMPLEMENTED falls back to t_now
       d.cost_prev_repaired = repaired.cost;
       return repaired;

@@ -74,6 +74,17 @@ bool readDouble(const YAML::Node& node, const std::string& path, double& out,
   return true;
 }
 
+bool readBool(const YAML::Node& node, const std::string& path, bool& out, std::vector<std::string>& errors) {
+  if (!node) return false;
+  bool b = false;
+  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, b)) {
+    errors.push_back(path + ": must be true or false");
+    return false;
+  }
+  out = b;
+  return true;
+}
+
 std::map<std::string, PluginDeclaration> parsePlugins(const YAML::Node& node, const std::string& section,
                                                       std::vector<std::string>& errors) {
   std::map<std::string, PluginDeclaration> out;
@@ -123,7 +134,8 @@ RobotModel parseRobot(const YAML::Node& node, const std::string& path, std::vect
   }
   checkKeys(node,
             {"footprint", "max_speed", "max_accel", "max_decel", "max_lateral_accel", "min_turning_radius",
-             "max_yaw_rate", "min_terrain_speed", "footprint_padding"},
+             "max_yaw_rate", "min_terrain_speed", "footprint_padding", "turn_in_place", "max_yaw_accel",
+             "reverse"},
             path, errors);
   if (const auto fp = node["footprint"]) {
     std::vector<Vec2> points;
@@ -151,6 +163,18 @@ RobotModel parseRobot(const YAML::Node& node, const std::string& path, std::vect
   readDouble(node["min_turning_radius"], path + ".min_turning_radius", robot.min_turning_radius, errors);
   readDouble(node["max_yaw_rate"], path + ".max_yaw_rate", robot.max_yaw_rate, errors);
   readDouble(node["min_terrain_speed"], path + ".min_terrain_speed", robot.min_terrain_speed, errors);
+  readBool(node["turn_in_place"], path + ".turn_in_place", robot.turn_in_place, errors);
+  readDouble(node["max_yaw_accel"], path + ".max_yaw_accel", robot.max_yaw_accel, errors);
+  if (const auto reverse = node["reverse"]) {
+    if (!reverse.IsMap()) {
+      errors.push_back(path + ".reverse: must be a mapping {enabled, max_speed, cost_factor}");
+    } else {
+      checkKeys(reverse, {"enabled", "max_speed", "cost_factor"}, path + ".reverse", errors);
+      readBool(reverse["enabled"], path + ".reverse.enabled", robot.reverse.enabled, errors);
+      readDouble(reverse["max_speed"], path + ".reverse.max_speed", robot.reverse.max_speed, errors);
+      readDouble(reverse["cost_factor"], path + ".reverse.cost_factor", robot.reverse.cost_factor, errors);
+    }
+  }
   double padding = 0.0;
   readDouble(node["footprint_padding"], path + ".footprint_padding", padding, errors);
   if (!(padding >= 0.0 && padding <= 1.0)) {

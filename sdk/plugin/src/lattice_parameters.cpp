@@ -38,6 +38,22 @@ std::vector<ParameterDescription> latticeParameterDescriptions() {
        1.0,
        2.0,
        {}},
+      {"turn_in_place_max_bins",
+       T::kInt,
+       std::int64_t{8},
+       "turns in place (when the robot model allows them) to the headings up to this many bins either way "
+       "(8: all 16)",
+       1.0,
+       8.0,
+       {}},
+      {"reverse_max_length",
+       T::kDouble,
+       5.0,
+       "reverse motions (when the robot model allows them): the reverse versions of the forward primitives up "
+       "to this length (m)",
+       0.0,
+       50.0,
+       {}},
       {"eps_initial", T::kDouble, 3.0, "ARA*'s first heuristic inflation", 1.0, 100.0, {}},
       {"eps_step", T::kDouble, 0.5, "how much ARA* lowers eps after each solution", 0.01, 100.0, {}},
       {"eps_final", T::kDouble, 1.0, "ARA* stops after the solution at this eps", 1.0, 100.0, {}},
@@ -103,13 +119,17 @@ std::vector<ParameterDescription> latticeParameterDescriptions() {
   };
 }
 
-LatticeSettings parseLatticeSettings(const ResolvedParameters& v, double min_turning_radius) {
+LatticeSettings parseLatticeSettings(const ResolvedParameters& v, const RobotModel& robot) {
   LatticeSettings s;
   s.controls.lattice_spacing = v.getDouble("lattice_spacing");
   s.controls.max_length = v.getDouble("max_primitive_length");
   s.controls.max_heading_change = static_cast<int>(v.getInt("max_heading_change"));
   s.controls.pruning_factor = v.getDouble("pruning_factor");
-  s.controls.min_turning_radius = min_turning_radius;
+  s.controls.min_turning_radius = robot.min_turning_radius;
+  s.controls.reverse = robot.reverse.enabled;
+  s.controls.reverse_max_length = v.getDouble("reverse_max_length");
+  s.controls.turn_in_place = robot.turn_in_place;
+  s.controls.turn_max_bins = static_cast<int>(v.getInt("turn_in_place_max_bins"));
   if (auto problem = s.controls.validate(); !problem.empty()) throw Error(problem);
   s.search.eps_initial = v.getDouble("eps_initial");
   s.search.eps_step = v.getDouble("eps_step");

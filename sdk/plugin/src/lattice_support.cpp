@@ -87,20 +87,23 @@ Status repairOnLattice(const RepairRequest& request, const CollisionChecker& che
   auto offer = [&](RepairOutcome& outcome, bool via_detour) {
     if (!outcome.found) return;
     PathEvaluation eval = evaluatePath(outcome.path, request.start_speed, checker);
-    if (!eval.collision_free || (result.found && !(eval.duration < result.cost))) return;
+    if (!eval.collision_free || (result.found && !(eval.cost < result.cost))) return;
     result.found = true;
     result.trajectory = std::move(eval.trajectory);
-    result.cost = eval.duration;
+    result.cost = eval.cost;
     result.via_detour = via_detour;
   };
   RepairOutcome lattice = repairAlongReference(request.reference, checker, request.options, stop);
   recordSearch(lattice.search, 0.0, result);
   offer(lattice, false);
+  std::string cannot = lattice.cannot;
   if (!request.detour.empty() && (!result.found || result.cost > request.detour_when_slower_than)) {
     RepairOutcome joined =
         rejoinFromDetour(request.reference, request.detour, checker, request.options, stop);
     offer(joined, true);
+    if (!joined.cannot.empty()) cannot += (cannot.empty() ? "" : "; ") + joined.cannot;
   }
+  if (!result.found) result.cannot = std::move(cannot);
   result.planning_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
   return Status::success();
 }
@@ -125,7 +128,7 @@ Status acceptSearchPath(const Trajectory& path, double start_speed, const Collis
   }
   result.found = true;
   result.trajectory = std::move(eval.trajectory);
-  result.cost = eval.duration;
+  result.cost = eval.cost;
   return Status::success();
 }
 

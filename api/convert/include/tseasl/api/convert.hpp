@@ -4,6 +4,7 @@
 // tseasl::api::WireError naming the field at fault (e.g. "map.info.resolution").
 
 #include "tseasl/core/costmap.hpp"
+#include "tseasl/core/lattice.hpp"
 #include "tseasl/core/robot_model.hpp"
 #include "tseasl/core/trajectory.hpp"
 #include "tseasl/v1/planning.pb.h"
@@ -47,6 +48,7 @@ void toMessage(const GridInfo& info, v1::GridInfo& out);
 void toMessage(const CostMap& map, v1::CostMap& out);
 void toMessage(const MapPatch& patch, v1::MapPatch& out);
 void toMessage(const Trajectory& trajectory, v1::Trajectory& out);
+void toMessage(const MotionFilter& motions, v1::MotionCapabilities& out);
 
 // Message -> core, validated. `field` is the name the message has in its request.
 [[nodiscard]] Pose2 fromMessage(const v1::Pose2& msg, const std::string& field);
@@ -57,6 +59,7 @@ void toMessage(const Trajectory& trajectory, v1::Trajectory& out);
 /// Checks the patch against the map it will be written into.
 [[nodiscard]] MapPatch fromMessage(const v1::MapPatch& msg, const std::string& field, const GridInfo& map);
 [[nodiscard]] Trajectory fromMessage(const v1::Trajectory& msg);
+[[nodiscard]] MotionFilter fromMessage(const v1::MotionCapabilities& msg);
 
 /// "INVALID_ARGUMENT", "NOT_FOUND", ...: the name of a gRPC status code (logs, metrics, messages).
 [[nodiscard]] const char* codeName(grpc::StatusCode code);

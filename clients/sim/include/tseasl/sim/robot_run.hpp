@@ -27,8 +27,11 @@ struct RunOptions {
   double off_track_limit_m = 2.0;    ///< farther than this from its trajectory: an intervention
   double near_miss_m = 0.3;          ///< closer than this to a true obstacle: a near miss
   int give_up_after_no_path = 15;    ///< consecutive cycles without a path before giving up
-  /// When the server finds no path and the robot stands still, turn in place or back up before
-  /// the next cycle (the recoveries of Nav2's behaviour tree; the lattices move forward only).
+  /// The motions the simulated Warthog follows, declared in its hello: planned turns in place and
+  /// reverse stretches. {false, false} makes it an older, forward-only robot.
+  MotionFilter motions{true, true};
+  /// A last resort: when the server finds no path and the robot stands still, turn in place or
+  /// back up before the next cycle (the recoveries of Nav2's behaviour tree), without guidance.
   bool recovery = true;
   double recovery_yaw_rate = 1.0;       ///< rad/s while turning in place
   double recovery_back_up_m = 1.0;      ///< how far it backs up when no turn is clear
@@ -67,6 +70,10 @@ struct CycleRecord {
   int near_misses = 0;    ///< so far in the run
   std::string recovery;   ///< what the robot did for want of a path: "turn", "back_up" or ""
   int recoveries = 0;     ///< so far in the run
+  /// The planned manoeuvres in the guidance it follows this cycle: metres in reverse and turns in
+  /// place (0 when it drives forward only).
+  double planned_reverse_m = 0.0;
+  int planned_turns = 0;
   std::string error;      ///< a failed cycle's status
   // Measured by the sim, alike for every profile, when the robot had guidance and gets new
   // guidance (-1 otherwise):
@@ -84,7 +91,10 @@ struct RunSummary {
   int collisions = 0;
   int off_track = 0;
   int near_misses = 0;
-  int recoveries = 0;
+  int recoveries = 0;  ///< last-resort manoeuvres without guidance
+  /// Manoeuvres the robot drove as planned: metres in reverse and turns in place (started).
+  double reverse_driven_m = 0.0;
+  int turns_driven = 0;
   double distance_m = 0.0;
   double time_s = 0.0;
   std::vector<CycleRecord> records;

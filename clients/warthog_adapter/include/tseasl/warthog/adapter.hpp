@@ -40,6 +40,9 @@ struct AdapterConfig {
   double reconnect_initial_s = 0.5;
   double reconnect_max_s = 8.0;
   bool track = false;  ///< publish cmd_vel from pure pursuit on the selected trajectory
+  /// What the robot's local planner (or, tracking, the adapter) follows, declared in the hello:
+  /// a Warthog reverses and turns in place; set them false for a local planner that cannot.
+  MotionFilter motions{true, true};
   RobotModel robot = RobotModel::warthog();
 };
 

@@ -34,8 +34,11 @@ struct GoalData {  ///< geometry_msgs/PoseStamped
   std::string frame;
   double x = 0.0, y = 0.0, yaw = 0.0;
 };
+/// One trajectory point for ROS: the body's heading `yaw` (so a Path's orientations stay the
+/// robot's even in reverse), the speed `v` signed (negative reversing) and the yaw rate `omega`
+/// (a turn in place: v = 0, omega != 0).
 struct PathPoint {
-  double x = 0.0, y = 0.0, yaw = 0.0, kappa = 0.0, v = 0.0, t = 0.0;
+  double x = 0.0, y = 0.0, yaw = 0.0, kappa = 0.0, v = 0.0, t = 0.0, omega = 0.0;
 };
 
 struct RosTopics {

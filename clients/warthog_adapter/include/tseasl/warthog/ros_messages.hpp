@@ -89,8 +89,8 @@ inline trajectory_msgs::MultiDOFJointTrajectory toMultiDof(const std::vector<Pat
     tf.rotation = quaternionOf(p.yaw);
     q.transforms.push_back(tf);
     geometry_msgs::Twist tw;
-    tw.linear.x = p.v;
-    tw.angular.z = p.v * p.kappa;
+    tw.linear.x = p.v;       // signed: negative in reverse
+    tw.angular.z = p.omega;  // also the rate of a turn in place, where v = 0
     q.velocities.push_back(tw);
     q.time_from_start = ros::Duration(p.t);
     out.points.push_back(q);

@@ -41,6 +41,13 @@ struct CycleOptions {
   bool record_search_sets = false;
 };
 
+/// What a session tells the server about the robot in its hello.
+struct SessionOptions {
+  /// The skid-steer motions the robot's local planner can follow: with both false (the default,
+  /// as for every client that predates them) its plans only drive forward.
+  MotionFilter motions{false, false};
+};
+
 struct CycleOutcome {
   CallStatus status;
   v1::CycleResult result;  ///< when status.ok()
@@ -93,7 +100,8 @@ class Session {
 
  private:
   friend class Client;
-  Session(std::shared_ptr<v1::Planner::Stub> stub, std::string robot_id, std::string profile);
+  Session(std::shared_ptr<v1::Planner::Stub> stub, std::string robot_id, std::string profile,
+          SessionOptions options);
   CallStatus open(std::chrono::milliseconds timeout);
   void readLoop();
   CallStatus write(v1::ClientMessage& message, bool more_follow = false);
@@ -106,6 +114,7 @@ class Session {
   std::shared_ptr<v1::Planner::Stub> stub_;
   std::string robot_id_;
   std::string profile_;
+  SessionOptions options_;
   v1::HelloAck ack_;
 
   std::mutex write_mutex_;  // one writer at a time; also guards the stream's replacement
@@ -134,11 +143,11 @@ class Client {
 
   /// Opens a Navigate session; throws ClientError with the server's status when refused.
   [[nodiscard]] std::unique_ptr<Session> navigate(
-      const std::string& robot_id, const std::string& profile = "default",
+      const std::string& robot_id, const std::string& profile = "default", const SessionOptions& options = {},
       std::chrono::milliseconds timeout = std::chrono::seconds(10));
   /// The same, returning the status instead of throwing.
   CallStatus tryNavigate(const std::string& robot_id, const std::string& profile,
-                         std::unique_ptr<Session>& session,
+                         std::unique_ptr<Session>& session, const SessionOptions& options = {},
                          std::chrono::milliseconds timeout = std::chrono::seconds(10));
 
   CallStatus plan(const v1::PlanRequest& request, v1::PlanResponse& response,

@@ -91,19 +91,38 @@ double applyVelocityProfile(Trajectory& traj, const std::vector<double>& caps, d
                             double accel, double decel);
 
 struct PathEvaluation {
-  Trajectory trajectory;  ///< the input geometry with speeds and times
+  Trajectory trajectory;  ///< the input geometry with speeds, yaw rates and times
   double duration = 0.0;  ///< seconds; +inf if impassable
+  /// The comparison cost (s): the duration with reverse time weighted by the robot's
+  /// reverse.cost_factor (equal to the duration for a path without reverse).
+  double cost = 0.0;
   bool collision_free = true;
   int first_collision = -1;  ///< index of the first colliding sample, -1 if none
 };
 
-/// Speed cap per point: curvature (max speed, lateral acceleration) and terrain under the point.
+/// Speed cap per point: curvature (max speed, lateral acceleration, reverse.max_speed for points
+/// reached in reverse) and terrain under the point; 0 in a turn in place.
 [[nodiscard]] std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& checker);
 
-/// Evaluates a geometric path on the checker's map from the robot's current speed to rest at the
-/// end: speed caps, velocity profile, duration, first colliding sample. Samples denser than
-/// `max_sample_step` are kept as they are; sparser paths are resampled first.
+/// Times a trajectory with its speed caps: each motion segment from rest to rest (the first from
+/// `start_speed` when the robot already moves the segment's way: positive forward, negative in
+/// reverse), every segment that drives by the forward-backward profile, every turn in place by the
+/// yaw-rate profile of RobotModel::turnInPlaceAt. Writes v (signed), omega and t; returns the
+/// duration (+inf when a cap of zero makes a stretch impassable) and, in `cost`, the duration with
+/// reverse time weighted by reverse.cost_factor.
+double timeTrajectory(Trajectory& traj, const std::vector<double>& caps, double start_speed,
+                      const RobotModel& robot, double* cost = nullptr);
+
+/// Evaluates a geometric path on the checker's map from the robot's current (signed) speed to
+/// rest at the end: speed caps, velocity profile, duration, cost, first colliding sample. Samples
+/// denser than `max_sample_step` are kept as they are; sparser paths are resampled first, and turns
+/// in place are checked at headings no farther apart than moves the footprint's farthest point by
+/// `max_sample_step` (its sweep).
 [[nodiscard]] PathEvaluation evaluatePath(const Trajectory& path, double start_speed,
                                           const CollisionChecker& checker, double max_sample_step = 0.1);
+
+/// The path with its turns in place sampled at headings at most `max_yaw_step` rad apart (other
+/// points as they are).
+[[nodiscard]] Trajectory densifyTurns(const Trajectory& path, double max_yaw_step);
 
 }  // namespace tseasl

@@ -6,6 +6,7 @@
 
 #include "tseasl/core/robot_model.hpp"
 #include "tseasl/core/spiral.hpp"
+#include "tseasl/core/trajectory.hpp"
 #include "tseasl/core/types.hpp"
 
 #include <array>
@@ -37,19 +38,29 @@ struct ControlSetOptions {
   /// A primitive is dropped when shorter kept ones reproduce its start and end within this
   /// factor of its length (Pivtoraiko and Kelly).
   double pruning_factor = 1.05;
+  /// Skid-steer motions, added after the forward set is pruned (so that set is the same with or
+  /// without them): the reverse version of every forward primitive up to `reverse_max_length`
+  /// metres, and turns in place to the headings up to `turn_max_bins` bins either way.
+  bool reverse = false;
+  double reverse_max_length = 5.0;  ///< m
+  bool turn_in_place = false;
+  int turn_max_bins = 8;
   /// Returns "" if usable, otherwise what is wrong (names the field).
   [[nodiscard]] std::string validate() const;
 };
 
 /// One motion of the control set, from lattice state (0, 0, start_heading) to
-/// (dx, dy, end_heading) in lattice units.
+/// (dx, dy, end_heading) in lattice units: forward, in reverse (the forward primitive of the
+/// opposite heading driven backwards, the body turned by pi), or a turn in place (dx = dy = 0).
 struct Primitive {
   int start_heading = 0;
   int end_heading = 0;
   int dx = 0;
   int dy = 0;
-  double length = 0.0;  ///< arc length (m)
+  double length = 0.0;  ///< arc length (m); 0 for a turn in place
   double max_abs_curvature = 0.0;
+  Direction direction = Direction::kForward;
+  double turn = 0.0;  ///< a turn in place: the signed angle turned (rad)
   // Geometry: the canonical spiral (from heading `canonical_yaw`), then a mirror about y = x
   // (when `mirror`), then `quarter_turns` rotations by 90 degrees.
   CubicSpiral spiral;
@@ -62,7 +73,8 @@ struct Primitive {
     double kappa;
     double s;
   };
-  /// count + 1 samples evenly spaced in arc length; the last lands exactly on the end state.
+  /// count + 1 samples evenly spaced in arc length (in heading for a turn in place); the last
+  /// lands exactly on the end state.
   [[nodiscard]] std::vector<Sample> sample(int count, double lattice_spacing) const;
 };
 
@@ -77,8 +89,22 @@ class ControlSet {
   [[nodiscard]] const ControlSetOptions& options() const { return options_; }
 
  private:
+  /// Appends the reverse primitives and the turns in place the options ask for (after the
+  /// forward ones of every heading, in that order).
+  void addSkidSteerMotions();
+
   ControlSetOptions options_;
   std::array<std::vector<Primitive>, kNumHeadings> by_heading_;
+};
+
+/// Which motions a search may use: the control set's, narrowed per request (a client that
+/// cannot follow reverse motion or turns in place).
+struct MotionFilter {
+  bool reverse = true;
+  bool turn_in_place = true;
+  [[nodiscard]] bool allows(Direction d) const {
+    return d == Direction::kForward || (d == Direction::kReverse ? reverse : turn_in_place);
+  }
 };
 
 /// A primitive as a motion on a grid of a given resolution, relative to the start cell.
@@ -95,8 +121,14 @@ struct Motion {
   int end_di = 0;  ///< end offset in cells
   int end_dj = 0;
   double length = 0.0;
-  /// Sum of ds / curvature_cap over the samples: the duration on free ground at the caps, a lower
-  /// bound of LatticeMapData::motionCost on any map (terrain only lowers a cap).
+  Direction direction = Direction::kForward;
+  /// Reverse motions: the cost of their time (reverse.cost_factor); 1 otherwise.
+  float cost_factor = 1.0F;
+  /// A turn in place: its duration (s), the whole of its cost; 0 otherwise.
+  float turn_duration = 0.0F;
+  /// turn_duration + cost_factor x the sum of ds / curvature_cap over the samples: the cost on free
+  /// ground at the caps, a lower bound of LatticeMapData::motionCost on any map (terrain only
+  /// lowers a cap).
   float free_cost = 0.0F;
   std::vector<Sample> samples;                         ///< samples 1..n (the start sample is the start cell)
   std::vector<Primitive::Sample> poses;                ///< samples 0..n, relative to the start cell centre
@@ -105,10 +137,18 @@ struct Motion {
 };
 
 /// Builds a Motion from poses relative to the start cell's centre (the first pose is the start):
-/// centre-line samples, swath (cells swept minus those of the first pose's footprint), bounds.
-/// The lattice end offset and the end heading are left for the caller.
+/// centre-line samples, swath (cells swept minus those of the first pose's footprint), bounds,
+/// the speed caps of its direction (reverse.max_speed backwards), its cost factor, and for a turn
+/// in place its duration (the poses then all at the start's position, at headings close enough
+/// for the swath to cover the sweep). The lattice end offset and the end heading are left for the
+/// caller.
 [[nodiscard]] Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const RobotModel& robot,
-                                double resolution);
+                                double resolution, Direction direction = Direction::kForward);
+
+/// How many samples a primitive gets at a map resolution: one every half cell along its length;
+/// for a turn in place, headings close enough that the footprint's farthest point moves at most a
+/// quarter cell between them.
+[[nodiscard]] int sampleCount(const Primitive& primitive, const RobotModel& robot, double resolution);
 
 class MotionTable {
  public:

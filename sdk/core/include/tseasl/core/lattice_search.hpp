@@ -120,13 +120,13 @@ struct GoalRegion {
 };
 
 /// The plain lattice as a graph for AraStar: states (x, y, heading), successors by the motion
-/// table, edge cost = motionCost, heuristic from a TimeHeuristic, goal states those in the goal
-/// region.
+/// table (those the filter allows), edge cost = motionCost, heuristic from a TimeHeuristic, goal
+/// states those in the goal region.
 class PlainLatticeGraph {
  public:
   PlainLatticeGraph(const LatticeFrame& frame, const LatticeMapData& data, const MotionTable& motions,
-                    TimeHeuristic& heuristic, const GoalRegion& goal)
-      : frame_(frame), data_(data), motions_(motions), heuristic_(heuristic), goal_(goal) {}
+                    TimeHeuristic& heuristic, const GoalRegion& goal, MotionFilter filter = {})
+      : frame_(frame), data_(data), motions_(motions), heuristic_(heuristic), goal_(goal), filter_(filter) {}
 
   [[nodiscard]] std::size_t numStates() const { return frame_.numStates(); }
   double heuristic(std::uint32_t s) {
@@ -145,6 +145,7 @@ class PlainLatticeGraph {
     const CellIndex c = frame_.cell(s);
     const auto& motions = motions_.forHeading(k);
     for (const Motion& mo : motions) {
+      if (!filter_.allows(mo.direction)) continue;
       const int nx = lx + mo.dx;
       const int ny = ly + mo.dy;
       if (!frame_.contains(nx, ny)) continue;
@@ -164,6 +165,7 @@ class PlainLatticeGraph {
   const MotionTable& motions_;
   TimeHeuristic& heuristic_;
   GoalRegion goal_;
+  MotionFilter filter_;
 };
 
 /// 8-connected grid paths are up to 1.0824 x longer than straight lines (at 22.5 degrees):

@@ -37,6 +37,7 @@ class MapCanvas {
   MapCanvas& operator=(const MapCanvas&) = delete;
 
   void drawPoints(const std::vector<Vec2>& points, Rgb color, int radius_px = 1);
+  /// Forward stretches solid, reverse stretches dashed, a ring where the robot turns in place.
   void drawTrajectory(const Trajectory& traj, Rgb color, int thickness_px = 2);
   void drawPolygon(const std::vector<Vec2>& polygon, Rgb color, int thickness_px = 1);
   void drawCircle(const Vec2& centre, double radius_m, Rgb color, int thickness_px = 1);

@@ -32,6 +32,18 @@ struct RobotModel {
   /// cost 0 to this value. Inscribed cells (253) get this value too.
   double min_terrain_speed = 0.25;  ///< m/s
 
+  // Skid-steer motions. Every change of direction (forward to reverse and back, into and out of a
+  // turn in place) stops the robot.
+  /// Whether the robot may turn in place (about its origin), from rest to rest under max_yaw_rate
+  /// and max_yaw_accel.
+  bool turn_in_place = true;
+  double max_yaw_accel = 1.0;  ///< rad/s^2, for turns in place
+  struct Reverse {
+    bool enabled = true;       ///< whether the robot may drive backwards
+    double max_speed = 1.0;    ///< m/s, at most max_speed
+    double cost_factor = 2.0;  ///< reverse time counts this many times in the cost; >= 1
+  } reverse;
+
   /// A Clearpath Warthog planned with conservative off-road limits.
   static RobotModel warthog();
 
@@ -54,6 +66,26 @@ struct RobotModel {
   [[nodiscard]] std::array<double, 256> terrainSpeedTable(const UnknownCellPolicy& policy) const;
   /// Highest speed allowed at curvature kappa by max_speed and the lateral acceleration limit.
   [[nodiscard]] double curvatureSpeedCap(double kappa) const;
+  /// The same for driving backwards: also at most reverse.max_speed.
+  [[nodiscard]] double reverseSpeedCap(double kappa) const {
+    return std::min(reverse.max_speed, curvatureSpeedCap(kappa));
+  }
+  /// Duration (s) of a turn in place by |angle| rad from rest to rest: max_yaw_accel up to
+  /// max_yaw_rate, then down again (a triangle when the rate is not reached).
+  [[nodiscard]] double turnInPlaceDuration(double angle) const;
+  /// Time (s) and yaw rate (rad/s, >= 0) at `turned` rad into such a turn of `total` rad.
+  struct TurnSample {
+    double t;
+    double omega;
+  };
+  [[nodiscard]] TurnSample turnInPlaceAt(double total, double turned) const;
+  /// The same robot without turns in place or reverse: the forward-only planner.
+  [[nodiscard]] RobotModel forwardOnly() const {
+    RobotModel m = *this;
+    m.turn_in_place = false;
+    m.reverse.enabled = false;
+    return m;
+  }
 };
 
 /// Cells covered by the footprint at pose (x, y, yaw), relative to the cell whose centre is the

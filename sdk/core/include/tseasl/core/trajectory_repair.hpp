@@ -42,12 +42,18 @@ struct RepairOptions {
 
 struct RepairOutcome {
   bool found = false;
-  Trajectory path;      ///< geometry (x, y, yaw, kappa, s); not timed
+  Trajectory path;      ///< geometry (x, y, yaw, kappa, s, direction); not timed
   SearchResult search;  ///< ARA*'s statistics
+  /// When not found for another reason than the search's: what the repair cannot do (empty
+  /// otherwise).
+  std::string cannot;
 };
 
 /// Repairs `reference` on the checker's map. The result starts at the reference's first point
-/// and ends at its last.
+/// and ends at its last. A reference that changes direction (cusps, turns in place) is repaired
+/// only within the one motion segment that collides, forwards or in reverse, the rest kept point
+/// for point; when the collision lies in a turn in place or in more than one segment it is not
+/// repaired (`cannot` says why).
 [[nodiscard]] RepairOutcome repairAlongReference(const Trajectory& reference, const CollisionChecker& checker,
                                                  const RepairOptions& options, const StopCondition& stop);
 
@@ -59,7 +65,9 @@ struct RepairOutcome {
 /// the first free one in the order of duration plus `deviation_weight` times the detour's offset
 /// from the reference (as the lattice's cost) is taken: the reference is rejoined as soon as it
 /// costs little, so only the part that needs it changes. Checks the stop condition's deadline
-/// and cancel flag, not its expansion cap. Not found when the reference does not collide.
+/// and cancel flag, not its expansion cap. Not found when the reference does not collide. With
+/// cusps: the reference's one colliding drive segment is joined from a segment of the detour that
+/// drives the same way (the detour kept up to there, the reference after that segment).
 [[nodiscard]] RepairOutcome rejoinFromDetour(const Trajectory& reference, const Trajectory& detour,
                                              const CollisionChecker& checker, const RepairOptions& options,
                                              const StopCondition& stop);

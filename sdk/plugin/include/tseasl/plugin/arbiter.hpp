@@ -33,6 +33,7 @@ struct CycleInput {
   std::uint64_t goal_id = 0;  ///< changes whenever the robot sends a new goal
   std::uint64_t cycle = 0;
   bool record_search_sets = false;
+  MotionFilter motions;  ///< the skid-steer motions the robot can follow (PlanRequest::motions)
 };
 
 struct Decision {
@@ -48,6 +49,9 @@ struct Decision {
   double plan_ms = 0.0;
   double update_ms = 0.0;
   double repair_ms = 0.0;
+  /// Why t_prev' could not be repaired when the repair could not try (a window that holds a cusp
+  /// or a turn in place); empty otherwise.
+  std::string repair_note;
 };
 
 struct CycleResult {

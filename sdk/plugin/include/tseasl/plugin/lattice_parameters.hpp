@@ -6,6 +6,7 @@
 #include "tseasl/core/costmap.hpp"
 #include "tseasl/core/lattice.hpp"
 #include "tseasl/core/lattice_search.hpp"
+#include "tseasl/core/robot_model.hpp"
 #include "tseasl/plugin/parameters.hpp"
 
 #include <chrono>
@@ -36,8 +37,8 @@ struct LatticeSettings {
 /// Descriptions of the shared lattice parameters.
 [[nodiscard]] std::vector<ParameterDescription> latticeParameterDescriptions();
 /// Parses validated values (ResolvedParameters over latticeParameterDescriptions() and any
-/// plugin-specific ones). The robot provides the turning radius. Error when inconsistent.
-[[nodiscard]] LatticeSettings parseLatticeSettings(const ResolvedParameters& values,
-                                                   double min_turning_radius);
+/// plugin-specific ones). The robot provides the turning radius and whether the control set
+/// holds reverse motions and turns in place. Error when inconsistent.
+[[nodiscard]] LatticeSettings parseLatticeSettings(const ResolvedParameters& values, const RobotModel& robot);
 
 }  // namespace tseasl::plugin

@@ -11,6 +11,7 @@
 #include "tseasl/core/ara_star.hpp"
 #include "tseasl/core/costmap.hpp"
 #include "tseasl/core/evaluation.hpp"
+#include "tseasl/core/lattice.hpp"
 #include "tseasl/core/robot_model.hpp"
 #include "tseasl/core/stop_condition.hpp"
 #include "tseasl/core/trajectory.hpp"
@@ -27,21 +28,29 @@ namespace tseasl::plugin {
 
 struct PlanRequest {
   std::shared_ptr<const CostMap> map;  ///< immutable; contexts may cache by pointer
-  RobotState start;                    ///< map frame
+  RobotState start;                    ///< map frame; speed negative while reversing
   Pose2 goal;                          ///< map frame; reached within the plugin's goal tolerance
   bool record_search_sets = false;     ///< fill PlanResult::open_nodes / closed_nodes
+  /// Which of the robot model's skid-steer motions this plan may use (a client that cannot follow
+  /// reverse motion or turns in place asks for forward-only plans).
+  MotionFilter motions;
 };
 
 struct PlanResult {
   bool found = false;
   Trajectory trajectory;                 ///< timed with the full velocity profile, start speed to rest
-  double cost = 0.0;                     ///< duration of `trajectory` in seconds (the comparison cost)
+  /// The comparison cost (s): the duration of `trajectory`, its reverse time weighted by the
+  /// robot's reverse.cost_factor.
+  double cost = 0.0;
   std::vector<SolutionStats> solutions;  ///< ARA*'s anytime solutions, in order
   double final_eps = 0.0;                ///< bound proven for the best solution (+inf: none)
   StopReason stop = StopReason::kNone;   ///< why the search ended early, kNone if it completed
   bool no_path = false;                  ///< the search space was exhausted without a path
   std::uint64_t expansions = 0;
   bool via_detour = false;         ///< repair(): the request's detour joined back to the reference
+  /// repair(): what it cannot do when it found nothing for another reason than the search (a
+  /// window that holds a cusp or a turn in place); empty otherwise.
+  std::string cannot;
   double heuristic_ms = 0.0;       ///< heuristic work done during the plan
   double first_solution_ms = 0.0;  ///< from the start of plan() to the first solution
   double planning_ms = 0.0;        ///< the whole plan() call
