@@ -133,7 +133,9 @@ class StartEdges {
   /// The exact pose, about to drive backwards (the stop it takes first charged on the way in).
   [[nodiscard]] std::uint32_t reverseStart() const { return c_.lattice_ids + 1; }
   /// The exact position turned in place to lattice heading k, at rest.
-  [[nodiscard]] std::uint32_t turned(int k) const { return c_.lattice_ids + 2 + static_cast<std::uint32_t>(k); }
+  [[nodiscard]] std::uint32_t turned(int k) const {
+    return c_.lattice_ids + 2 + static_cast<std::uint32_t>(k);
+  }
   [[nodiscard]] static std::uint32_t virtualCount() { return 2 + kNumHeadings; }
 
   /// The edges from the robot's exact pose, solved up front: forward spirals from the pose, each
@@ -152,16 +154,17 @@ class StartEdges {
       edge.from = virtualStart();
       edge.target = reverseStart();
       edge.direction = Direction::kReverse;
-      edge.cost = entryFor(Direction::kReverse, static_cast<float>(c_.start.speed), c_.robot->max_decel).penalty;
+      edge.cost =
+          entryFor(Direction::kReverse, static_cast<float>(c_.start.speed), c_.robot->max_decel).penalty;
       edge.v_end = static_cast<float>(std::min(0.0, c_.start.speed));
       edge.poses.push_back({c_.start.pose, 0.0, 0.0});
       edges_.push_back(std::move(edge));
     }
     if (!c_.filter.turn_in_place || !c_.robot->turn_in_place) return;
     for (int k = 0; k < kNumHeadings; ++k) {
-      const int bins = std::abs(((k - c_.start_heading) % kNumHeadings + kNumHeadings + kNumHeadings / 2) %
-                                    kNumHeadings -
-                                kNumHeadings / 2);
+      const int bins =
+          std::abs(((k - c_.start_heading) % kNumHeadings + kNumHeadings + kNumHeadings / 2) % kNumHeadings -
+                   kNumHeadings / 2);
       if (bins > c_.turn_max_bins) continue;
       addTurn(k);
     }
@@ -233,8 +236,9 @@ class StartEdges {
   void addTurn(int k) {
     const double total = normalizeAngle(HeadingSet::angle(k) - c_.start.pose.yaw);
     if (std::abs(total) < 1e-9) return;
-    const double step = 0.25 * c_.data->map().resolution() / std::max(1e-3, c_.robot->circumscribedRadius());
-    const int count = std::max(1, static_cast<int>(std::ceil(std::abs(total) / step)));
+    // Checked along its sweep, as evaluatePath checks it.
+    const int count =
+        std::max(1, static_cast<int>(std::ceil(std::abs(total) / c_.data->checker().turnSampleStep())));
     StartEdge edge;
     edge.from = virtualStart();
     edge.target = turned(k);
@@ -242,7 +246,7 @@ class StartEdges {
     MarginExit margin(c_.data->checker());
     for (int i = 0; i <= count; ++i) {
       const Pose2 p{c_.start.pose.x, c_.start.pose.y, normalizeAngle(c_.start.pose.yaw + total * i / count)};
-      if (margin.blocked(p)) return;
+      if (i == 0 ? margin.blocked(p) : margin.blockedTurning(p)) return;
       edge.poses.push_back({p, 0.0, 0.0});
     }
     edge.cost = stopPenalty(static_cast<float>(c_.start.speed), c_.robot->max_decel) +
@@ -280,7 +284,8 @@ class StartEdges {
     const int ly = (source.j - frame.origin_j) / frame.step;
     const int zero = lib.adaptations().zero();
     const auto n_adapt = static_cast<std::uint32_t>(lib.adaptations().size());
-    const std::uint8_t* cells = map.cells().data() + static_cast<std::ptrdiff_t>(map.index(source.i, source.j));
+    const std::uint8_t* cells =
+        map.cells().data() + static_cast<std::ptrdiff_t>(map.index(source.i, source.j));
     for (const auto& prim : lib.controls().forHeading(heading)) {
       if (prim.direction != direction || !c_.filter.allows(prim.direction)) continue;
       const int nx = lx + prim.dx;
@@ -302,12 +307,14 @@ class StartEdges {
         const CellIndex o = lib.adaptations().offset(prim.end_heading, b);
         const Pose2 to{prim.dx * spacing + o.i * r, prim.dy * spacing + o.j * r,
                        HeadingSet::angle(prim.end_heading)};
-        const std::uint32_t target = frame.id(nx, ny, prim.end_heading) * n_adapt + static_cast<std::uint32_t>(b);
+        const std::uint32_t target =
+            frame.id(nx, ny, prim.end_heading) * n_adapt + static_cast<std::uint32_t>(b);
         // Whatever the spiral, it covers at least the chord, from the entry speed at the speed limit.
         const double chord = std::hypot(to.x - rel.x, to.y - rel.y);
         const double bound =
-            entry.penalty + (reverse ? robot.reverse.cost_factor : 1.0) *
-                                leastTime(chord, entry.v_in, reverse ? robot.reverse.max_speed : robot.max_speed);
+            entry.penalty +
+            (reverse ? robot.reverse.cost_factor : 1.0) *
+                leastTime(chord, entry.v_in, reverse ? robot.reverse.max_speed : robot.max_speed);
         if (!wanted(target, bound)) {
           if (b == zero) break;
           best_done = true;
@@ -328,13 +335,16 @@ class StartEdges {
         Motion m;
         for (std::size_t i = 1; i < poses.size(); ++i) {
           const CellIndex cc = map.worldToCell(poses[i].pose.x, poses[i].pose.y);
-          const double cap = reverse ? robot.reverseSpeedCap(poses[i].kappa) : robot.curvatureSpeedCap(poses[i].kappa);
-          m.samples.push_back({static_cast<std::int16_t>(cc.i - source.i), static_cast<std::int16_t>(cc.j - source.j),
+          const double cap =
+              reverse ? robot.reverseSpeedCap(poses[i].kappa) : robot.curvatureSpeedCap(poses[i].kappa);
+          m.samples.push_back({static_cast<std::int16_t>(cc.i - source.i),
+                               static_cast<std::int16_t>(cc.j - source.j),
                                static_cast<float>(length / static_cast<double>(poses.size() - 1)),
                                static_cast<float>(1.0 / cap), static_cast<float>(cap)});
         }
-        const Timing timing = timeMotion(m, cells, map.width(), *c_.data, entry.v_in, static_cast<float>(robot.max_accel),
-                                         static_cast<float>(robot.max_decel), speeds_, steps_);
+        const Timing timing =
+            timeMotion(m, cells, map.width(), *c_.data, entry.v_in, static_cast<float>(robot.max_accel),
+                       static_cast<float>(robot.max_decel), speeds_, steps_);
         if (!std::isfinite(timing.duration)) continue;
         StartEdge edge;
         edge.from = from;
@@ -391,7 +401,8 @@ class KeaslGraph {
     return latticeIds(frame, library) + StartEdges::virtualCount();
   }
   [[nodiscard]] static std::uint32_t latticeIds(const LatticeFrame& frame, const EdgeLibrary& library) {
-    return static_cast<std::uint32_t>(frame.numStates() * static_cast<std::size_t>(library.adaptations().size()));
+    return static_cast<std::uint32_t>(frame.numStates() *
+                                      static_cast<std::size_t>(library.adaptations().size()));
   }
   [[nodiscard]] std::size_t numStates() const { return stateCount(frame_, library_); }
   [[nodiscard]] std::uint32_t virtualStart() const { return starts_.virtualStart(); }
@@ -453,7 +464,8 @@ class KeaslGraph {
       return;
     }
     if (isVirtual(s)) {
-      starts_.expandVirtual(s, [&](std::uint32_t t, double bound) { return f.improves(t, bound); }, emit);
+      starts_.expandVirtual(
+          s, [&](std::uint32_t t, double bound) { return f.improves(t, bound); }, emit);
       return;
     }
     if (skip_) return;
@@ -600,8 +612,8 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     starts_.reset(std::move(sc));
     starts_.buildFromRobot();
     // Without any online start edge (a pose the spirals cannot leave), start from the lattice state.
-    const bool exact_start =
-        !starts_.empty() || data().footprintBlocked(lib.startFootprint(start_heading), start_node.i, start_node.j);
+    const bool exact_start = !starts_.empty() || data().footprintBlocked(lib.startFootprint(start_heading),
+                                                                         start_node.i, start_node.j);
     KeaslGraph graph(frame, data(), lib, heuristic_, nodes_, starts_,
                      shared_->settings.lattice.goalRegion(request.goal), shared_->robot, request.motions);
     std::uint32_t start = graph.virtualStart();

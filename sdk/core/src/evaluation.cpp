@@ -14,7 +14,14 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CostMap> map, const Rob
       policy_(policy),
       distance_(*map_, policy),
       padded_(shapeOf(robot.footprint, map_->resolution())),
-      body_(robot.footprint_padding > 0.0 ? shapeOf(robot.bodyFootprint(), map_->resolution()) : padded_) {}
+      body_(robot.footprint_padding > 0.0 ? shapeOf(robot.bodyFootprint(), map_->resolution()) : padded_),
+      turn_step_(kTurnSampleShift * map_->resolution() / std::max(1e-3, robot.circumscribedRadius())),
+      padded_turning_(
+          shapeOf(offsetConvexPolygon(robot.footprint, 0.5 * kTurnSampleShift * map_->resolution()),
+                  map_->resolution())),
+      body_turning_(
+          shapeOf(offsetConvexPolygon(robot.bodyFootprint(), 0.5 * kTurnSampleShift * map_->resolution()),
+                  map_->resolution())) {}
 
 CollisionChecker::Shape CollisionChecker::shapeOf(std::vector<Vec2> polygon, double resolution) {
   Shape shape;
@@ -74,6 +81,14 @@ bool CollisionChecker::bodyInCollision(const Pose2& pose) const {
   return shapeInCollision(body_, pose);
 }
 
+bool CollisionChecker::turnInCollision(const Pose2& pose) const {
+  return shapeInCollision(padded_turning_, pose);
+}
+
+bool CollisionChecker::bodyTurnInCollision(const Pose2& pose) const {
+  return shapeInCollision(body_turning_, pose);
+}
+
 bool CollisionChecker::shapeInCollision(const Shape& shape, const Pose2& pose) const {
   const CellIndex c = map_->worldToCell(pose.x, pose.y);
   if (!map_->inBounds(c.i, c.j)) return true;
@@ -104,7 +119,8 @@ std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& ch
     double cap = p.direction == Direction::kReverse ? robot.reverseSpeedCap(p.kappa)
                                                     : robot.curvatureSpeedCap(p.kappa);
     const CellIndex c = map.worldToCell(p.x, p.y);
-    cap = map.inBounds(c.i, c.j) ? std::min(cap, robot.terrainSpeed(map.at(c.i, c.j), checker.policy())) : 0.0;
+    cap =
+        map.inBounds(c.i, c.j) ? std::min(cap, robot.terrainSpeed(map.at(c.i, c.j), checker.policy())) : 0.0;
     caps.push_back(cap);
   }
   return caps;
@@ -115,8 +131,8 @@ namespace {
 /// The forward-backward profile over points first..last (one segment that drives), from v_start
 /// to v_end, times from t0; speeds written unsigned. Returns the segment's duration.
 double profileSegment(std::vector<TrajectoryPoint>& pts, std::size_t first, std::size_t last,
-                      const std::vector<double>& caps, double v_start, double v_end, double accel, double decel,
-                      double t0) {
+                      const std::vector<double>& caps, double v_start, double v_end, double accel,
+                      double decel, double t0) {
   const std::size_t n = last - first + 1;
   std::vector<double> v(n);
   v[0] = std::min(std::max(v_start, 0.0), caps[first]);
@@ -237,20 +253,21 @@ PathEvaluation evaluatePath(const Trajectory& path, double start_speed, const Co
     dense = path.points[k].s - path.points[k - 1].s <= max_sample_step + 1e-9;
   }
   out.trajectory = dense ? path : path.resampled(max_sample_step);
-  // A turn in place sweeps the footprint round: check it at headings close enough that its
-  // farthest corner moves no more than a sample step between them.
-  out.trajectory = densifyTurns(out.trajectory,
-                                max_sample_step / std::max(1e-3, checker.robot().circumscribedRadius()));
+  // A turn in place sweeps the footprint round: checked at headings turnSampleStep() apart with
+  // the footprint grown to cover what lies between.
+  out.trajectory = densifyTurns(out.trajectory, checker.turnSampleStep());
   MarginExit margin(checker);
   for (std::size_t k = 0; k < out.trajectory.size(); ++k) {
-    if (margin.blocked(out.trajectory.points[k].pose())) {
+    const bool turning = k > 0 && out.trajectory.points[k].direction == Direction::kTurnInPlace;
+    const Pose2 pose = out.trajectory.points[k].pose();
+    if (turning ? margin.blockedTurning(pose) : margin.blocked(pose)) {
       out.collision_free = false;
       out.first_collision = static_cast<int>(k);
       break;
     }
   }
-  out.duration =
-      timeTrajectory(out.trajectory, speedCaps(out.trajectory, checker), start_speed, checker.robot(), &out.cost);
+  out.duration = timeTrajectory(out.trajectory, speedCaps(out.trajectory, checker), start_speed,
+                                checker.robot(), &out.cost);
   return out;
 }
 

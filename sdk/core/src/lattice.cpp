@@ -80,7 +80,8 @@ std::vector<Primitive::Sample> Primitive::sample(int count, double lattice_spaci
   out.reserve(static_cast<std::size_t>(count) + 1);
   if (direction == Direction::kTurnInPlace) {
     const double yaw0 = HeadingSet::angle(start_heading);
-    for (int k = 0; k <= count; ++k) out.push_back({{0.0, 0.0, normalizeAngle(yaw0 + turn * k / count)}, 0.0, 0.0});
+    for (int k = 0; k <= count; ++k)
+      out.push_back({{0.0, 0.0, normalizeAngle(yaw0 + turn * k / count)}, 0.0, 0.0});
     out.back().pose.yaw = HeadingSet::angle(end_heading);
     return out;
   }
@@ -322,7 +323,7 @@ MotionTable::MotionTable(const ControlSet& controls, const RobotModel& robot, do
 
 int sampleCount(const Primitive& primitive, const RobotModel& robot, double resolution) {
   if (primitive.direction == Direction::kTurnInPlace) {
-    const double step = 0.25 * resolution / std::max(1e-3, robot.circumscribedRadius());
+    const double step = kTurnSampleShift * resolution / std::max(1e-3, robot.circumscribedRadius());
     return std::max(1, static_cast<int>(std::ceil(std::abs(primitive.turn) / step)));
   }
   return std::max(1, static_cast<int>(std::ceil(primitive.length / (resolution * 0.5))));
@@ -363,6 +364,14 @@ Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const Rob
     return covered[static_cast<std::size_t>(j - gj0) * static_cast<std::size_t>(gw) +
                    static_cast<std::size_t>(i - gi0)];
   };
+  // A turn's samples are a step of `yaw_step` apart: between two of them every point of the
+  // footprint stays within half its arc, R yaw_step / 2, of where it is at one of them, so the
+  // footprint grown by that much at every sample covers the whole sweep.
+  std::vector<Vec2> swept = robot.footprint;
+  if (turn && m.poses.size() > 1) {
+    const double yaw_step = std::abs(normalizeAngle(m.poses[1].pose.yaw - m.poses[0].pose.yaw));
+    swept = offsetConvexPolygon(robot.footprint, 0.5 * robot.circumscribedRadius() * yaw_step);
+  }
   for (std::size_t s = 0; s < m.poses.size(); ++s) {
     const auto& p = m.poses[s];
     // A turn in place stays in its cell: one centre-line sample (for the distance-field test) that
@@ -375,7 +384,7 @@ Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const Rob
                            static_cast<std::int16_t>(cellOf(p.pose.y)), static_cast<float>(turn ? 0.0 : ds),
                            static_cast<float>(1.0 / cap), static_cast<float>(cap)});
     }
-    for (const auto& c : footprintCells(robot.footprint, p.pose, resolution)) slot(c.i, c.j) = 1;
+    for (const auto& c : footprintCells(swept, p.pose, resolution)) slot(c.i, c.j) = 1;
   }
   const auto start_cells = footprintCells(robot.footprint, m.poses.front().pose, resolution);
   for (const auto& c : start_cells) slot(c.i, c.j) = 0;

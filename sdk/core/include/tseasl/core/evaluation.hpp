@@ -3,6 +3,7 @@
 // forward-backward velocity profile, duration, first colliding sample.
 
 #include "tseasl/core/costmap.hpp"
+#include "tseasl/core/lattice.hpp"
 #include "tseasl/core/map_ops.hpp"
 #include "tseasl/core/robot_model.hpp"
 #include "tseasl/core/trajectory.hpp"
@@ -22,6 +23,13 @@ class CollisionChecker {
   [[nodiscard]] bool inCollision(const Pose2& pose) const;
   /// The same check for the robot's body (the footprint without its padding).
   [[nodiscard]] bool bodyInCollision(const Pose2& pose) const;
+  /// Checks for the poses of a turn in place sampled kTurnSampleShift cells of the footprint's
+  /// farthest point apart (turnSampleStep()): the footprint (or body) grown by half that, so that
+  /// free samples prove the whole sweep between them free.
+  [[nodiscard]] bool turnInCollision(const Pose2& pose) const;
+  [[nodiscard]] bool bodyTurnInCollision(const Pose2& pose) const;
+  /// Radians between the samples of a turn in place that turnInCollision covers.
+  [[nodiscard]] double turnSampleStep() const { return turn_step_; }
   [[nodiscard]] const CostMap& map() const { return *map_; }
   [[nodiscard]] const std::shared_ptr<const CostMap>& mapPtr() const { return map_; }
   [[nodiscard]] const DistanceField& distanceField() const { return distance_; }
@@ -59,6 +67,9 @@ class CollisionChecker {
   DistanceField distance_;
   Shape padded_;  ///< the footprint every check uses
   Shape body_;    ///< without its padding (the same as padded_ when there is none)
+  double turn_step_ = 0.0;
+  Shape padded_turning_;  ///< both grown to cover a turn's sweep between samples
+  Shape body_turning_;
 };
 
 /// Checks the poses of a path in order, from where the robot is: a robot that starts inside its
@@ -76,6 +87,15 @@ class MarginExit {
       return false;
     }
     return checker_.bodyInCollision(pose);
+  }
+  /// The same for a pose of a turn in place (sampled CollisionChecker::turnSampleStep() apart).
+  [[nodiscard]] bool blockedTurning(const Pose2& pose) {
+    if (!leaving_) return checker_.turnInCollision(pose);
+    if (!checker_.turnInCollision(pose)) {
+      leaving_ = false;
+      return false;
+    }
+    return checker_.bodyTurnInCollision(pose);
   }
 
  private:

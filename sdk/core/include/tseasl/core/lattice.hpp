@@ -145,9 +145,13 @@ struct Motion {
 [[nodiscard]] Motion makeMotion(std::vector<Primitive::Sample> poses, double length, const RobotModel& robot,
                                 double resolution, Direction direction = Direction::kForward);
 
+/// How far (in cells) the footprint's farthest point moves between two samples of a turn in place.
+inline constexpr double kTurnSampleShift = 0.25;
+
 /// How many samples a primitive gets at a map resolution: one every half cell along its length;
-/// for a turn in place, headings close enough that the footprint's farthest point moves at most a
-/// quarter cell between them.
+/// for a turn in place, headings close enough that the footprint's farthest point moves at most
+/// kTurnSampleShift cells between them (its swath grows the footprint by half that, so it covers
+/// the sweep between samples).
 [[nodiscard]] int sampleCount(const Primitive& primitive, const RobotModel& robot, double resolution);
 
 class MotionTable {

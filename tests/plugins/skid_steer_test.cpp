@@ -1,0 +1,185 @@
+// Skid-steer planning, both lattices loaded from their .so files: every boxed-in query of
+// tests/support/skid_steer_queries.hpp (starts facing a tree less than 1 m ahead, facing the map
+// edge, at the end of a dead-end pocket, the goal behind) is solved, each trajectory checked pose
+// by pose and along every turn's sweep and against the robot's limits; the forward-only setting
+// (robot model or request) still finds no path where no forward motion leaves the start.
+#include "skid_steer_queries.hpp"
+#include "test_support.hpp"
+#include "tseasl/host/plugin_loader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace tseasl {
+namespace {
+
+using plugin::PlanRequest;
+using plugin::PlanResult;
+
+const std::vector<test::SkidQuery>& queries() {
+  static const auto q = test::skidSteerQueries(test::sharedData(""));
+  return q;
+}
+
+/// Checks a trajectory against the map (pose by pose, and every turn in place swept at 0.005 rad,
+/// from the robot's pose as MarginExit allows) and against the
+/// robot's limits: speeds by direction, at rest at every cusp and at the end, curvature, yaw rate,
+/// acceleration, time and distance never decreasing, turns in place that stay where they are.
+void expectFollowable(const Trajectory& t, const CostMap& map, const RobotModel& robot) {
+  ASSERT_GE(t.size(), 2U);
+  const CollisionChecker checker(std::make_shared<const CostMap>(map), robot, UnknownCellPolicy{});
+  MarginExit margin(checker);
+  const double tol = 1e-6;
+  int blocked = 0;
+  std::string where;  // the blocked poses, for the failure message
+  const auto check = [&](const Pose2& pose, std::size_t k, const char* what) {
+    if (!margin.blocked(pose)) return 0;
+    where += " " + std::string(what) + "@" + std::to_string(k) + "(" + toString(t.points[k].direction) + " " +
+             std::to_string(pose.x) + "," + std::to_string(pose.y) + "," + std::to_string(pose.yaw) + ")";
+    return 1;
+  };
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const auto& p = t.points[k];
+    if (k > 0) {
+      const auto& q = t.points[k - 1];
+      if (p.direction == Direction::kTurnInPlace) {
+        const double delta = normalizeAngle(p.yaw - q.yaw);
+        const int n = std::max(1, static_cast<int>(std::ceil(std::abs(delta) / 0.005)));
+        for (int i = 1; i < n; ++i)
+          blocked += check({q.x, q.y, normalizeAngle(q.yaw + delta * i / n)}, k, "sweep");
+        EXPECT_NEAR(p.x, q.x, 1e-9) << "a turn in place stays where it is, point " << k;
+        EXPECT_NEAR(p.y, q.y, 1e-9);
+        EXPECT_NEAR(p.s, q.s, 1e-9);
+        EXPECT_EQ(p.v, 0.0);
+        EXPECT_LE(std::abs(p.omega), robot.max_yaw_rate + tol);
+      } else {
+        const double ds = p.s - q.s;
+        EXPECT_GE(ds, -1e-12) << "distance travelled never decreases, point " << k;
+        if (p.direction == Direction::kForward) {
+          EXPECT_GE(p.v, -tol) << "point " << k;
+          EXPECT_LE(p.v, robot.max_speed + tol);
+        } else {
+          EXPECT_LE(p.v, tol) << "negative in reverse, point " << k;
+          EXPECT_GE(p.v, -robot.reverse.max_speed - tol);
+        }
+        EXPECT_LE(std::abs(p.kappa), robot.maxCurvature() + 1e-3);
+        EXPECT_LE(p.v * p.v * std::abs(p.kappa), robot.max_lateral_accel + 1e-3);
+        if (q.direction == p.direction || k == 1) {
+          EXPECT_LE(p.v * p.v - q.v * q.v, 2 * robot.max_accel * ds + tol);
+          EXPECT_GE(p.v * p.v - q.v * q.v, -2 * robot.max_decel * ds - tol);
+        }
+      }
+      EXPECT_GE(p.t, q.t - 1e-12) << "time never decreases, point " << k;
+    }
+    blocked += check(p.pose(), k, "point");
+    // A cusp: the robot stands still where one motion ends and the next begins.
+    if (k > 0 && k + 1 < t.size() && t.points[k + 1].direction != p.direction) {
+      EXPECT_NEAR(p.v, 0.0, 1e-9) << "at rest at the cusp at point " << k;
+    }
+  }
+  EXPECT_EQ(blocked, 0) << "poses in collision:" << where << " of " << t.size() << " points";
+  EXPECT_DOUBLE_EQ(t.back().v, 0.0);
+}
+
+class SkidSteer : public ::testing::TestWithParam<std::string> {
+ protected:
+  std::shared_ptr<plugin::SearchContext> planner(const RobotModel& robot) {
+    loaders_.push_back(
+        std::make_unique<host::PluginLoader>(std::vector<std::filesystem::path>{test::pluginDir()}));
+    auto space = loaders_.back()->createSearchSpace(GetParam());
+    // Plans to eps = 1 on any machine (the result does not depend on its speed).
+    const auto st = space->configure(robot, {{"time_budget_ms", 3.6e6}});
+    EXPECT_TRUE(st.ok()) << st.toString();
+    return host::makeContext(space);
+  }
+  std::vector<std::unique_ptr<host::PluginLoader>> loaders_;
+};
+
+TEST_P(SkidSteer, SolvesEveryBoxedInQueryWithTrajectoriesTheRobotCanFollow) {
+  ASSERT_GE(queries().size(), 24U);
+  const RobotModel robot = RobotModel::warthog();
+  auto ctx = planner(robot);
+  int reversing = 0, turning = 0;
+  for (const auto& q : queries()) {
+    SCOPED_TRACE(q.name);
+    PlanResult r;
+    const auto st = ctx->plan({q.map, {q.start, 0.0}, q.goal, false}, {}, r);
+    ASSERT_TRUE(st.ok()) << st.toString();
+    ASSERT_TRUE(r.found) << "no path (stop: " << toString(r.stop) << ")";
+    expectFollowable(r.trajectory, *q.map, robot);
+    EXPECT_LE(std::hypot(r.trajectory.back().x - q.goal.x, r.trajectory.back().y - q.goal.y), 1.0 + 1e-9);
+    PathEvaluation check;
+    ASSERT_TRUE(ctx->evaluate({q.map, r.trajectory, 0.0}, check).ok());
+    EXPECT_TRUE(check.collision_free);
+    EXPECT_NEAR(check.cost, r.cost, 1e-6) << "the plan's cost is its evaluation's";
+    reversing += r.trajectory.reverseLength() > 0.0 ? 1 : 0;
+    turning += r.trajectory.turnsInPlace() > 0 ? 1 : 0;
+    if (q.forward_must_fail) {
+      EXPECT_FALSE(r.trajectory.forwardOnly()) << "it had to back out or turn";
+    }
+  }
+  EXPECT_GT(reversing, 0);
+  EXPECT_GT(turning, 0);
+}
+
+TEST_P(SkidSteer, TheForwardOnlySettingStillFindsNoPathWhereNoForwardMotionLeavesTheStart) {
+  // Both ways of asking for forward-only plans: the robot model, and a request from a client that
+  // cannot follow reverse motion or turns (on a planner configured with both).
+  auto forward = planner(RobotModel::warthog().forwardOnly());
+  auto skid = planner(RobotModel::warthog());
+  int must = 0;
+  for (const auto& q : queries()) {
+    if (!q.forward_must_fail) continue;
+    SCOPED_TRACE(q.name);
+    ++must;
+    PlanResult a;
+    ASSERT_TRUE(forward->plan({q.map, {q.start, 0.0}, q.goal, false}, {}, a).ok());
+    EXPECT_FALSE(a.found);
+    EXPECT_TRUE(a.no_path);
+    PlanResult b;
+    PlanRequest req{q.map, {q.start, 0.0}, q.goal, false};
+    req.motions = {false, false};
+    ASSERT_TRUE(skid->plan(req, {}, b).ok());
+    EXPECT_FALSE(b.found);
+    EXPECT_TRUE(b.no_path);
+  }
+  EXPECT_GE(must, 10);
+}
+
+TEST_P(SkidSteer, ARequestForOneMotionGetsNoOther) {
+  auto skid = planner(RobotModel::warthog());
+  int solved = 0;
+  for (const auto& q : queries()) {
+    if (q.kind != "pocket") continue;
+    SCOPED_TRACE(q.name);
+    for (const MotionFilter only : {MotionFilter{true, false}, MotionFilter{false, true}}) {
+      PlanRequest req{q.map, {q.start, 0.0}, q.goal, false};
+      req.motions = only;
+      PlanResult r;
+      ASSERT_TRUE(skid->plan(req, {}, r).ok());
+      if (!r.found) continue;  // a turn alone cannot leave some pockets
+      ++solved;
+      if (!only.reverse) EXPECT_EQ(r.trajectory.reverseLength(), 0.0);
+      if (!only.turn_in_place) EXPECT_EQ(r.trajectory.turnsInPlace(), 0);
+    }
+  }
+  EXPECT_GE(solved, 5) << "reverse alone gets out of every pocket";
+}
+
+TEST_P(SkidSteer, PlansFromARobotThatIsStillMovingTheOtherWay) {
+  // A robot reversing at 0.8 m/s whose plan drives forward: the plan starts at rest.
+  auto skid = planner(RobotModel::warthog());
+  const auto& q = queries().front();
+  PlanResult r;
+  ASSERT_TRUE(skid->plan({q.map, {q.start, -0.8}, q.goal, false}, {}, r).ok());
+  ASSERT_TRUE(r.found);
+  expectFollowable(r.trajectory, *q.map, RobotModel::warthog());
+  if (r.trajectory.points[1].direction != Direction::kReverse) EXPECT_EQ(r.trajectory.front().v, 0.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Plugins, SkidSteer, ::testing::Values("state_lattice", "keasl"));
+
+}  // namespace
+}  // namespace tseasl
