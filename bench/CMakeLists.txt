@@ -29,3 +29,7 @@ target_compile_definitions(tseasl_server_bench PRIVATE TSEASL_SOURCE_DIR="${CMAK
 add_dependencies(tseasl_server_bench tseasl-server tseasl_keasl tseasl_tseasl_alpha tseasl_passthrough
   tseasl_state_lattice tseasl_distance_threshold tseasl_adaptive_alpha)
 
+
+tseasl_add_benchmark(tseasl_skid_steer_bench SOURCES skid_steer_bench.cpp LIBS tseasl_plugin_host)
+target_include_directories(tseasl_skid_steer_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+add_dependencies(tseasl_skid_steer_bench tseasl_state_lattice tseasl_keasl)

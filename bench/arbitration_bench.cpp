@@ -45,7 +45,7 @@ void BM_RepairVersusPlan(benchmark::State& state) {
     const auto base = nav2Forest(name);
     for (const auto& q : querySet(base, 12)) {
       plugin::PlanResult r;
-      if (!k.context->plan({base, {q.start, 0.0}, q.goal, false}, {}, r).ok() || !r.found) continue;
+      if (!k.context->plan({base, {q.start, 0.0}, q.goal, false, {}}, {}, r).ok() || !r.found) continue;
       scenarios.push_back({q, r.trajectory, withTree(*base, r.trajectory, 0.5, 0.5)});
     }
   }
@@ -64,7 +64,8 @@ void BM_RepairVersusPlan(benchmark::State& state) {
     for (const auto& sc : scenarios) {
       auto map = std::make_shared<const CostMap>(*sc.map);  // a new map, as each cycle brings
       plugin::PlanResult plan;
-      if (!k.context->plan({map, {sc.query.start, 0.0}, sc.query.goal, false}, {}, plan).ok() || !plan.found)
+      if (!k.context->plan({map, {sc.query.start, 0.0}, sc.query.goal, false, {}}, {}, plan).ok() ||
+          !plan.found)
         continue;
       PathEvaluation before;
       (void)k.context->evaluate({map, sc.previous, 0.0}, before);
@@ -123,7 +124,7 @@ void BM_ArbitrationOverhead(benchmark::State& state) {
   const auto map = nav2Forest("100by100_10");
   const Query q{{8.0, 8.0, 0.78}, {80.0, 80.0, 0.78}};
   plugin::PlanResult r;
-  if (!k.context->plan({map, {q.start, 0.0}, q.goal, false}, {}, r).ok() || !r.found) {
+  if (!k.context->plan({map, {q.start, 0.0}, q.goal, false, {}}, {}, r).ok() || !r.found) {
     state.SkipWithError("no trajectory to arbitrate");
     return;
   }

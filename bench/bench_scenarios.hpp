@@ -116,7 +116,8 @@ inline double restToRestLowerBound(const RobotModel& robot, const Query& q, doub
   return peak / a + peak / b;
 }
 
-/// A search space loaded from its .so in the build's plugin directory, configured for the Warthog.
+/// A search space loaded from its .so in the build's plugin directory, configured for the Warthog
+/// (or another robot model).
 struct Planner {
   std::unique_ptr<host::PluginLoader> loader;
   std::shared_ptr<plugin::SearchSpace> space;
@@ -124,13 +125,13 @@ struct Planner {
   double configure_ms = 0.0;
 };
 
-inline Planner loadPlanner(const std::string& type, const plugin::ParameterMap& params = {}) {
+inline Planner loadPlanner(const std::string& type, const plugin::ParameterMap& params = {},
+                           const RobotModel& robot = RobotModel::warthog()) {
   Planner p;
   p.loader = std::make_unique<host::PluginLoader>(std::vector<std::filesystem::path>{TSEASL_PLUGIN_DIR});
   p.space = p.loader->createSearchSpace(type);
   const auto t0 = SteadyClock::now();
-  if (auto st = p.space->configure(RobotModel::warthog(), params); !st.ok())
-    throw std::runtime_error(st.toString());
+  if (auto st = p.space->configure(robot, params); !st.ok()) throw std::runtime_error(st.toString());
   p.configure_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - t0).count();
   p.context = host::makeContext(p.space);
   return p;
@@ -141,7 +142,7 @@ inline Planner loadPlanner(const std::string& type, const plugin::ParameterMap& 
 inline plugin::PlanResult planOnce(Planner& p, const std::shared_ptr<const CostMap>& base, const Query& q) {
   auto map = std::make_shared<const CostMap>(*base);
   plugin::PlanResult r;
-  if (auto st = p.context->plan({map, {q.start, 0.0}, q.goal, false}, {}, r); !st.ok()) {
+  if (auto st = p.context->plan({map, {q.start, 0.0}, q.goal, false, {}}, {}, r); !st.ok()) {
     throw std::runtime_error(st.toString());
   }
   return r;

@@ -100,7 +100,7 @@ void BM_CycleOverhead(benchmark::State& state) {
       auto next = std::make_shared<CostMap>(*map);
       next->applyPatch(patchFor(*next, k));
       map = next;
-      plugin::CycleInput in{map, kStart, kGoal, 1, static_cast<std::uint64_t>(k + 1), false};
+      plugin::CycleInput in{map, kStart, kGoal, 1, static_cast<std::uint64_t>(k + 1), false, {}};
       plugin::CycleResult out;
       if (!arbiter->runCycle(in, *search, StopCondition{}, out).ok())
         state.SkipWithError("in-process cycle failed");

@@ -70,7 +70,7 @@ class ScriptedSearch final : public plugin::SearchContext {
 };
 
 CycleInput inputAt(const std::shared_ptr<const CostMap>& map, double x, std::uint64_t goal_id = 1) {
-  return {map, {{x, 5.0, 0.0}, 1.0}, {40.0, 5.0, 0.0}, goal_id, 0, false};
+  return {map, {{x, 5.0, 0.0}, 1.0}, {40.0, 5.0, 0.0}, goal_id, 0, false, {}};
 }
 
 TEST(ArbitrationRule, ThePapersThreeRoutes) {
@@ -229,7 +229,7 @@ class ArbiterConformance : public ::testing::TestWithParam<std::string> {
   CycleResult cycle(const RobotState& state, const Pose2& goal, std::uint64_t goal_id,
                     const StopCondition& stop = {}) {
     CycleResult r;
-    const auto st = arbiter_->runCycle({map_, state, goal, goal_id, ++n_, false}, *search_, stop, r);
+    const auto st = arbiter_->runCycle({map_, state, goal, goal_id, ++n_, false, {}}, *search_, stop, r);
     EXPECT_TRUE(st.ok()) << st.toString();
     return r;
   }
@@ -286,7 +286,7 @@ TEST_P(ArbiterConformance, NoPathAndCancel) {
   auto blocked = std::make_shared<const CostMap>(walled);
   CycleResult r;
   ASSERT_TRUE(
-      arbiter_->runCycle({blocked, {{5, 5, 0.7}, 0.0}, {45, 44, 0}, 7, 1, false}, *search_, {}, r).ok());
+      arbiter_->runCycle({blocked, {{5, 5, 0.7}, 0.0}, {45, 44, 0}, 7, 1, false, {}}, *search_, {}, r).ok());
   EXPECT_EQ(r.decision.route, Route::kNoPath);
   EXPECT_TRUE(r.selected.empty());
   // A cancelled cycle right after a good one: nothing new is planned; the previous one may stand.

@@ -96,7 +96,7 @@ class ForwardOnlyGolden : public ::testing::Test {
     nlohmann::json out = nlohmann::json::array();
     for (const auto& q : *queries_) {
       plugin::PlanResult r;
-      const auto pst = ctx->plan({maps_->at(q.map), {q.start, 0.0}, q.goal, false}, {}, r);
+      const auto pst = ctx->plan({maps_->at(q.map), {q.start, 0.0}, q.goal, false, {}}, {}, r);
       EXPECT_TRUE(pst.ok()) << pst.toString();
       nlohmann::json j{{"map", q.map},
                        {"found", r.found},

@@ -45,7 +45,11 @@ TEST(KeaslEdgeLibrary, MinCostBoundsTheCostFromAnyEntrySpeedOnAnyTerrainForEvery
               EXPECT_EQ(e.motion.swath.empty(), false) << "a turn sweeps cells its start pose does not cover";
               continue;
             }
-            for (const float v_in : {0.0F, 0.3F, 1.0F, 1.4F, 1.9F, 2.0F}) {
+            // Entry speeds up to the direction's limit (backwards, reverse.max_speed).
+            const float limit = static_cast<float>(
+                e.motion.direction == Direction::kReverse ? robot.reverse.max_speed : robot.max_speed);
+            for (const float fraction : {0.0F, 0.15F, 0.5F, 0.7F, 0.95F, 1.0F}) {
+              const float v_in = fraction * limit;
               const Timing t =
                   timeMotion(e.motion, centre, map.width(), *data, v_in, static_cast<float>(robot.max_accel),
                              static_cast<float>(robot.max_decel), v, ds);

@@ -32,7 +32,7 @@ class Keasl : public ::testing::Test {
   PlanResult plan(plugin::SearchContext& ctx, const CostMap& map, const RobotState& start,
                   const Pose2& goal) {
     PlanResult r;
-    const auto st = ctx.plan({std::make_shared<const CostMap>(map), start, goal, false}, {}, r);
+    const auto st = ctx.plan({std::make_shared<const CostMap>(map), start, goal, false, {}}, {}, r);
     EXPECT_TRUE(st.ok()) << st.toString();
     return r;
   }
@@ -85,7 +85,7 @@ TEST_F(Keasl, ARobotInsideItsPaddingLeavesItAndKeepsThePaddingAfterwards) {
   test::fillBox(map, 5.8, 10.6, 6.2, 11.4, cost::kLethal);
   PlanResult refused;
   const auto st =
-      ctx->plan({std::make_shared<const CostMap>(map), start, {25.0, 10.0, 0.0}, false}, {}, refused);
+      ctx->plan({std::make_shared<const CostMap>(map), start, {25.0, 10.0, 0.0}, false, {}}, {}, refused);
   EXPECT_EQ(st.code, plugin::StatusCode::kInvalidArgument);
 }
 
@@ -118,7 +118,7 @@ TEST_F(Keasl, ARobotWithATreeInItsPaddingNeverDrivesItsBodyOverIt) {
         for (const Pose2& goal : goals) {
           ++in_margin;
           PlanResult r;
-          const auto st = ctx->plan({shared, start, goal, false}, {}, r);
+          const auto st = ctx->plan({shared, start, goal, false, {}}, {}, r);
           ASSERT_TRUE(st.ok()) << st.toString();
           if (!r.found) continue;
           ++found;

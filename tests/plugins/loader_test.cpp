@@ -41,7 +41,7 @@ TEST(PluginLoader, ObjectsKeepTheirLibraryLoadedAfterTheLoaderIsGone) {
   // Manager and loader are gone; the context still runs plugin code.
   auto map = std::make_shared<const CostMap>(test::emptyMap(100, 100, 0.2));
   plugin::PlanResult result;
-  ASSERT_TRUE(context->plan({map, {{3, 3, 0}, 0.0}, {15, 15, 0}, false}, {}, result).ok());
+  ASSERT_TRUE(context->plan({map, {{3, 3, 0}, 0.0}, {15, 15, 0}, false, {}}, {}, result).ok());
   EXPECT_TRUE(result.found);
   context.reset();
 }

@@ -25,7 +25,7 @@ class Repair : public ::testing::TestWithParam<std::string> {
   /// The search space's own plan (t_now) from (3, 10) to (x, 10), heading east at 1 m/s.
   plugin::PlanResult planFrom3To(const std::shared_ptr<const CostMap>& map, double x) {
     plugin::PlanResult plan;
-    const auto st = search_->plan({map, {{3.0, 10.0, 0.0}, 1.0}, {x, 10.0, 0.0}, false}, {}, plan);
+    const auto st = search_->plan({map, {{3.0, 10.0, 0.0}, 1.0}, {x, 10.0, 0.0}, false, {}}, {}, plan);
     EXPECT_TRUE(st.ok()) << st.toString();
     return plan;
   }
@@ -243,7 +243,7 @@ std::pair<plugin::CycleResult, Trajectory> passageCloses(bool rejoin_new) {
   auto run = [&](const CostMap& m, const RobotState& s, std::uint64_t n) {
     plugin::CycleResult r;
     const auto st =
-        cycle->runCycle({std::make_shared<const CostMap>(m), s, goal, 1, n, false}, *search, {}, r);
+        cycle->runCycle({std::make_shared<const CostMap>(m), s, goal, 1, n, false, {}}, *search, {}, r);
     EXPECT_TRUE(st.ok()) << st.toString();
     return r;
   };

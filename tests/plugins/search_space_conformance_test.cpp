@@ -108,7 +108,7 @@ TEST_P(SearchSpaceConformance, RejectsBadConfigurationNamingTheKey) {
 TEST_P(SearchSpaceConformance, PlansValidTrajectoriesInAForest) {
   auto ctx = host::makeContext(configured());
   for (std::uint64_t seed : {1U, 2U, 3U}) {
-    PlanRequest req{testForest(seed), {{5.0, 5.0, 0.3}, 0.0}, {52.0, 50.0, 0.0}, true};
+    PlanRequest req{testForest(seed), {{5.0, 5.0, 0.3}, 0.0}, {52.0, 50.0, 0.0}, true, {}};
     PlanResult r;
     ASSERT_TRUE(ctx->plan(req, {}, r).ok());
     expectValid(r, req, 1.0);
@@ -122,7 +122,7 @@ TEST_P(SearchSpaceConformance, PlansValidTrajectoriesInAForest) {
 
 TEST_P(SearchSpaceConformance, StartsFromTheRobotsSpeed) {
   auto ctx = host::makeContext(configured());
-  PlanRequest req{testForest(4), {{5.0, 5.0, 0.0}, 1.5}, {52.0, 50.0, 0.0}, false};
+  PlanRequest req{testForest(4), {{5.0, 5.0, 0.0}, 1.5}, {52.0, 50.0, 0.0}, false, {}};
   PlanResult r;
   ASSERT_TRUE(ctx->plan(req, {}, r).ok());
   expectValid(r, req, 1.0);
@@ -131,7 +131,7 @@ TEST_P(SearchSpaceConformance, StartsFromTheRobotsSpeed) {
 
 TEST_P(SearchSpaceConformance, PlanResetPlanGivesTheSameResult) {
   auto ctx = host::makeContext(configured());
-  PlanRequest req{testForest(5), {{5.0, 5.0, 0.0}, 0.0}, {52.0, 50.0, 0.0}, false};
+  PlanRequest req{testForest(5), {{5.0, 5.0, 0.0}, 0.0}, {52.0, 50.0, 0.0}, false, {}};
   PlanResult a;
   PlanResult b;
   PlanResult c;
@@ -146,7 +146,7 @@ TEST_P(SearchSpaceConformance, PlanResetPlanGivesTheSameResult) {
 
 TEST_P(SearchSpaceConformance, ImmediateCancelAndTinyDeadlineReturnPromptly) {
   auto ctx = host::makeContext(configured());
-  PlanRequest req{testForest(6), {{5.0, 5.0, 0.0}, 0.0}, {52.0, 50.0, 0.0}, false};
+  PlanRequest req{testForest(6), {{5.0, 5.0, 0.0}, 0.0}, {52.0, 50.0, 0.0}, false, {}};
   std::atomic<bool> cancel{true};
   StopCondition stop;
   stop.cancel = &cancel;
@@ -166,7 +166,7 @@ TEST_P(SearchSpaceConformance, ImmediateCancelAndTinyDeadlineReturnPromptly) {
 
 TEST_P(SearchSpaceConformance, LoadUnloadReload) {
   auto map = testForest(7);
-  PlanRequest req{map, {{5.0, 5.0, 0.0}, 0.0}, {52.0, 50.0, 0.0}, false};
+  PlanRequest req{map, {{5.0, 5.0, 0.0}, 0.0}, {52.0, 50.0, 0.0}, false, {}};
   double first = 0.0;
   for (int round = 0; round < 3; ++round) {
     loader_ = std::make_unique<host::PluginLoader>(std::vector<std::filesystem::path>{test::pluginDir()});
@@ -190,17 +190,18 @@ TEST_P(SearchSpaceConformance, BadInputIsAnInvalidArgumentNamingTheProblem) {
     EXPECT_EQ(st.code, StatusCode::kInvalidArgument) << st.toString();
     EXPECT_NE(st.message.find(needle), std::string::npos) << st.message;
   };
-  expectInvalid({nullptr, {{5, 5, 0}, 0}, {50, 50, 0}, false}, "no map");
-  expectInvalid({map, {{-5, 5, 0}, 0}, {50, 50, 0}, false}, "off the map");
-  expectInvalid({map, {{5, 5, 0}, 0}, {50, 500, 0}, false}, "off the map");
-  expectInvalid({map, {{std::nan(""), 5, 0}, 0}, {50, 50, 0}, false}, "not finite");
+  expectInvalid({nullptr, {{5, 5, 0}, 0}, {50, 50, 0}, false, {}}, "no map");
+  expectInvalid({map, {{-5, 5, 0}, 0}, {50, 50, 0}, false, {}}, "off the map");
+  expectInvalid({map, {{5, 5, 0}, 0}, {50, 500, 0}, false, {}}, "off the map");
+  expectInvalid({map, {{std::nan(""), 5, 0}, 0}, {50, 50, 0}, false, {}}, "not finite");
   CostMap walled = *map;
   for (int j = 0; j < walled.height(); ++j) {
     for (int i = 0; i < 20; ++i) walled.set(i, j, cost::kLethal);
   }
-  expectInvalid({std::make_shared<const CostMap>(walled), {{2, 5, 0}, 0}, {50, 50, 0}, false},
+  expectInvalid({std::make_shared<const CostMap>(walled), {{2, 5, 0}, 0}, {50, 50, 0}, false, {}},
                 "in collision");
-  expectInvalid({std::make_shared<const CostMap>(walled), {{10, 5, 0}, 0}, {1, 1, 0}, false}, "in collision");
+  expectInvalid({std::make_shared<const CostMap>(walled), {{10, 5, 0}, 0}, {1, 1, 0}, false, {}},
+                "in collision");
   PathEvaluation eval;
   EXPECT_EQ(ctx->evaluate({map, Trajectory{}, 0.0}, eval).code, StatusCode::kInvalidArgument);
 }
@@ -211,7 +212,7 @@ TEST_P(SearchSpaceConformance, ReportsNoPathWhenTheGoalIsWalledOff) {
   test::fillBox(map, 18.0, 0.0, 18.6, 30.0, cost::kLethal);
   PlanResult r;
   ASSERT_TRUE(
-      ctx->plan({std::make_shared<const CostMap>(map), {{4, 15, 0}, 0}, {25, 15, 0}, false}, {}, r).ok());
+      ctx->plan({std::make_shared<const CostMap>(map), {{4, 15, 0}, 0}, {25, 15, 0}, false, {}}, {}, r).ok());
   EXPECT_FALSE(r.found);
   EXPECT_TRUE(r.no_path);
 }
@@ -224,7 +225,7 @@ TEST_P(SearchSpaceConformance, ContextsOfOneManagerRunConcurrentlyWithoutInterfe
   for (const auto& m : maps) {
     auto ctx = host::makeContext(space);
     PlanResult r;
-    ASSERT_TRUE(ctx->plan({m, {{5, 5, 0}, 0}, {52, 50, 0}, false}, {}, r).ok());
+    ASSERT_TRUE(ctx->plan({m, {{5, 5, 0}, 0}, {52, 50, 0}, false, {}}, {}, r).ok());
     alone.push_back(r.found ? r.cost : -1.0);
   }
   std::vector<double> together(maps.size(), -2.0);
@@ -234,7 +235,7 @@ TEST_P(SearchSpaceConformance, ContextsOfOneManagerRunConcurrentlyWithoutInterfe
       auto ctx = host::makeContext(space);
       for (int rep = 0; rep < 2; ++rep) {
         PlanResult r;
-        if (ctx->plan({maps[k], {{5, 5, 0}, 0}, {52, 50, 0}, false}, {}, r).ok())
+        if (ctx->plan({maps[k], {{5, 5, 0}, 0}, {52, 50, 0}, false, {}}, {}, r).ok())
           together[k] = r.found ? r.cost : -1.0;
       }
     });

@@ -105,7 +105,7 @@ TEST_P(SkidSteer, SolvesEveryBoxedInQueryWithTrajectoriesTheRobotCanFollow) {
   for (const auto& q : queries()) {
     SCOPED_TRACE(q.name);
     PlanResult r;
-    const auto st = ctx->plan({q.map, {q.start, 0.0}, q.goal, false}, {}, r);
+    const auto st = ctx->plan({q.map, {q.start, 0.0}, q.goal, false, {}}, {}, r);
     ASSERT_TRUE(st.ok()) << st.toString();
     ASSERT_TRUE(r.found) << "no path (stop: " << toString(r.stop) << ")";
     expectFollowable(r.trajectory, *q.map, robot);
@@ -135,11 +135,11 @@ TEST_P(SkidSteer, TheForwardOnlySettingStillFindsNoPathWhereNoForwardMotionLeave
     SCOPED_TRACE(q.name);
     ++must;
     PlanResult a;
-    ASSERT_TRUE(forward->plan({q.map, {q.start, 0.0}, q.goal, false}, {}, a).ok());
+    ASSERT_TRUE(forward->plan({q.map, {q.start, 0.0}, q.goal, false, {}}, {}, a).ok());
     EXPECT_FALSE(a.found);
     EXPECT_TRUE(a.no_path);
     PlanResult b;
-    PlanRequest req{q.map, {q.start, 0.0}, q.goal, false};
+    PlanRequest req{q.map, {q.start, 0.0}, q.goal, false, {}};
     req.motions = {false, false};
     ASSERT_TRUE(skid->plan(req, {}, b).ok());
     EXPECT_FALSE(b.found);
@@ -155,28 +155,50 @@ TEST_P(SkidSteer, ARequestForOneMotionGetsNoOther) {
     if (q.kind != "pocket") continue;
     SCOPED_TRACE(q.name);
     for (const MotionFilter only : {MotionFilter{true, false}, MotionFilter{false, true}}) {
-      PlanRequest req{q.map, {q.start, 0.0}, q.goal, false};
+      PlanRequest req{q.map, {q.start, 0.0}, q.goal, false, {}};
       req.motions = only;
       PlanResult r;
       ASSERT_TRUE(skid->plan(req, {}, r).ok());
       if (!r.found) continue;  // a turn alone cannot leave some pockets
       ++solved;
-      if (!only.reverse) EXPECT_EQ(r.trajectory.reverseLength(), 0.0);
-      if (!only.turn_in_place) EXPECT_EQ(r.trajectory.turnsInPlace(), 0);
+      if (!only.reverse) {
+        EXPECT_EQ(r.trajectory.reverseLength(), 0.0);
+      }
+      if (!only.turn_in_place) {
+        EXPECT_EQ(r.trajectory.turnsInPlace(), 0);
+      }
     }
   }
   EXPECT_GE(solved, 5) << "reverse alone gets out of every pocket";
 }
 
-TEST_P(SkidSteer, PlansFromARobotThatIsStillMovingTheOtherWay) {
-  // A robot reversing at 0.8 m/s whose plan drives forward: the plan starts at rest.
+TEST_P(SkidSteer, AMovingRobotGoesOnTheWayItMovesUntilItHasStopped) {
+  // A robot cannot change direction where it is while it moves: its plan begins the way it moves,
+  // at its speed, and any cusp or turn comes after it has braked (else it would overshoot what the
+  // plan avoids). Backing out of a pocket at 0.8 m/s, and driving at 1.8 m/s into one.
   auto skid = planner(RobotModel::warthog());
-  const auto& q = queries().front();
-  PlanResult r;
-  ASSERT_TRUE(skid->plan({q.map, {q.start, -0.8}, q.goal, false}, {}, r).ok());
-  ASSERT_TRUE(r.found);
-  expectFollowable(r.trajectory, *q.map, RobotModel::warthog());
-  if (r.trajectory.points[1].direction != Direction::kReverse) EXPECT_EQ(r.trajectory.front().v, 0.0);
+  const RobotModel robot = RobotModel::warthog();
+  int checked = 0;
+  for (const auto& q : queries()) {
+    for (const double speed : {-0.8, 1.8}) {
+      SCOPED_TRACE(q.name + " at " + std::to_string(speed) + " m/s");
+      PlanResult r;
+      ASSERT_TRUE(skid->plan({q.map, {q.start, speed}, q.goal, false, {}}, {}, r).ok());
+      if (!r.found) continue;  // braking from 1.8 m/s may hit what is ahead
+      ++checked;
+      expectFollowable(r.trajectory, *q.map, robot);
+      const Trajectory& t = r.trajectory;
+      EXPECT_EQ(t.points[1].direction, speed > 0.0 ? Direction::kForward : Direction::kReverse);
+      // The plain lattice starts at the lattice state the pose snaps to, at the same speed; KEASL
+      // at the robot's exact speed (the profile starts from it unless a cap is lower).
+      EXPECT_NEAR(t.front().v, speed, 1e-9);
+      const auto first = t.segments().front();
+      EXPECT_GE(t.points[first.last].s - t.points[first.first].s,
+                speed * speed / (2.0 * robot.max_decel) - 1e-6)
+          << "the first stretch is at least the braking distance";
+    }
+  }
+  EXPECT_GE(checked, 25);
 }
 
 INSTANTIATE_TEST_SUITE_P(Plugins, SkidSteer, ::testing::Values("state_lattice", "keasl"));

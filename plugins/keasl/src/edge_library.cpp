@@ -147,10 +147,25 @@ EdgeLibrary::EdgeLibrary(const ControlSet& controls, const AdaptationSet& adapta
           e.motion.dy = prim.dy;
           e.motion.end_di = prim.dx * cells_per_step_ + ob.i;
           e.motion.end_dj = prim.dy * cells_per_step_ + ob.j;
-          e.min_cost = minCost(e.motion, static_cast<float>(robot.max_speed));
+          e.min_cost = minCost(
+              e.motion, static_cast<float>(prim.direction == Direction::kReverse ? robot.reverse.max_speed
+                                                                                 : robot.max_speed));
           e.feasible = true;
         }
       }
+    }
+  }
+  for (int k = 0; k < kNumHeadings; ++k) {
+    const auto& list = by_heading_[static_cast<std::size_t>(k)];
+    auto& heads = heads_[static_cast<std::size_t>(k)];
+    auto& offsets = head_offsets_[static_cast<std::size_t>(k)];
+    offsets.push_back(0);
+    for (std::size_t slot = 0; slot * static_cast<std::size_t>(n) < list.size(); ++slot) {
+      for (int b = 0; b < n; ++b) {
+        const AdaptedEdge& e = list[slot * static_cast<std::size_t>(n) + static_cast<std::size_t>(b)];
+        if (e.feasible) heads.push_back({e.min_cost, e.motion.free_cost, b});
+      }
+      offsets.push_back(heads.size());
     }
   }
 }

@@ -35,12 +35,21 @@ class AdaptationSet {
 
 struct AdaptedEdge {
   bool feasible = false;
-  /// A lower bound of the edge's cost from any entry speed up to max_speed on any terrain (the
-  /// search's pairwise timing, each pair entered at max_speed at most, times the reverse cost
-  /// factor; a turn in place's duration): an edge to a successor whose g is already below
-  /// g + min_cost need not be checked or timed.
+  /// A lower bound of the edge's cost from any entry speed up to the speed limit of its direction
+  /// (max_speed, reverse.max_speed backwards) on any terrain (the search's pairwise timing, each
+  /// pair entered at that limit at most, times the reverse cost factor; a turn in place's
+  /// duration): an edge to a successor whose g is already below g + min_cost need not be checked
+  /// or timed.
   float min_cost = 0.0F;
   Motion motion;  ///< relative to the start lattice point's cell (not the adapted pose)
+};
+
+/// What the search reads of an edge before it decides to check and time it, kept apart from the
+/// edges themselves so that the hot loop touches a few bytes per candidate.
+struct EdgeHead {
+  float min_cost;
+  float free_cost;  ///< the motion's free-ground cost
+  int b;            ///< the end adaptation
 };
 
 class EdgeLibrary {
@@ -52,6 +61,15 @@ class EdgeLibrary {
     const auto n = static_cast<std::size_t>(adaptations_.size());
     return by_heading_[static_cast<std::size_t>(heading)]
                       [(primitive * n + static_cast<std::size_t>(a)) * n + static_cast<std::size_t>(b)];
+  }
+  /// The feasible edges of (heading, primitive, start adaptation), in order of end adaptation.
+  [[nodiscard]] std::pair<const EdgeHead*, const EdgeHead*> heads(int heading, std::size_t primitive,
+                                                                  int a) const {
+    const auto& offsets = head_offsets_[static_cast<std::size_t>(heading)];
+    const std::size_t slot =
+        primitive * static_cast<std::size_t>(adaptations_.size()) + static_cast<std::size_t>(a);
+    const EdgeHead* base = heads_[static_cast<std::size_t>(heading)].data();
+    return {base + offsets[slot], base + offsets[slot + 1]};
   }
   [[nodiscard]] const ControlSet& controls() const { return controls_; }
   [[nodiscard]] const AdaptationSet& adaptations() const { return adaptations_; }
@@ -71,6 +89,8 @@ class EdgeLibrary {
   double resolution_;
   int cells_per_step_;
   std::array<std::vector<AdaptedEdge>, kNumHeadings> by_heading_;
+  std::array<std::vector<EdgeHead>, kNumHeadings> heads_;
+  std::array<std::vector<std::size_t>, kNumHeadings> head_offsets_;  ///< per (primitive, a), and one past
   std::array<std::vector<CellIndex>, kNumHeadings> start_footprint_;
 };
 

@@ -42,6 +42,9 @@ struct SharedKeasl {
 /// parent ARA* accepted), valid where stamp == the search id.
 struct NodeScratch {
   std::vector<float> speed;
+  /// The length (m) of the edge it arrived by: a change of direction there needs the room to stop
+  /// from `speed` within it.
+  std::vector<float> room;
   std::vector<std::uint32_t> stamp;
   std::uint32_t search = 0;
   // Per lattice state: the lowest g at which one of its states was expanded in the current
@@ -53,6 +56,7 @@ struct NodeScratch {
   void prepare(std::size_t n, std::size_t lattice_states) {
     if (stamp.size() != n || search == 0xffffffffU || iteration > 0xfffffff0U) {
       speed.assign(n, 0.0F);
+      room.assign(n, 0.0F);
       stamp.assign(n, 0);
       search = 0;
       expanded_g.assign(lattice_states, 0.0);
@@ -61,11 +65,13 @@ struct NodeScratch {
     }
     ++search;
   }
-  void set(std::uint32_t s, float v) {
+  void set(std::uint32_t s, float v, float edge_length = 1e30F) {
     speed[s] = v;
+    room[s] = edge_length;
     stamp[s] = search;
   }
   [[nodiscard]] float get(std::uint32_t s) const { return stamp[s] == search ? speed[s] : 0.0F; }
+  [[nodiscard]] float roomToStop(std::uint32_t s) const { return stamp[s] == search ? room[s] : 1e30F; }
 };
 
 /// Time lost stopping from `speed` at the end of the edge before a change of direction instead of
@@ -118,6 +124,9 @@ class StartEdges {
     RobotState start;
     int start_heading = 0;
     std::vector<CellIndex> sources;  ///< lattice points the spirals go from (their primitives)
+    /// The same around the pose where a moving robot comes to rest (braking straight ahead).
+    std::vector<CellIndex> stop_sources;
+    Pose2 stop_pose;
     MotionFilter filter;
     std::uint32_t lattice_ids = 0;  ///< adapted lattice state ids below this; virtual ones from it
     int turn_max_bins = kNumHeadings / 2;
@@ -127,77 +136,124 @@ class StartEdges {
     c_ = std::move(context);
     edges_.clear();
     in_margin_.clear();
+    tried_.clear();
+    turns_from_stop_ = false;
   }
   /// The robot's exact pose: the search's start.
   [[nodiscard]] std::uint32_t virtualStart() const { return c_.lattice_ids; }
-  /// The exact pose, about to drive backwards (the stop it takes first charged on the way in).
+  /// The exact pose of a robot that is not moving forwards, about to drive backwards.
   [[nodiscard]] std::uint32_t reverseStart() const { return c_.lattice_ids + 1; }
-  /// The exact position turned in place to lattice heading k, at rest.
+  /// Where a moving robot comes to rest braking straight on (Context::stop_pose), for the motions
+  /// that change its direction: a plan that reverses or turns in place while the robot moves first
+  /// brakes, along the way it moves (else the robot would overshoot what it avoids).
+  [[nodiscard]] std::uint32_t stopped() const { return c_.lattice_ids + 2; }
+  /// The robot at rest (where it is, or where it stops) turned in place to lattice heading k.
   [[nodiscard]] std::uint32_t turned(int k) const {
-    return c_.lattice_ids + 2 + static_cast<std::uint32_t>(k);
+    return c_.lattice_ids + 3 + static_cast<std::uint32_t>(k);
   }
-  [[nodiscard]] static std::uint32_t virtualCount() { return 2 + kNumHeadings; }
+  [[nodiscard]] static std::uint32_t virtualCount() { return 3 + kNumHeadings; }
+  /// Below this speed (m/s) the robot counts as at rest: it changes direction where it is.
+  static constexpr double kMoving = 0.05;
+  [[nodiscard]] bool moving() const { return std::abs(c_.start.speed) > kMoving; }
 
-  /// The edges from the robot's exact pose, solved up front: forward spirals from the pose, each
-  /// to the adaptation that minimises free-ground duration + heuristic among the clear ones (the
-  /// fastest kept per state), turns in place to the lattice headings, and the way into
-  /// reverseStart(). Spirals driven backwards, and those after a turn, are solved only when the
-  /// search expands their virtual state (expandVirtual): most plans never need them.
+  /// The edges from the robot's exact pose, solved up front: spirals on the way it moves (forwards
+  /// unless it reverses now) from the pose, each to the adaptation that minimises free-ground
+  /// duration + heuristic among the clear ones (the fastest kept per state), joins to the lattice
+  /// points nearby, and the ways into the other virtual states: reverseStart() (a robot not moving
+  /// forwards), stopped() (a moving robot braking) and, for a robot at rest, turns in place to the
+  /// lattice headings. The spirals from those are solved only when the search expands them
+  /// (expandVirtual): most plans never need them.
   void buildFromRobot() {
-    std::unordered_map<std::uint32_t, std::size_t> by_target;
-    for (const CellIndex& source : c_.sources) {
-      addSpirals(virtualStart(), c_.start.pose, c_.start.speed, c_.start_heading, source, by_target,
-                 Direction::kForward, [](std::uint32_t, double) { return true; });
+    expansion_.clear();
+    const auto always = [](std::uint32_t, double) { return true; };
+    const double v = c_.start.speed;
+    const bool reverse_ok = c_.filter.reverse && c_.robot->reverse.enabled;
+    const bool turns_ok = c_.filter.turn_in_place && c_.robot->turn_in_place;
+    if (v >= -kMoving) {
+      for (std::size_t k = 0; k < c_.sources.size(); ++k) {
+        addSpirals(virtualStart(), c_.start.pose, v, c_.start_heading, c_.sources, k, Direction::kForward,
+                   always);
+      }
+      if (reverse_ok || turns_ok)
+        addJoins(virtualStart(), c_.start.pose, v, c_.sources, Direction::kForward, always);
     }
-    if (c_.filter.reverse && c_.robot->reverse.enabled) {
+    if (reverse_ok && v <= kMoving) {
       StartEdge edge;
       edge.from = virtualStart();
       edge.target = reverseStart();
       edge.direction = Direction::kReverse;
-      edge.cost =
-          entryFor(Direction::kReverse, static_cast<float>(c_.start.speed), c_.robot->max_decel).penalty;
-      edge.v_end = static_cast<float>(std::min(0.0, c_.start.speed));
+      edge.cost = entryFor(Direction::kReverse, static_cast<float>(v), c_.robot->max_decel).penalty;
+      edge.v_end = static_cast<float>(std::min(0.0, v));
       edge.poses.push_back({c_.start.pose, 0.0, 0.0});
       edges_.push_back(std::move(edge));
     }
-    if (!c_.filter.turn_in_place || !c_.robot->turn_in_place) return;
-    for (int k = 0; k < kNumHeadings; ++k) {
-      const int bins =
-          std::abs(((k - c_.start_heading) % kNumHeadings + kNumHeadings + kNumHeadings / 2) % kNumHeadings -
-                   kNumHeadings / 2);
-      if (bins > c_.turn_max_bins) continue;
-      addTurn(k);
+    if (moving() && (turns_ok || (v > 0.0 ? reverse_ok : true))) {
+      addBraking();
+    } else if (turns_ok) {
+      addTurns(virtualStart(), c_.start.pose);
     }
   }
 
   /// The spirals from a virtual state other than the start: backwards from the exact pose
-  /// (reverseStart), or forwards and backwards from the pose turned to heading k (at rest), to
-  /// the successors of the source lattice points, each solved only when `wanted(target, lower
-  /// bound of its cost)`.
+  /// (reverseStart), from the sources around it; from where a moving robot stops (stopped), the
+  /// other way than it moved, from the sources around that pose, and the turns in place there; or
+  /// forwards from the pose turned to heading k, at rest, from the nearest lattice point (driving
+  /// backwards after a turn in place is what turning the other way and driving forwards does,
+  /// cheaper). Each is solved only when `wanted(target, lower bound of its cost)`, and once per
+  /// plan (ARA*'s later iterations expand the same states again).
   template <class Wanted, class Emit>
   void expandVirtual(std::uint32_t s, Wanted&& wanted, Emit&& emit) {
-    std::unordered_map<std::uint32_t, std::size_t> by_target;
-    const std::size_t first = edges_.size();
+    expansion_.clear();
     if (s == reverseStart()) {
-      for (const CellIndex& source : c_.sources) {
-        addSpirals(s, c_.start.pose, std::min(0.0, c_.start.speed), c_.start_heading, source, by_target,
-                   Direction::kReverse, wanted);
+      const double v = std::min(0.0, c_.start.speed);
+      for (std::size_t k = 0; k < c_.sources.size(); ++k)
+        addSpirals(s, c_.start.pose, v, c_.start_heading, c_.sources, k, Direction::kReverse, wanted);
+      addJoins(s, c_.start.pose, v, c_.sources, Direction::kReverse, wanted);
+    } else if (s == stopped()) {
+      const Direction other = c_.start.speed > 0.0 ? Direction::kReverse : Direction::kForward;
+      if (c_.filter.allows(other) && (other != Direction::kReverse || c_.robot->reverse.enabled)) {
+        for (std::size_t k = 0; k < c_.stop_sources.size(); ++k)
+          addSpirals(s, c_.stop_pose, 0.0, c_.start_heading, c_.stop_sources, k, other, wanted);
+        addJoins(s, c_.stop_pose, 0.0, c_.stop_sources, other, wanted);
+      }
+      if (c_.filter.turn_in_place && c_.robot->turn_in_place && !turns_from_stop_) {
+        addTurns(s, c_.stop_pose);
+        turns_from_stop_ = true;
+      }
+      for (std::size_t e = 0; e < edges_.size(); ++e) {
+        if (edges_[e].from == s && edges_[e].direction == Direction::kTurnInPlace) expansion_.push_back(e);
       }
     } else {
       const int k = static_cast<int>(s - turned(0));
-      const Pose2 pose{c_.start.pose.x, c_.start.pose.y, HeadingSet::angle(k)};
-      for (const Direction d : {Direction::kForward, Direction::kReverse}) {
-        for (const CellIndex& source : c_.sources) addSpirals(s, pose, 0.0, k, source, by_target, d, wanted);
-      }
+      const Pose2& at = moving() ? c_.stop_pose : c_.start.pose;
+      const auto& sources = moving() ? c_.stop_sources : c_.sources;
+      addSpirals(s, {at.x, at.y, HeadingSet::angle(k)}, 0.0, k, sources, 0, Direction::kForward, wanted);
     }
-    for (std::size_t e = first; e < edges_.size(); ++e) emit(edges_[e]);
+    // The fastest edge to each state.
+    std::sort(expansion_.begin(), expansion_.end(), [&](std::size_t a, std::size_t b) {
+      return edges_[a].target != edges_[b].target ? edges_[a].target < edges_[b].target
+                                                  : edges_[a].cost < edges_[b].cost;
+    });
+    for (std::size_t i = 0; i < expansion_.size(); ++i) {
+      if (i == 0 || edges_[expansion_[i]].target != edges_[expansion_[i - 1]].target)
+        emit(edges_[expansion_[i]]);
+    }
   }
 
-  /// The edges leaving the virtual start (built by buildFromRobot).
+  /// The edges leaving the virtual start (built by buildFromRobot), the fastest to each state.
   template <class Emit>
-  void expandStart(Emit&& emit) const {
-    for (const auto& e : edges_) {
-      if (e.from == virtualStart()) emit(e);
+  void expandStart(Emit&& emit) {
+    expansion_.clear();
+    for (std::size_t e = 0; e < edges_.size(); ++e) {
+      if (edges_[e].from == virtualStart()) expansion_.push_back(e);
+    }
+    std::stable_sort(expansion_.begin(), expansion_.end(), [&](std::size_t a, std::size_t b) {
+      return edges_[a].target != edges_[b].target ? edges_[a].target < edges_[b].target
+                                                  : edges_[a].cost < edges_[b].cost;
+    });
+    for (std::size_t i = 0; i < expansion_.size(); ++i) {
+      if (i == 0 || edges_[expansion_[i]].target != edges_[expansion_[i - 1]].target)
+        emit(edges_[expansion_[i]]);
     }
   }
   [[nodiscard]] bool empty() const { return edges_.empty(); }
@@ -212,52 +268,84 @@ class StartEdges {
     }
     return best;
   }
-  /// A lower bound of the heuristic anywhere in the robot's cell (admissible at its exact pose).
-  [[nodiscard]] double startHeuristic() const {
+  /// A lower bound of the heuristic anywhere in the cell of the pose where a virtual state is
+  /// (admissible there): the robot's, or where it stops.
+  [[nodiscard]] double virtualHeuristic(std::uint32_t s) const {
+    const Pose2& at = (s == stopped() || (s >= turned(0) && moving())) ? c_.stop_pose : c_.start.pose;
     const CostMap& map = c_.data->map();
-    const CellIndex cell = map.worldToCell(c_.start.pose.x, c_.start.pose.y);
+    const CellIndex cell = map.worldToCell(at.x, at.y);
+    if (!map.inBounds(cell.i, cell.j)) return 0.0;
     const double h = c_.heuristic->at(cell.i, cell.j);
     const double slack = std::numbers::sqrt2 * map.resolution() / c_.robot->max_speed;
     return std::isfinite(h) ? std::max(0.0, h - slack) : 0.0;
   }
 
  private:
-  void keep(StartEdge edge, std::unordered_map<std::uint32_t, std::size_t>& by_target) {
+  /// Adds an edge (none is ever removed: `tried_` and `expansion_` refer to them by index).
+  std::size_t keep(StartEdge edge) {
     if (edge.ends_in_margin) in_margin_.push_back(edge.target);
-    if (const auto it = by_target.find(edge.target); it == by_target.end()) {
-      by_target.emplace(edge.target, edges_.size());
-      edges_.push_back(std::move(edge));
-    } else if (edge.cost < edges_[it->second].cost) {
-      edges_[it->second] = std::move(edge);
+    edges_.push_back(std::move(edge));
+    return edges_.size() - 1;
+  }
+
+  /// Turns in place from virtual state `from` (the robot at rest at `at`) to the lattice headings
+  /// within turn_max_bins of the robot's: virtual states turned(k).
+  void addTurns(std::uint32_t from, const Pose2& at) {
+    for (int k = 0; k < kNumHeadings; ++k) {
+      const int bins =
+          std::abs(((k - c_.start_heading) % kNumHeadings + kNumHeadings + kNumHeadings / 2) % kNumHeadings -
+                   kNumHeadings / 2);
+      if (bins <= c_.turn_max_bins) addTurn(from, at, k);
     }
   }
 
-  /// A turn in place at the exact pose to lattice heading k: virtual state turned(k).
-  void addTurn(int k) {
-    const double total = normalizeAngle(HeadingSet::angle(k) - c_.start.pose.yaw);
+  /// A turn in place at `at` to lattice heading k, checked along its sweep as evaluatePath checks
+  /// it: virtual state turned(k).
+  void addTurn(std::uint32_t from, const Pose2& at, int k) {
+    const double total = normalizeAngle(HeadingSet::angle(k) - at.yaw);
     if (std::abs(total) < 1e-9) return;
-    // Checked along its sweep, as evaluatePath checks it.
     const int count =
         std::max(1, static_cast<int>(std::ceil(std::abs(total) / c_.data->checker().turnSampleStep())));
     StartEdge edge;
-    edge.from = virtualStart();
+    edge.from = from;
     edge.target = turned(k);
     edge.direction = Direction::kTurnInPlace;
     MarginExit margin(c_.data->checker());
     for (int i = 0; i <= count; ++i) {
-      const Pose2 p{c_.start.pose.x, c_.start.pose.y, normalizeAngle(c_.start.pose.yaw + total * i / count)};
+      const Pose2 p{at.x, at.y, normalizeAngle(at.yaw + total * i / count)};
       if (i == 0 ? margin.blocked(p) : margin.blockedTurning(p)) return;
       edge.poses.push_back({p, 0.0, 0.0});
     }
-    edge.cost = stopPenalty(static_cast<float>(c_.start.speed), c_.robot->max_decel) +
-                c_.robot->turnInPlaceDuration(total);
+    edge.cost = c_.robot->turnInPlaceDuration(total);
     edge.ends_in_margin = c_.data->checker().inCollision(edge.poses.back().pose);
     edges_.push_back(std::move(edge));
   }
 
-  /// Spirals from `pose` (world, at signed `speed`) along the forward and reverse primitives of
-  /// lattice point `source` at `heading` (the pose taken relative to it), each kept unless a
-  /// cheaper one reaches the same state.
+  /// The robot braking at max_decel straight on the way it moves, to stopped() at rest.
+  void addBraking() {
+    const double v = c_.start.speed;
+    const Pose2& p = c_.start.pose;
+    const double length = v * v / (2.0 * c_.robot->max_decel);
+    const double sense = v > 0.0 ? 1.0 : -1.0;
+    const int count = std::max(1, static_cast<int>(std::ceil(length / (0.5 * c_.data->map().resolution()))));
+    StartEdge edge;
+    edge.from = virtualStart();
+    edge.target = stopped();
+    edge.direction = v > 0.0 ? Direction::kForward : Direction::kReverse;
+    MarginExit margin(c_.data->checker());
+    for (int i = 0; i <= count; ++i) {
+      const double d = sense * length * i / count;
+      const Pose2 q{p.x + d * std::cos(p.yaw), p.y + d * std::sin(p.yaw), p.yaw};
+      if (margin.blocked(q)) return;
+      edge.poses.push_back({q, 0.0, length * i / count});
+    }
+    edge.poses.back().pose = c_.stop_pose;
+    edge.cost = std::abs(v) / c_.robot->max_decel * (v < 0.0 ? c_.robot->reverse.cost_factor : 1.0);
+    edge.v_end = 0.0F;
+    edge.ends_in_margin = c_.data->checker().inCollision(c_.stop_pose);
+    edges_.push_back(std::move(edge));
+  }
+
   /// A lower bound of the time to drive `distance` metres from `v_in` under max_accel and at most
   /// `cap` m/s (without having to stop).
   [[nodiscard]] double leastTime(double distance, double v_in, double cap) const {
@@ -268,10 +356,113 @@ class StartEdges {
     return (cap - v_in) / a + (distance - ramp) / cap;
   }
 
+  /// One online edge: the spiral from `rel` to `to` (both relative to lattice point `source`,
+  /// whose centre is `origin`), driven in `direction`, checked pose by pose (MarginExit) and timed
+  /// with the same forward / backward pass as library edges from the entry; its index in edges_,
+  /// or -1 when it does not exist or is blocked.
+  std::int64_t solve(std::uint32_t from, const Pose2& rel, const Pose2& to, const Vec2& origin,
+                     CellIndex source, const Entry& entry, Direction direction, std::uint32_t target) {
+    const CostMap& map = c_.data->map();
+    const RobotModel& robot = *c_.robot;
+    const bool reverse = direction == Direction::kReverse;
+    double length = 0.0;
+    auto poses = connect(rel, to, robot.maxCurvature(), map.resolution(), &length, reverse);
+    if (poses.empty()) return -1;
+    MarginExit margin(c_.data->checker());
+    for (auto& p : poses) {
+      p.pose.x += origin.x();
+      p.pose.y += origin.y();
+      if (margin.blocked(p.pose)) return -1;
+    }
+    Motion m;
+    for (std::size_t i = 1; i < poses.size(); ++i) {
+      const CellIndex cc = map.worldToCell(poses[i].pose.x, poses[i].pose.y);
+      const double cap =
+          reverse ? robot.reverseSpeedCap(poses[i].kappa) : robot.curvatureSpeedCap(poses[i].kappa);
+      m.samples.push_back({static_cast<std::int16_t>(cc.i - source.i),
+                           static_cast<std::int16_t>(cc.j - source.j),
+                           static_cast<float>(length / static_cast<double>(poses.size() - 1)),
+                           static_cast<float>(1.0 / cap), static_cast<float>(cap)});
+    }
+    const std::uint8_t* cells =
+        map.cells().data() + static_cast<std::ptrdiff_t>(map.index(source.i, source.j));
+    const Timing timing =
+        timeMotion(m, cells, map.width(), *c_.data, entry.v_in, static_cast<float>(robot.max_accel),
+                   static_cast<float>(robot.max_decel), speeds_, steps_);
+    if (!std::isfinite(timing.duration)) return -1;
+    StartEdge edge;
+    edge.from = from;
+    edge.target = target;
+    edge.cost = entry.penalty + (reverse ? robot.reverse.cost_factor : 1.0) * timing.duration;
+    edge.v_end = reverse ? -timing.v_end : timing.v_end;
+    edge.direction = direction;
+    edge.ends_in_margin = c_.data->checker().inCollision(poses.back().pose);
+    edge.poses = std::move(poses);
+    return static_cast<std::int64_t>(keep(std::move(edge)));
+  }
+
+  /// Spirals from `pose` to the source lattice points themselves (unadapted, at the robot's heading
+  /// and the two beside it) that lie at least kJoinAhead metres ahead of it (`direction` forward)
+  /// or behind it (reverse). A plan that stops at a lattice point near the robot to turn in place
+  /// or change direction there continues with them: the successors of the sources alone are too
+  /// far once the robot is close to that point. (Forward-only plans never stop short of the goal,
+  /// so they have none.)
   template <class Wanted>
-  void addSpirals(std::uint32_t from, const Pose2& pose, double speed, int heading, CellIndex source,
-                  std::unordered_map<std::uint32_t, std::size_t>& by_target, Direction direction,
+  void addJoins(std::uint32_t from, const Pose2& pose, double speed, const std::vector<CellIndex>& sources,
+                Direction direction, Wanted&& wanted) {
+    // At least 0.3 m away, and past where the robot could stop.
+    const double kJoinAhead = 0.3 + speed * speed / (2.0 * c_.robot->max_decel);
+    const LatticeFrame& frame = *c_.frame;
+    const CostMap& map = c_.data->map();
+    const RobotModel& robot = *c_.robot;
+    const bool reverse = direction == Direction::kReverse;
+    const Entry entry = entryFor(direction, static_cast<float>(speed), robot.max_decel);
+    const auto n_adapt = static_cast<std::uint32_t>(c_.library->adaptations().size());
+    const int zero = c_.library->adaptations().zero();
+    for (std::size_t k = 0; k < sources.size(); ++k) {
+      const CellIndex source = sources[k];
+      const Vec2 origin = map.cellCenter(source.i, source.j);
+      const Vec2 d = origin - pose.position();
+      const double ahead = std::cos(pose.yaw) * d.x() + std::sin(pose.yaw) * d.y();
+      if (reverse ? ahead > -kJoinAhead : ahead < kJoinAhead) continue;
+      const Pose2 rel{pose.x - origin.x(), pose.y - origin.y(), pose.yaw};
+      const int lx = (source.i - frame.origin_i) / frame.step;
+      const int ly = (source.j - frame.origin_j) / frame.step;
+      for (int dk = -1; dk <= 1; ++dk) {
+        const int heading = ((c_.start_heading + dk) % kNumHeadings + kNumHeadings) % kNumHeadings;
+        const std::uint32_t target = frame.id(lx, ly, heading) * n_adapt + static_cast<std::uint32_t>(zero);
+        // Keyed apart from the spirals along primitives (the top bit).
+        const std::uint64_t key =
+            (std::uint64_t{1} << 63) | (((static_cast<std::uint64_t>(from - c_.lattice_ids) * 8 + k) * 8 +
+                                         static_cast<std::uint64_t>(dk + 1)) *
+                                            2 +
+                                        (reverse ? 1 : 0));
+        if (const auto it = tried_.find(key); it != tried_.end()) {
+          if (it->second >= 0) expansion_.push_back(static_cast<std::size_t>(it->second));
+          continue;
+        }
+        const double bound =
+            entry.penalty +
+            (reverse ? robot.reverse.cost_factor : 1.0) *
+                leastTime(d.norm(), entry.v_in, reverse ? robot.reverse.max_speed : robot.max_speed);
+        if (!wanted(target, bound)) continue;
+        const std::int64_t index = solve(from, rel, {0.0, 0.0, HeadingSet::angle(heading)}, origin, source,
+                                         entry, direction, target);
+        tried_.emplace(key, index);
+        if (index >= 0) expansion_.push_back(static_cast<std::size_t>(index));
+      }
+    }
+  }
+
+  /// Spirals from `pose` (world, at signed `speed`) along the primitives of `direction` of source
+  /// lattice point c_.sources[source_index] at `heading` (the pose taken relative to it), each to
+  /// the adaptation that minimises the heuristic among those it can reach clear of obstacles (the
+  /// unadapted one too), remembered per plan; the ones added or found again go to expansion_.
+  template <class Wanted>
+  void addSpirals(std::uint32_t from, const Pose2& pose, double speed, int heading,
+                  const std::vector<CellIndex>& sources, std::size_t source_index, Direction direction,
                   Wanted&& wanted) {
+    const CellIndex source = sources[source_index];
     const LatticeFrame& frame = *c_.frame;
     const CostMap& map = c_.data->map();
     const EdgeLibrary& lib = *c_.library;
@@ -284,9 +475,9 @@ class StartEdges {
     const int ly = (source.j - frame.origin_j) / frame.step;
     const int zero = lib.adaptations().zero();
     const auto n_adapt = static_cast<std::uint32_t>(lib.adaptations().size());
-    const std::uint8_t* cells =
-        map.cells().data() + static_cast<std::ptrdiff_t>(map.index(source.i, source.j));
-    for (const auto& prim : lib.controls().forHeading(heading)) {
+    const auto& prims = lib.controls().forHeading(heading);
+    for (std::size_t pi = 0; pi < prims.size(); ++pi) {
+      const Primitive& prim = prims[pi];
       if (prim.direction != direction || !c_.filter.allows(prim.direction)) continue;
       const int nx = lx + prim.dx;
       const int ny = ly + prim.dy;
@@ -315,46 +506,25 @@ class StartEdges {
             entry.penalty +
             (reverse ? robot.reverse.cost_factor : 1.0) *
                 leastTime(chord, entry.v_in, reverse ? robot.reverse.max_speed : robot.max_speed);
+        const std::uint64_t key =
+            (((static_cast<std::uint64_t>(from - c_.lattice_ids) * 8 + source_index) * 256 + pi) * 64) +
+            static_cast<std::uint64_t>(b);
+        if (const auto it = tried_.find(key); it != tried_.end()) {
+          if (it->second < 0) continue;  // no clear spiral to it
+          expansion_.push_back(static_cast<std::size_t>(it->second));
+          if (b == zero) break;
+          best_done = true;
+          continue;
+        }
         if (!wanted(target, bound)) {
           if (b == zero) break;
           best_done = true;
           continue;
         }
-        double length = 0.0;
-        auto poses = connect(rel, to, robot.maxCurvature(), r, &length, reverse);
-        if (poses.empty()) continue;
-        bool clear = true;
-        MarginExit margin(c_.data->checker());
-        for (auto& p : poses) {
-          p.pose.x += origin.x();
-          p.pose.y += origin.y();
-          clear = clear && !margin.blocked(p.pose);
-        }
-        if (!clear) continue;
-        // Timed with the same forward / backward pass as library edges.
-        Motion m;
-        for (std::size_t i = 1; i < poses.size(); ++i) {
-          const CellIndex cc = map.worldToCell(poses[i].pose.x, poses[i].pose.y);
-          const double cap =
-              reverse ? robot.reverseSpeedCap(poses[i].kappa) : robot.curvatureSpeedCap(poses[i].kappa);
-          m.samples.push_back({static_cast<std::int16_t>(cc.i - source.i),
-                               static_cast<std::int16_t>(cc.j - source.j),
-                               static_cast<float>(length / static_cast<double>(poses.size() - 1)),
-                               static_cast<float>(1.0 / cap), static_cast<float>(cap)});
-        }
-        const Timing timing =
-            timeMotion(m, cells, map.width(), *c_.data, entry.v_in, static_cast<float>(robot.max_accel),
-                       static_cast<float>(robot.max_decel), speeds_, steps_);
-        if (!std::isfinite(timing.duration)) continue;
-        StartEdge edge;
-        edge.from = from;
-        edge.target = target;
-        edge.cost = entry.penalty + (reverse ? robot.reverse.cost_factor : 1.0) * timing.duration;
-        edge.v_end = reverse ? -timing.v_end : timing.v_end;
-        edge.direction = prim.direction;
-        edge.ends_in_margin = c_.data->checker().inCollision(poses.back().pose);
-        edge.poses = std::move(poses);
-        keep(std::move(edge), by_target);
+        const std::int64_t index = solve(from, rel, to, origin, source, entry, prim.direction, target);
+        tried_.emplace(key, index);
+        if (index < 0) continue;
+        expansion_.push_back(static_cast<std::size_t>(index));
         if (b == zero) break;
         best_done = true;
       }
@@ -363,6 +533,11 @@ class StartEdges {
 
   Context c_;
   std::vector<StartEdge> edges_;
+  /// Per plan: the spirals solved, by (virtual state, source, primitive, adaptation): the edge's
+  /// index, or -1 when none is clear.
+  std::unordered_map<std::uint64_t, std::int64_t> tried_;
+  std::vector<std::size_t> expansion_;    ///< edges of the expansion in progress
+  bool turns_from_stop_ = false;          ///< stopped()'s turns in place are built
   std::vector<std::uint32_t> in_margin_;  ///< targets of online edges that end inside the padding
   std::vector<std::pair<double, int>> order_;
   std::vector<float> speeds_;
@@ -395,7 +570,7 @@ class KeaslGraph {
         accel_(static_cast<float>(robot.max_accel)),
         decel_(static_cast<float>(robot.max_decel)),
         max_speed_(static_cast<float>(robot.max_speed)),
-        start_h_(starts.startHeuristic()) {}
+        reverse_speed_(static_cast<float>(robot.reverse.max_speed)) {}
 
   [[nodiscard]] static std::size_t stateCount(const LatticeFrame& frame, const EdgeLibrary& library) {
     return latticeIds(frame, library) + StartEdges::virtualCount();
@@ -421,7 +596,7 @@ class KeaslGraph {
   }
   double heuristic(std::uint32_t s) {
     if (s == virtualStart()) return 0.0;
-    if (isVirtual(s)) return start_h_;
+    if (isVirtual(s)) return starts_.virtualHeuristic(s);
     const CellIndex c = adaptedCell(s);
     return heuristic_.at(c.i, c.j);
   }
@@ -431,7 +606,12 @@ class KeaslGraph {
     if (!data_.map().inBounds(c.i, c.j)) return false;
     return goal_.contains(data_.map().cellCenter(c.i, c.j), frame_.heading(lattice(s)));
   }
-  void onAccepted(std::uint32_t t) { nodes_.set(t, pending_speed_); }
+  void onAccepted(std::uint32_t t) { nodes_.set(t, pending_speed_, pending_length_); }
+  /// Only motions in `direction` leave `start` (a lattice start for a moving robot).
+  void restrictStart(std::uint32_t start, Direction direction) {
+    restricted_start_ = start;
+    start_direction_ = direction;
+  }
   void beginIteration() { ++nodes_.iteration; }
   /// Recombination at the lattice state (the design's node identity): a state whose lattice state
   /// was already expanded in this iteration, through any adaptation, at no higher g is not
@@ -457,6 +637,7 @@ class KeaslGraph {
   void forEachSuccessor(std::uint32_t s, F&& f) {
     const auto emit = [&](const StartEdge& e) {
       pending_speed_ = e.v_end;
+      pending_length_ = e.poses.size() > 1 ? static_cast<float>(e.poses.back().s) : 1e30F;
       f(e.target, e.cost);
     };
     if (s == virtualStart()) {
@@ -465,7 +646,11 @@ class KeaslGraph {
     }
     if (isVirtual(s)) {
       starts_.expandVirtual(
-          s, [&](std::uint32_t t, double bound) { return f.improves(t, bound); }, emit);
+          s,
+          [&](std::uint32_t t, double bound) {
+            return f.improves(t, bound) && bound + heuristic(t) < f.budget();
+          },
+          emit);
       return;
     }
     if (skip_) return;
@@ -475,38 +660,49 @@ class KeaslGraph {
     const int ly = frame_.ly(l);
     const int a = adaptation(s);
     const float v_arrival = nodes_.get(s);
+    // A change of direction here needs the room to stop within the edge the robot arrived by.
+    const bool can_stop = v_arrival * v_arrival <= 2.0F * decel_ * nodes_.roomToStop(s) + 1e-4F;
     const CellIndex c = frame_.cell(l);
     const bool in_margin = starts_.endsInMargin(s);
     const CostMap& map = data_.map();
     const std::uint8_t* cells = map.cells().data() + static_cast<std::ptrdiff_t>(map.index(c.i, c.j));
     const auto w = static_cast<std::ptrdiff_t>(map.width());
     const auto& prims = library_.controls().forHeading(k);
+    const bool restricted = s == restricted_start_;
     for (std::size_t p = 0; p < prims.size(); ++p) {
       if (!filter_.allows(prims[p].direction)) continue;
+      if (restricted && prims[p].direction != start_direction_) continue;
       const int nx = lx + prims[p].dx;
       const int ny = ly + prims[p].dy;
       if (!frame_.contains(nx, ny)) continue;
       const Entry entry = entryFor(prims[p].direction, v_arrival, decel_);
-      // min_cost bounds edges entered at up to max_speed.
-      const bool may_skip = entry.v_in <= max_speed_;
+      if (entry.penalty > 0.0 && !can_stop) continue;
+      // min_cost bounds edges entered at up to their direction's speed limit.
+      const bool may_skip =
+          entry.v_in <= (prims[p].direction == Direction::kReverse ? reverse_speed_ : max_speed_);
       const std::uint32_t tl = frame_.id(nx, ny, prims[p].end_heading);
       const CellIndex tc = frame_.cell(tl);
       // The best adaptation among those whose edge could still lower the successor's g (an edge
       // that cannot is neither scored, checked nor timed) and is clear.
       candidates_.clear();
-      for (int b = 0; b < static_cast<int>(n_adapt_); ++b) {
-        const AdaptedEdge& e = library_.edge(k, p, a, b);
-        if (!e.feasible) continue;
-        if (may_skip && !f.improves(id(tl, b), entry.penalty + static_cast<double>(e.min_cost))) continue;
-        const CellIndex o = library_.adaptations().offset(prims[p].end_heading, b);
+      const auto [first_head, last_head] = library_.heads(k, p, a);
+      const double budget = f.budget();
+      for (const EdgeHead* e = first_head; e != last_head; ++e) {
+        const double bound = entry.penalty + static_cast<double>(e->min_cost);
+        if (may_skip && !f.improves(id(tl, e->b), bound)) continue;
+        const CellIndex o = library_.adaptations().offset(prims[p].end_heading, e->b);
         const double h = heuristic_.at(tc.i + o.i, tc.j + o.j);
-        if (std::isfinite(h)) candidates_.push_back({static_cast<double>(e.motion.free_cost) + h, b});
+        // Nor one that could not lead below the best solution's cost (ARA* would never expand its
+        // successor).
+        if (may_skip && bound + h >= budget) continue;
+        if (std::isfinite(h)) candidates_.push_back({static_cast<double>(e->free_cost) + h, e->b});
       }
       std::sort(candidates_.begin(), candidates_.end());
       for (const auto& [score, b] : candidates_) {
         const AdaptedEdge& e = library_.edge(k, p, a, b);
         const Motion& m = e.motion;
         if (in_margin ? leavingMarginBlocked(m, c) : data_.motionBlocked(m, c.i, c.j)) continue;
+        pending_length_ = static_cast<float>(m.length);
         if (m.direction == Direction::kTurnInPlace) {
           pending_speed_ = 0.0F;
           f(id(tl, b), entry.penalty + static_cast<double>(m.turn_duration));
@@ -545,9 +741,12 @@ class KeaslGraph {
   float accel_;
   float decel_;
   float max_speed_;
-  double start_h_;
+  float reverse_speed_;
   float pending_speed_ = 0.0F;
+  float pending_length_ = 1e30F;
   bool skip_ = false;
+  std::uint32_t restricted_start_ = std::numeric_limits<std::uint32_t>::max();
+  Direction start_direction_ = Direction::kForward;
   std::vector<std::pair<double, int>> candidates_;
   std::vector<float> speeds_;
   std::vector<float> steps_;
@@ -606,6 +805,20 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     sc.start = request.start;
     sc.start_heading = start_heading;
     sc.sources = startSources(frame, start_cell, start_node);
+    // Where the robot stops braking straight on (the pose itself when it is at rest).
+    const double v = request.start.speed;
+    const double braking = std::abs(v) > StartEdges::kMoving
+                               ? (v > 0.0 ? 1.0 : -1.0) * v * v / (2.0 * shared_->robot.max_decel)
+                               : 0.0;
+    sc.stop_pose = {request.start.pose.x + braking * std::cos(request.start.pose.yaw),
+                    request.start.pose.y + braking * std::sin(request.start.pose.yaw),
+                    request.start.pose.yaw};
+    sc.stop_sources = sc.sources;
+    if (braking != 0.0 && map.containsWorld(sc.stop_pose.x, sc.stop_pose.y)) {
+      const CellIndex stop_cell = map.worldToCell(sc.stop_pose.x, sc.stop_pose.y);
+      const auto [sx, sy] = frame.nearestPoint(stop_cell);
+      sc.stop_sources = startSources(frame, stop_cell, frame.cell(frame.id(sx, sy, 0)));
+    }
     sc.filter = request.motions;
     sc.lattice_ids = KeaslGraph::latticeIds(frame, lib);
     sc.turn_max_bins = shared_->settings.lattice.controls.turn_max_bins;
@@ -620,6 +833,11 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     if (!exact_start) {
       start = graph.id(lattice_start, lib.adaptations().zero());
       nodes_.set(start, static_cast<float>(request.start.speed));
+      // A moving robot's first motion goes on the way it moves (it cannot change direction where
+      // it is; it brakes within that first edge if the plan changes direction after it).
+      if (std::abs(request.start.speed) > StartEdges::kMoving) {
+        graph.restrictStart(start, request.start.speed > 0.0 ? Direction::kForward : Direction::kReverse);
+      }
     }
     const auto assemble = [&](const std::vector<std::uint32_t>& states) {
       return this->assemble(graph, frame, map, states);

@@ -51,6 +51,10 @@ class StateLatticeContext final : public LatticeContextBase<MotionTable> {
                             request.motions);
     const std::uint32_t start = frame.id((start_cell.i - frame.origin_i) / frame.step,
                                          (start_cell.j - frame.origin_j) / frame.step, start_heading);
+    // A moving robot's first motion goes on the way it moves.
+    constexpr double kMoving = 0.05;
+    const double v = request.start.speed;
+    if (std::abs(v) > kMoving) graph.restrictStart(start, {v < 0.0, false}, v > 0.0);
     const auto assemble = [&](const std::vector<std::uint32_t>& states) {
       return assembleLatticePath(map, frame, motions, states, motionsAlong(frame, motions, states));
     };

@@ -159,7 +159,8 @@ Trajectory assembleLatticePath(const CostMap& map, const LatticeFrame& frame, co
   first.x = origin0.x();
   first.y = origin0.y();
   first.yaw = HeadingSet::angle(frame.heading(states.front()));
-  if (!motion_of.empty()) first.direction = motions.forHeading(frame.heading(states.front()))[motion_of[0]].direction;
+  if (!motion_of.empty())
+    first.direction = motions.forHeading(frame.heading(states.front()))[motion_of[0]].direction;
   traj.points.push_back(first);
   double s = 0.0;
   for (std::size_t k = 0; k + 1 < states.size(); ++k) {

@@ -30,9 +30,11 @@ VelocityCommand PurePursuit::command(const RobotState& s, double dt) {
     const auto proj = traj_.project(s.pose, segment_);
     segment_ = proj.segment;
     off_track_ = proj.distance;
-    const Trajectory::Segment seg =
-        traj_.forwardOnly() ? Trajectory::Segment{0, traj_.size() - 1, Direction::kForward} : traj_.segmentOf(proj.segment);
-    cmd = seg.direction == Direction::kTurnInPlace ? turnCommand(s, proj, seg, dt) : driveCommand(s, proj, seg, dt);
+    const Trajectory::Segment seg = traj_.forwardOnly()
+                                        ? Trajectory::Segment{0, traj_.size() - 1, Direction::kForward}
+                                        : traj_.segmentOf(proj.segment);
+    cmd = seg.direction == Direction::kTurnInPlace ? turnCommand(s, proj, seg, dt)
+                                                   : driveCommand(s, proj, seg, dt);
   } else {
     // Nothing to follow: brake in a straight line.
     cmd.v = towards(s.speed, 0.0, s.speed < 0.0 ? -1.0 : 1.0, robot_.max_accel, robot_.max_decel, dt);
@@ -53,7 +55,8 @@ VelocityCommand PurePursuit::driveCommand(const RobotState& s, const Trajectory:
     std::size_t k = std::max(seg.first, std::min(proj.segment, seg.last - 1));
     while (k + 1 < seg.last && traj_.points[k + 1].s < clamped) ++k;
     const double span = traj_.points[k + 1].s - traj_.points[k].s;
-    return traj_.interpolate(k, span > 0.0 ? std::clamp((clamped - traj_.points[k].s) / span, 0.0, 1.0) : 0.0);
+    return traj_.interpolate(k,
+                             span > 0.0 ? std::clamp((clamped - traj_.points[k].s) / span, 0.0, 1.0) : 0.0);
   };
   const TrajectoryPoint here = at(proj.s);
   const double remaining = s_end - proj.s;
@@ -68,7 +71,8 @@ VelocityCommand PurePursuit::driveCommand(const RobotState& s, const Trajectory:
   const double alpha = std::remainder(std::atan2(dy, dx) - travel, 2.0 * M_PI);
   const double kappa =
       std::clamp(2.0 * std::sin(alpha) / dist, -robot_.maxCurvature(), robot_.maxCurvature());
-  double v_ref = std::min(std::abs(here.v), std::sqrt(2.0 * robot_.max_decel * std::max(0.0, remaining - 0.1)));
+  double v_ref =
+      std::min(std::abs(here.v), std::sqrt(2.0 * robot_.max_decel * std::max(0.0, remaining - 0.1)));
   if (remaining < 0.15 || braking_) {
     v_ref = 0.0;
   } else if (remaining > 0.5) {
@@ -95,7 +99,8 @@ VelocityCommand PurePursuit::turnCommand(const RobotState& s, const Trajectory::
     const double delta = std::abs(normalizeAngle(traj_.points[k + 1].yaw - traj_.points[k].yaw));
     left += k == proj.segment ? (1.0 - proj.fraction) * delta : delta;
   }
-  const double sense = normalizeAngle(traj_.points[seg.last].yaw - traj_.points[seg.first].yaw) >= 0.0 ? 1.0 : -1.0;
+  const double sense =
+      normalizeAngle(traj_.points[seg.last].yaw - traj_.points[seg.first].yaw) >= 0.0 ? 1.0 : -1.0;
   // The rate that still stops at the end under max_yaw_accel (at least a crawl until it is there).
   double rate = std::min(robot_.max_yaw_rate, std::sqrt(2.0 * robot_.max_yaw_accel * left));
   if (braking_ || left < 0.01) {

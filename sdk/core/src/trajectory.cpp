@@ -112,9 +112,8 @@ double Trajectory::reverseLength() const {
 int Trajectory::turnsInPlace() const {
   if (points.size() < 2) return 0;
   const auto segs = segments();
-  return static_cast<int>(std::count_if(segs.begin(), segs.end(), [](const Segment& s) {
-    return s.direction == Direction::kTurnInPlace;
-  }));
+  return static_cast<int>(std::count_if(
+      segs.begin(), segs.end(), [](const Segment& s) { return s.direction == Direction::kTurnInPlace; }));
 }
 
 void Trajectory::recomputeArcLength() {

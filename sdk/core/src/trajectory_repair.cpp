@@ -47,14 +47,17 @@ struct Stretch {
   [[nodiscard]] double cap(const RobotModel& robot, double kappa) const {
     return reverse ? robot.reverseSpeedCap(kappa) : robot.curvatureSpeedCap(kappa);
   }
-  [[nodiscard]] double factor(const RobotModel& robot) const { return reverse ? robot.reverse.cost_factor : 1.0; }
+  [[nodiscard]] double factor(const RobotModel& robot) const {
+    return reverse ? robot.reverse.cost_factor : 1.0;
+  }
 };
 
 /// Blocked-pose checks along a stretch, in order: from the robot the leading poses may be inside
 /// the footprint padding (MarginExit); elsewhere the padded footprint counts from the first pose.
 class StretchChecker {
  public:
-  StretchChecker(const CollisionChecker& checker, const Stretch& stretch) : checker_(checker), stretch_(stretch) {
+  StretchChecker(const CollisionChecker& checker, const Stretch& stretch)
+      : checker_(checker), stretch_(stretch) {
     if (stretch.from_robot) margin_.emplace(checker);
   }
   [[nodiscard]] bool blocked(const TrajectoryPoint& p) {
@@ -112,8 +115,9 @@ struct Reference {
 /// Samples the reference every ~h metres; stations every `station_spacing` over the window from
 /// `approach` metres before its first colliding sample to `rejoin` metres past its last one (the
 /// whole reference when none collides).
-Reference sampleReference(const Trajectory& reference, const CollisionChecker& checker, const Stretch& stretch,
-                          double station_spacing, double approach, double rejoin, double h) {
+Reference sampleReference(const Trajectory& reference, const CollisionChecker& checker,
+                          const Stretch& stretch, double station_spacing, double approach, double rejoin,
+                          double h) {
   Reference ref;
   Samples sampled = sampleEvery(reference, h);
   ref.samples = std::move(sampled.points);
@@ -183,7 +187,8 @@ class QuinticConnector {
 
 class RepairGraph {
  public:
-  RepairGraph(const Reference& ref, const CollisionChecker& checker, const RepairOptions& o, const Stretch& stretch)
+  RepairGraph(const Reference& ref, const CollisionChecker& checker, const RepairOptions& o,
+              const Stretch& stretch)
       : ref_(ref),
         checker_(checker),
         o_(o),
@@ -344,8 +349,8 @@ RepairOutcome repairStretch(const Trajectory& reference, const CollisionChecker&
 }
 
 RepairOutcome rejoinStretch(const Trajectory& reference, const Trajectory& detour,
-                            const CollisionChecker& checker, const RepairOptions& options, const StopCondition& stop,
-                            const Stretch& stretch) {
+                            const CollisionChecker& checker, const RepairOptions& options,
+                            const StopCondition& stop, const Stretch& stretch) {
   RepairOutcome out;
   if (reference.size() < 2 || detour.size() < 2 || !(options.detour_rejoin_distance > 0.0)) return out;
   const double h = checker.map().resolution() * 0.5;
@@ -467,7 +472,6 @@ RepairOutcome rejoinStretch(const Trajectory& reference, const Trajectory& detou
   return out;
 }
 
-
 /// A trajectory that changes direction, cut into its motion segments, each as a stretch driven
 /// forwards in its frame of travel, so the forward machinery above repairs one of them.
 struct SegmentedPath {
@@ -478,8 +482,9 @@ struct SegmentedPath {
   /// Segment k's points (s from 0) with their headings along the way the robot travels.
   [[nodiscard]] Trajectory travelFrame(std::size_t k) const {
     const auto& seg = segments[k];
-    Trajectory out(std::vector<TrajectoryPoint>(path.points.begin() + static_cast<std::ptrdiff_t>(seg.first),
-                                                path.points.begin() + static_cast<std::ptrdiff_t>(seg.last) + 1));
+    Trajectory out(
+        std::vector<TrajectoryPoint>(path.points.begin() + static_cast<std::ptrdiff_t>(seg.first),
+                                     path.points.begin() + static_cast<std::ptrdiff_t>(seg.last) + 1));
     const double s0 = out.points.front().s;
     for (auto& p : out.points) {
       p.s -= s0;
@@ -502,12 +507,12 @@ struct SegmentedPath {
     MarginExit margin(checker);
     const double yaw_step = h / std::max(1e-3, checker.robot().circumscribedRadius());
     for (std::size_t k = 0; k < segments.size(); ++k) {
-      const Trajectory dense =
-          densifyTurns(Trajectory(std::vector<TrajectoryPoint>(
-                           path.points.begin() + static_cast<std::ptrdiff_t>(segments[k].first),
-                           path.points.begin() + static_cast<std::ptrdiff_t>(segments[k].last) + 1))
-                           .resampled(h),
-                       yaw_step);
+      const Trajectory dense = densifyTurns(
+          Trajectory(std::vector<TrajectoryPoint>(
+                         path.points.begin() + static_cast<std::ptrdiff_t>(segments[k].first),
+                         path.points.begin() + static_cast<std::ptrdiff_t>(segments[k].last) + 1))
+              .resampled(h),
+          yaw_step);
       bool hit = false;
       for (const auto& p : dense.points) hit = margin.blocked(p.pose()) || hit;
       if (!hit) continue;
@@ -586,8 +591,8 @@ RepairOutcome rejoinFromDetour(const Trajectory& reference, const Trajectory& de
     RepairOutcome joined = rejoinStretch(ref_part, det.travelFrame(d), checker, options, stop, stretch);
     if (!joined.found) continue;
     // The detour's points before segment d, the join (in segment d's way), the reference after k.
-    std::vector<TrajectoryPoint> pts(detour.points.begin(),
-                                     detour.points.begin() + static_cast<std::ptrdiff_t>(det.segments[d].first));
+    std::vector<TrajectoryPoint> pts(
+        detour.points.begin(), detour.points.begin() + static_cast<std::ptrdiff_t>(det.segments[d].first));
     for (auto& p : joined.path.points) {
       if (way == Direction::kReverse) p.yaw = normalizeAngle(p.yaw + std::numbers::pi);
       p.direction = way;

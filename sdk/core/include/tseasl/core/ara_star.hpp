@@ -8,7 +8,11 @@
 //   template <class F> void forEachSuccessor(std::uint32_t s, F&& f);   f(successor, cost)
 // where f may also be asked, before an edge is costed, f.improves(successor, lower_bound): false
 // when the successor already has a g no higher than g(s) + lower_bound, so an edge that costs at
-// least lower_bound cannot improve it and need not be collision-checked or timed;
+// least lower_bound cannot improve it and need not be collision-checked or timed; and
+// f.budget(): the best solution's cost so far minus g(s) (+inf before the first), so an edge
+// whose lower bound plus the successor's heuristic is no lower than it need not be costed either
+// (the successor could only ever get a key no lower than the best solution's cost, which ARA*
+// never expands: the search expands the same states and finds the same solutions without it);
 // and optionally
 //   void onAccepted(std::uint32_t t);     called inside f when t's g improved through that edge, so
 //                                         a graph can keep per-state data of the best parent (for
@@ -65,14 +69,16 @@ struct SearchResult {
 
 /// What AraStar hands to Graph::forEachSuccessor: call it with (successor, cost); ask
 /// improves(successor, lower_bound) to skip costing edges that cannot lower a successor's g.
-template <class Relax, class Improves>
+template <class Relax, class Improves, class Budget>
 struct SuccessorSink {
   Relax& relax;
   Improves& improves_fn;
+  Budget& budget_fn;
   void operator()(std::uint32_t t, double cost) const { relax(t, cost); }
   [[nodiscard]] bool improves(std::uint32_t t, double lower_bound) const {
     return improves_fn(t, lower_bound);
   }
+  [[nodiscard]] double budget() const { return budget_fn(); }
 };
 
 class AraStar {
@@ -201,7 +207,9 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
       auto improves = [&](std::uint32_t t, double lower_bound) {
         return nodes_[t].seen != search_id_ || gs + lower_bound < nodes_[t].g;
       };
-      graph.forEachSuccessor(s, SuccessorSink<decltype(relax), decltype(improves)>{relax, improves});
+      auto budget = [&] { return best_goal_g - gs; };
+      graph.forEachSuccessor(
+          s, SuccessorSink<decltype(relax), decltype(improves), decltype(budget)>{relax, improves, budget});
     }
     result.expansions = expansions;
     if (best_goal != kNoParent) {

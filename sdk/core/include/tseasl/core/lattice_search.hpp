@@ -127,6 +127,14 @@ class PlainLatticeGraph {
   PlainLatticeGraph(const LatticeFrame& frame, const LatticeMapData& data, const MotionTable& motions,
                     TimeHeuristic& heuristic, const GoalRegion& goal, MotionFilter filter = {})
       : frame_(frame), data_(data), motions_(motions), heuristic_(heuristic), goal_(goal), filter_(filter) {}
+  /// The motions that may leave `start`: a robot that moves goes on the way it moves first (it
+  /// could not change direction where it is; it brakes within that first motion, a lattice step
+  /// or more long, if the plan changes direction after it).
+  void restrictStart(std::uint32_t start, MotionFilter filter, bool forward) {
+    start_ = start;
+    start_filter_ = filter;
+    start_forward_ = forward;
+  }
 
   [[nodiscard]] std::size_t numStates() const { return frame_.numStates(); }
   double heuristic(std::uint32_t s) {
@@ -144,15 +152,25 @@ class PlainLatticeGraph {
     const int ly = frame_.ly(s);
     const CellIndex c = frame_.cell(s);
     const auto& motions = motions_.forHeading(k);
+    const bool from_start = s == start_;
     for (const Motion& mo : motions) {
       if (!filter_.allows(mo.direction)) continue;
+      if (from_start &&
+          (!start_filter_.allows(mo.direction) || (!start_forward_ && mo.direction == Direction::kForward))) {
+        continue;
+      }
       const int nx = lx + mo.dx;
       const int ny = ly + mo.dy;
       if (!frame_.contains(nx, ny)) continue;
       const std::uint32_t t = frame_.id(nx, ny, mo.end_heading);
-      // A motion that cannot lower the successor's g is neither checked nor costed.
+      // A motion that cannot lower the successor's g, or lead below the best solution's cost, is
+      // neither checked nor costed.
       if constexpr (requires { f.improves(t, 0.0); }) {
         if (!f.improves(t, static_cast<double>(mo.free_cost))) continue;
+      }
+      if constexpr (requires { f.budget(); }) {
+        const CellIndex tc = frame_.cell(t);
+        if (static_cast<double>(mo.free_cost) + heuristic_.at(tc.i, tc.j) >= f.budget()) continue;
       }
       const double cost = data_.motionCost(mo, c.i, c.j);
       if (cost < std::numeric_limits<double>::infinity()) f(t, cost);
@@ -166,6 +184,9 @@ class PlainLatticeGraph {
   TimeHeuristic& heuristic_;
   GoalRegion goal_;
   MotionFilter filter_;
+  std::uint32_t start_ = std::numeric_limits<std::uint32_t>::max();
+  MotionFilter start_filter_;
+  bool start_forward_ = true;
 };
 
 /// 8-connected grid paths are up to 1.0824 x longer than straight lines (at 22.5 degrees):

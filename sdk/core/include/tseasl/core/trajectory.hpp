@@ -21,7 +21,8 @@ struct TrajectoryPoint {
   double y = 0.0;
   double yaw = 0.0;    ///< heading of the robot's body (rad), whichever way it drives
   double kappa = 0.0;  ///< change of heading per metre travelled (1/m, positive turning left)
-  double s = 0.0;      ///< distance travelled from the first point (m): never decreases; a turn in place adds none
+  double s =
+      0.0;  ///< distance travelled from the first point (m): never decreases; a turn in place adds none
   double v = 0.0;      ///< speed (m/s), negative while reversing, 0 in a turn in place
   double t = 0.0;      ///< time from the first point (s)
   double omega = 0.0;  ///< yaw rate (rad/s), positive turning left
