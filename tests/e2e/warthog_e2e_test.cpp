@@ -88,11 +88,11 @@ class WarthogE2E : public ::testing::Test {
         std::vector<std::string>{"--listen", "127.0.0.1:" + std::to_string(server_port_)});
     ASSERT_TRUE(server_->running()) << server_->startError();
   }
-  void startRobot(double estop_at, double estop_for) {
+  void startRobot(double estop_at, double estop_for, const std::string& x = "4", const std::string& yaw = "0") {
     fake_ = std::make_unique<ChildProcess>(
         std::vector<std::string>{binary("tseasl_fake_warthog").string(), "--world",
-                                 (dir_ / "world.pgm").string(), "--x", "4", "--y", "20", "--goal-x", "36",
-                                 "--goal-y", "20", "--estop-at", std::to_string(estop_at), "--estop-for",
+                                 (dir_ / "world.pgm").string(), "--x", x, "--y", "20", "--yaw", yaw, "--goal-x",
+                                 "36", "--goal-y", "20", "--estop-at", std::to_string(estop_at), "--estop-for",
                                  std::to_string(estop_for)},
         env_, dir_ / "fake.log");
     adapter_ =
@@ -152,6 +152,30 @@ TEST_F(WarthogE2E, TheRobotReachesItsGoalAndAnEstopStopsIt) {
   for (const auto& e : ev)
     if (e.kind == "odom" && e.t > 13.0 && e.t < 20.0) after = std::max(after, std::stod(e.fields.at(3)));
   EXPECT_GT(after, 0.3) << "moving again after the release";
+}
+
+TEST_F(WarthogE2E, ARobotFacingTheMapEdgeTurnsOrBacksAwayAsPlannedAndReachesItsGoal) {
+  // 0.44 m from the west edge, facing it: no forward motion leaves the pose. The adapter says the
+  // Warthog reverses and turns in place; the plans do, with signed speeds and yaw rates on the
+  // wire, and the adapter's tracking follows them.
+  startRobot(-1.0, 0.0, "1.2", "3.14159");
+  const bool reached = waitFor(
+      [](const std::vector<Event>& ev) {
+        return std::any_of(ev.begin(), ev.end(), [](const Event& e) { return e.kind == "goal_reached"; });
+      },
+      120s);
+  const auto ev = events(*fake_);
+  ASSERT_TRUE(reached) << logs();
+  bool planned_manoeuvre = false;
+  for (const auto& e : ev) {
+    if (e.kind != "traj" || e.fields.at(0) == "0") continue;
+    EXPECT_EQ(e.fields.at(1), "1") << "bad trajectory: " << e.fields.at(2);
+    const double vmin = std::stod(e.fields.at(4));
+    const double spin = std::stod(e.fields.at(5));
+    planned_manoeuvre = planned_manoeuvre || vmin < -0.05 || spin > 0.05;
+  }
+  EXPECT_TRUE(planned_manoeuvre) << "a trajectory that reverses (v < 0) or turns in place (v = 0, omega != 0)\n"
+                                 << logs();
 }
 
 TEST_F(WarthogE2E, TheRobotStopsWhileTheServerIsGoneAndGoesOnWhenItIsBack) {
