@@ -15,6 +15,9 @@ robots:
     max_yaw_rate: 4.0
     min_terrain_speed: 0.25
     footprint_padding: 0.1    # m on every side, for tracking error (the sim checks the bare footprint)
+    turn_in_place: true       # the simulated Warthog turns in place and reverses (its hello says so)
+    max_yaw_accel: 1.0
+    reverse: {enabled: true, max_speed: 1.0, cost_factor: 2.0}
 search_spaces:
   keasl:
     plugin: keasl

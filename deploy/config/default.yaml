@@ -25,6 +25,11 @@ robots:
     max_yaw_rate: 4.0         # rad/s
     min_terrain_speed: 0.25   # m/s at the highest traversal cost
     footprint_padding: 0.1    # m on every side, for tracking error; a robot inside it may still start
+    # Skid-steer motions (a robot's hello says whether it can follow them; else it gets forward-only
+    # plans). Every change of direction stops the robot.
+    turn_in_place: true       # turns about its origin, from rest to rest
+    max_yaw_accel: 1.0        # rad/s^2, for turns in place (with max_yaw_rate)
+    reverse: {enabled: true, max_speed: 1.0, cost_factor: 2.0}   # m/s; reverse time weighs twice
 
 search_spaces:
   keasl:

@@ -25,9 +25,13 @@ reconnect_initial_s: 0.5      # reconnect backoff, doubling up to
 reconnect_max_s: 8.0
 
 track: false                  # true: follow the trajectory with pure pursuit on cmd_vel
+reverse: true                 # the local planner follows reverse stretches (signed speeds)
+turn_in_place: true           # and turns in place (v = 0, omega != 0); false: plans without them
 max_speed: 2.0                # m/s, tracking limits (the Warthog's hard limits are higher)
 max_accel: 1.0
 max_decel: 2.0
 max_lateral_accel: 1.0
 max_yaw_rate: 4.0
 min_turning_radius: 2.0
+max_yaw_accel: 1.0            # rad/s^2, turns in place
+reverse_max_speed: 1.0        # m/s
