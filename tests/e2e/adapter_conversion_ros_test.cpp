@@ -40,8 +40,10 @@ TEST(AdapterRos, OccupancyGridAndItsUpdateBecomePlainData) {
 
 TEST(AdapterRos, PathStampsAreTheStartPlusTheTrajectorysTimes) {
   // Forward, then back in reverse (the body still facing +x), then a turn in place.
-  const std::vector<PathPoint> pts = {{0, 0, 0, 0, 0.0, 0.0, 0.0},      {1, 0, 0, 0.1, 1.0, 1.5, 0.1},
-                                      {2, 0.1, 0.2, 0.2, 2.0, 2.25, 0.4}, {1.5, 0.1, 0.2, 0.0, -0.8, 3.5, 0.0},
+  const std::vector<PathPoint> pts = {{0, 0, 0, 0, 0.0, 0.0, 0.0},
+                                      {1, 0, 0, 0.1, 1.0, 1.5, 0.1},
+                                      {2, 0.1, 0.2, 0.2, 2.0, 2.25, 0.4},
+                                      {1.5, 0.1, 0.2, 0.0, -0.8, 3.5, 0.0},
                                       {1.5, 0.1, 0.9, 0.0, 0.0, 5.0, 0.6}};
   const ros::Time start(1000.0);
   const nav_msgs::Path path = toPath(pts, "odom", start);

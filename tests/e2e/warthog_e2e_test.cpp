@@ -88,12 +88,13 @@ class WarthogE2E : public ::testing::Test {
         std::vector<std::string>{"--listen", "127.0.0.1:" + std::to_string(server_port_)});
     ASSERT_TRUE(server_->running()) << server_->startError();
   }
-  void startRobot(double estop_at, double estop_for, const std::string& x = "4", const std::string& yaw = "0") {
+  void startRobot(double estop_at, double estop_for, const std::string& x = "4",
+                  const std::string& yaw = "0") {
     fake_ = std::make_unique<ChildProcess>(
         std::vector<std::string>{binary("tseasl_fake_warthog").string(), "--world",
-                                 (dir_ / "world.pgm").string(), "--x", x, "--y", "20", "--yaw", yaw, "--goal-x",
-                                 "36", "--goal-y", "20", "--estop-at", std::to_string(estop_at), "--estop-for",
-                                 std::to_string(estop_for)},
+                                 (dir_ / "world.pgm").string(), "--x", x, "--y", "20", "--yaw", yaw,
+                                 "--goal-x", "36", "--goal-y", "20", "--estop-at", std::to_string(estop_at),
+                                 "--estop-for", std::to_string(estop_for)},
         env_, dir_ / "fake.log");
     adapter_ =
         std::make_unique<ChildProcess>(std::vector<std::string>{binary("tseasl-warthog-adapter").string(),
@@ -174,8 +175,9 @@ TEST_F(WarthogE2E, ARobotFacingTheMapEdgeTurnsOrBacksAwayAsPlannedAndReachesItsG
     const double spin = std::stod(e.fields.at(5));
     planned_manoeuvre = planned_manoeuvre || vmin < -0.05 || spin > 0.05;
   }
-  EXPECT_TRUE(planned_manoeuvre) << "a trajectory that reverses (v < 0) or turns in place (v = 0, omega != 0)\n"
-                                 << logs();
+  EXPECT_TRUE(planned_manoeuvre)
+      << "a trajectory that reverses (v < 0) or turns in place (v = 0, omega != 0)\n"
+      << logs();
 }
 
 TEST_F(WarthogE2E, TheRobotStopsWhileTheServerIsGoneAndGoesOnWhenItIsBack) {

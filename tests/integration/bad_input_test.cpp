@@ -61,9 +61,8 @@ std::vector<BadMessage> badMessages() {
   }
   cases.push_back(
       {"NaN state", stateMessage(nan, 1, 0, 0), grpc::StatusCode::INVALID_ARGUMENT, "state.pose.x"});
-  cases.push_back(
-      {"infinite speed", stateMessage(1, 1, 0, -std::numeric_limits<double>::infinity()),
-       grpc::StatusCode::INVALID_ARGUMENT, "state.speed"});
+  cases.push_back({"infinite speed", stateMessage(1, 1, 0, -std::numeric_limits<double>::infinity()),
+                   grpc::StatusCode::INVALID_ARGUMENT, "state.speed"});
   {
     v1::ClientMessage m;
     m.mutable_state()->set_speed(1.0);

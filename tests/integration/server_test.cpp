@@ -12,6 +12,42 @@ namespace {
 
 using namespace std::chrono_literals;
 
+TEST(Server, ARobotGetsTheSkidSteerMotionsItSaysItCanFollowAndOlderOnesForwardOnlyPlans) {
+  ServerProcess server(defaultConfig());
+  ASSERT_TRUE(server.running()) << server.startError();
+  client::Client c(server.address());
+  // 1 m from the west edge facing it, the goal behind: no forward motion leaves the pose.
+  CostMap map = smallForest(3);
+  const RobotState start{{1.2, 20.0, 3.14159}, 0.0};
+  auto old = c.navigate("older", "default");  // says nothing: forward-only plans
+  EXPECT_FALSE(old->helloAck().motions().reverse());
+  EXPECT_FALSE(old->helloAck().motions().turn_in_place());
+  sendWorld(*old, map, start, smallForestGoal());
+  auto a = old->cycle();
+  ASSERT_TRUE(a.ok()) << a.status.toString();
+  EXPECT_EQ(a.result.decision().route(), v1::ROUTE_NO_PATH);
+  auto skid = c.navigate("skid", "default", {{true, true}});
+  EXPECT_TRUE(skid->helloAck().motions().reverse());
+  EXPECT_TRUE(skid->helloAck().motions().turn_in_place());
+  sendWorld(*skid, map, start, smallForestGoal());
+  auto b = skid->cycle();
+  ASSERT_TRUE(b.ok()) << b.status.toString();
+  EXPECT_EQ(b.result.decision().route(), v1::ROUTE_FIRST_CYCLE);
+  const Trajectory t = api::fromMessage(b.result.selected());
+  ASSERT_GT(t.size(), 2U);
+  EXPECT_FALSE(t.forwardOnly()) << "it turns in place or backs away from the edge first";
+  EXPECT_EQ(b.result.selected().points(1).direction() == v1::DIRECTION_FORWARD, false);
+  // Only what it says: turns but no reverse (a little farther from the edge, where the turn fits).
+  auto turner = c.navigate("turner", "default", {{false, true}});
+  EXPECT_FALSE(turner->helloAck().motions().reverse());
+  sendWorld(*turner, map, {{1.7, 20.0, 3.14159}, 0.0}, smallForestGoal());
+  auto d = turner->cycle();
+  ASSERT_TRUE(d.ok()) << d.status.toString();
+  ASSERT_EQ(d.result.decision().route(), v1::ROUTE_FIRST_CYCLE);
+  EXPECT_EQ(api::fromMessage(d.result.selected()).reverseLength(), 0.0);
+  EXPECT_GE(api::fromMessage(d.result.selected()).turnsInPlace(), 1);
+}
+
 TEST(Server, FullSessionOverSeveralCyclesWithPatches) {
   ServerProcess server(defaultConfig());
   ASSERT_TRUE(server.running()) << server.startError();

@@ -301,8 +301,9 @@ TEST(SimClosedLoop, ARobotFacingTheMapEdgeTurnsInPlaceAsPlannedOrAsALastResortWh
   auto rows = readCsv(dir / "cycles.csv");
   ASSERT_FALSE(rows.empty());
   EXPECT_EQ(rows.front()["route"], "first_cycle") << "the first cycle has a path";
-  EXPECT_GE(std::stoi(rows.front()["planned_turns"]) + (std::stod(rows.front()["planned_reverse_m"]) > 0 ? 1 : 0),
-            1)
+  EXPECT_GE(
+      std::stoi(rows.front()["planned_turns"]) + (std::stod(rows.front()["planned_reverse_m"]) > 0 ? 1 : 0),
+      1)
       << "that turns in place or backs away from the edge";
   // A robot that cannot follow turns or reverse gets forward-only plans: none leaves the pose, and
   // it recovers by itself (counted apart from planned manoeuvres).

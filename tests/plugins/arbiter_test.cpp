@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 namespace tseasl {
 namespace {
@@ -189,6 +190,62 @@ TEST(ArbitrationRule, DistanceThresholdSwitchesExactlyBeyondIt) {
     ASSERT_TRUE(cycle.run(in, search, {}, o, r).ok());
     EXPECT_NEAR(r.decision.distance_to_prev, offset, 1e-9);
     EXPECT_EQ(r.decision.route, offset > 2.0 ? Route::kNewBeyondDistance : Route::kPreviousKept) << offset;
+  }
+}
+
+TEST(ArbitrationRule, TPrevIsTrimmedWhereTheRobotIsAlongItThroughACuspAndATurn) {
+  // t_prev: 6 m east, back 3 m (the body still facing east), a quarter turn, 4 m north. The robot
+  // moves along it; the reverse stretch passes through where the forward one went, so a
+  // projection by position alone would jump ahead; it must not.
+  auto map = std::make_shared<const CostMap>(test::emptyMap(250, 100, 0.2));
+  std::vector<TrajectoryPoint> pts;
+  const auto drive = [&](double x, double y, double yaw, Direction d) {
+    const TrajectoryPoint a = pts.back();
+    const int n = static_cast<int>(std::ceil(std::hypot(x - a.x, y - a.y) / 0.1));
+    for (int k = 1; k <= n; ++k)
+      pts.push_back({a.x + (x - a.x) * k / n, a.y + (y - a.y) * k / n, yaw, 0, 0, 0, 0, 0, d});
+  };
+  pts.push_back({10.0, 5.0, 0.0, 0, 0, 0, 0, 0, Direction::kForward});
+  drive(16.0, 5.0, 0.0, Direction::kForward);
+  drive(13.0, 5.0, 0.0, Direction::kReverse);
+  for (int k = 1; k <= 20; ++k) {
+    TrajectoryPoint p = pts.back();
+    p.yaw = std::numbers::pi / 2 * k / 20;
+    p.direction = Direction::kTurnInPlace;
+    pts.push_back(p);
+  }
+  drive(13.0, 9.0, std::numbers::pi / 2, Direction::kForward);
+  Trajectory plan(std::move(pts));
+  plan.recomputeArcLength();
+  ScriptedSearch search;
+  search.plan_path = plan;
+  search.plan_cost = 30.0;
+  search.prev_cost = 10.0;  // t_prev' always kept
+  plugin::ArbitrationOptions o;
+  plugin::ArbitrationCycle cycle;
+  CycleResult r;
+  ASSERT_TRUE(
+      cycle.run({map, {{10.0, 5.0, 0.0}, 0.0}, {13.0, 9.0, 1.57}, 1, 1, false, {}}, search, {}, o, r).ok());
+  ASSERT_EQ(r.decision.route, Route::kFirstCycle);
+  // Along the way: 3 m forward; 0.05 m short of the cusp (within its reach: on to the reverse
+  // stretch, the robot 0.05 m into it); 1.5 m back; mid-turn; 2 m north.
+  const struct {
+    Pose2 at;
+    double left;  // metres of t_prev' left
+    int turns;    // turns in place left
+  } stops[] = {{{13.0, 5.0, 0.0}, 10.0, 1},
+               {{15.95, 5.0, 0.0}, 6.95, 1},
+               {{14.5, 5.0, 0.0}, 5.5, 1},
+               {{13.0, 5.0, 0.7}, 4.0, 1},
+               {{13.0, 7.0, 1.57}, 2.0, 0}};
+  for (const auto& stop : stops) {
+    SCOPED_TRACE("robot at " + std::to_string(stop.at.x) + ", " + std::to_string(stop.at.y));
+    ASSERT_TRUE(cycle.run({map, {stop.at, 0.0}, {13.0, 9.0, 1.57}, 1, 2, false, {}}, search, {}, o, r).ok());
+    ASSERT_EQ(r.decision.route, Route::kPreviousKept);
+    EXPECT_EQ(r.decision.mhd, 0.0);
+    EXPECT_NEAR(r.selected.length(), stop.left, 0.06);
+    EXPECT_EQ(r.selected.turnsInPlace(), stop.turns);
+    EXPECT_LT(std::hypot(r.selected.front().x - stop.at.x, r.selected.front().y - stop.at.y), 0.06);
   }
 }
 

@@ -22,7 +22,7 @@ class Cli : public ::testing::Test {
     o.width_m = 40;
     o.height_m = 40;
     o.seed = 9;
-    o.keep_clear = {{4, 4, 3}, {35, 35, 3}};
+    o.keep_clear = {{4, 4, 3}, {35, 35, 3}, {1.5, 20, 3}, {30, 20, 3}};
     saveRosMap(generateForest(o), dir_ / "forest.yaml");
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
@@ -50,6 +50,32 @@ TEST_F(Cli, PlanPrintsJsonWithTheDocumentedFieldsAndDrawsAPicture) {
   EXPECT_LE(j["first_solution_ms"].get<double>(), j["planning_ms"].get<double>());
   ASSERT_TRUE(fs::exists(png));
   EXPECT_GT(fs::file_size(png), 1000U);
+}
+
+TEST_F(Cli, PlanReportsReverseMetresAndTurnsInPlaceOfABoxedInStart) {
+  // 1.2 m from the west edge facing it: the plan turns in place or backs away first.
+  const auto r = tseasl("plan --map " + (dir_ / "forest.yaml").string() +
+                        " --start 1.2,20,3.14159 --goal 30,20,0 --json --json-trajectory --png " +
+                        (dir_ / "boxed.png").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(test::lastLine(r.output));
+  ASSERT_TRUE(j.contains("reverse_m"));
+  ASSERT_TRUE(j.contains("turns_in_place"));
+  EXPECT_GT(j["reverse_m"].get<double>() + j["turns_in_place"].get<int>(), 0.0);
+  EXPECT_GE(j["cost_s"].get<double>(), j["duration_s"].get<double>() - 1e-9) << "reverse time weighs more";
+  const auto& fields = j["trajectory"]["fields"];
+  EXPECT_EQ(fields.back(), "direction");
+  int moves_back_or_turns = 0;
+  for (const auto& p : j["trajectory"]["points"]) moves_back_or_turns += p.back() != "forward" ? 1 : 0;
+  EXPECT_GT(moves_back_or_turns, 0);
+  // With a forward-only robot there is no way out.
+  std::ofstream(dir_ / "fwd.yaml") << "robots:\n  old: {turn_in_place: false, reverse: {enabled: false}}\n"
+                                      "search_spaces:\n  lattice: {plugin: state_lattice}\n";
+  const auto f = tseasl("plan --map " + (dir_ / "forest.yaml").string() +
+                        " --start 1.2,20,3.14159 --goal 30,20,0 --json --config " +
+                        (dir_ / "fwd.yaml").string() + " --robot old --search-space lattice");
+  EXPECT_EQ(f.exit_code, 1) << f.output;
+  EXPECT_EQ(nlohmann::json::parse(test::lastLine(f.output))["status"], "no_path");
 }
 
 TEST_F(Cli, PlanSummaryAndConfigAndOverrides) {

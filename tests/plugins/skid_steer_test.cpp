@@ -5,7 +5,9 @@
 // (robot model or request) still finds no path where no forward motion leaves the start.
 #include "skid_steer_queries.hpp"
 #include "test_support.hpp"
+#include "tseasl/core/pure_pursuit.hpp"
 #include "tseasl/host/plugin_loader.hpp"
+#include "tseasl/plugin/arbiter.hpp"
 
 #include <gtest/gtest.h>
 
@@ -199,6 +201,61 @@ TEST_P(SkidSteer, AMovingRobotGoesOnTheWayItMovesUntilItHasStopped) {
     }
   }
   EXPECT_GE(checked, 25);
+}
+
+TEST_P(SkidSteer, TseaslGuidesARobotOutOfAPocketThroughItsCuspsAndTurns) {
+  // The robot follows its guidance for a second a cycle, backing out of a pocket or turning in it
+  // and driving on, collision-free; kept guidance (on most cycles) starts where the robot is along
+  // it (t_prev' trimmed at its progress, never across a cusp it has not reached) with MHD 0.
+  // Planned with the default configuration's 0.1 m padding for tracking error; the robot's body
+  // must stay clear.
+  host::PluginLoader loader({test::pluginDir()});
+  auto space = loader.createSearchSpace(GetParam());
+  RobotModel padded = RobotModel::warthog();
+  padded.padFootprint(0.1);
+  ASSERT_TRUE(space->configure(padded, {{"time_budget_ms", 3.6e6}}).ok());
+  auto search = host::makeContext(space);
+  auto arbiter = loader.createArbiter("tseasl_alpha");
+  ASSERT_TRUE(arbiter->configure({}).ok());
+  auto cycle = host::makeContext(arbiter);
+  int pockets = 0;
+  for (const auto& q : queries()) {
+    if (q.kind != "pocket") continue;
+    SCOPED_TRACE(q.name);
+    ++pockets;
+    cycle->reset();
+    PurePursuit tracker(RobotModel::warthog());
+    RobotState state{q.start, 0.0};
+    const CollisionChecker checker(q.map, RobotModel::warthog(), UnknownCellPolicy{});
+    bool manoeuvred = false;
+    int kept = 0;
+    for (std::uint64_t n = 1; n <= 14; ++n) {
+      plugin::CycleResult r;
+      const auto st = cycle->runCycle({q.map, state, q.goal, 1, n, false, {}}, *search, {}, r);
+      ASSERT_TRUE(st.ok()) << "cycle " << n << ": " << st.toString();
+      ASSERT_FALSE(r.selected.empty());
+      if (r.decision.route == plugin::Route::kPreviousKept) {
+        ++kept;
+        EXPECT_EQ(r.decision.mhd, 0.0) << "cycle " << n;
+        EXPECT_LT(r.decision.distance_to_prev, 0.3) << "cycle " << n;
+        // The kept guidance starts where the robot is along it.
+        EXPECT_LT(std::hypot(r.selected.front().x - state.pose.x, r.selected.front().y - state.pose.y), 0.3);
+      }
+      tracker.follow(r.selected);
+      for (int k = 0; k < 20; ++k) {
+        const RobotState next = tracker.step(state, 0.05);
+        const bool spun =
+            std::abs(next.speed) < 1e-9 && std::abs(normalizeAngle(next.pose.yaw - state.pose.yaw)) > 1e-3;
+        manoeuvred = manoeuvred || next.speed < -0.2 || spun;
+        state = next;
+        ASSERT_FALSE(checker.inCollision(state.pose)) << "cycle " << n << " step " << k;
+      }
+    }
+    EXPECT_TRUE(manoeuvred) << "it backed out or turned in place";
+    EXPECT_GT(std::hypot(state.pose.x - q.start.x, state.pose.y - q.start.y), 3.5) << "out of the pocket";
+    EXPECT_GE(kept, 6) << "the guidance was kept on most cycles";
+  }
+  EXPECT_GE(pockets, 5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Plugins, SkidSteer, ::testing::Values("state_lattice", "keasl"));

@@ -86,6 +86,43 @@ extra: 1
   EXPECT_TRUE(mentions(errors, "extra: unknown key"));
 }
 
+TEST(Config, ReadsTheSkidSteerKeysAndNamesEveryBadOne) {
+  std::vector<std::string> errors;
+  const Config c = parse(R"(
+robots:
+  skid: {turn_in_place: false, max_yaw_accel: 2.5, reverse: {enabled: true, max_speed: 0.8, cost_factor: 3}}
+  plain: {}
+  fast_back: {reverse: {max_speed: 9}}
+  cheap_back: {reverse: {cost_factor: 0.5}}
+  typo: {reverse: {enabled: maybe, speed: 1}}
+  flag: {turn_in_place: 3}
+  scalar: {reverse: true}
+  spin: {max_yaw_accel: 0}
+)",
+                         errors);
+  const RobotModel& skid = c.robots.at("skid");
+  EXPECT_FALSE(skid.turn_in_place);
+  EXPECT_DOUBLE_EQ(skid.max_yaw_accel, 2.5);
+  EXPECT_TRUE(skid.reverse.enabled);
+  EXPECT_DOUBLE_EQ(skid.reverse.max_speed, 0.8);
+  EXPECT_DOUBLE_EQ(skid.reverse.cost_factor, 3.0);
+  // The Warthog's defaults: both on, reverse at most 1 m/s weighted by 2.
+  const RobotModel& plain = c.robots.at("plain");
+  EXPECT_TRUE(plain.turn_in_place);
+  EXPECT_TRUE(plain.reverse.enabled);
+  EXPECT_DOUBLE_EQ(plain.reverse.max_speed, 1.0);
+  EXPECT_DOUBLE_EQ(plain.reverse.cost_factor, 2.0);
+  EXPECT_TRUE(mentions(errors, "robots.fast_back: reverse.max_speed must be in (0, max_speed"));
+  EXPECT_TRUE(mentions(errors, "robots.cheap_back: reverse.cost_factor must be in [1, 100]"));
+  EXPECT_TRUE(mentions(errors, "robots.typo.reverse.enabled: must be true or false"));
+  EXPECT_TRUE(mentions(errors, "robots.typo.reverse.speed: unknown key"));
+  EXPECT_TRUE(mentions(errors, "robots.flag.turn_in_place: must be true or false"));
+  EXPECT_TRUE(mentions(errors, "robots.scalar.reverse: must be a mapping"));
+  EXPECT_TRUE(mentions(errors, "robots.spin: max_yaw_accel must be a positive number"));
+  EXPECT_FALSE(mentions(errors, "robots.skid"));
+  EXPECT_FALSE(mentions(errors, "robots.plain"));
+}
+
 TEST(Config, TheShippedDefaultConfigurationIsValid) {
   std::vector<std::string> errors;
   const Config c =
