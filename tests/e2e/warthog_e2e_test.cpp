@@ -101,6 +101,14 @@ class WarthogE2E : public ::testing::Test {
                                                                 "--config", (dir_ / "adapter.yaml").string()},
                                        env_, dir_ / "adapter.log");
   }
+  /// Waits up to `timeout` for the fake Warthog to report that it reached its goal.
+  bool waitForGoal(std::chrono::seconds timeout) {
+    return waitFor(
+        [](const std::vector<Event>& ev) {
+          return std::any_of(ev.begin(), ev.end(), [](const Event& e) { return e.kind == "goal_reached"; });
+        },
+        timeout);
+  }
   /// Waits until `pred(events)` holds or the timeout passes.
   template <class Pred>
   bool waitFor(Pred pred, std::chrono::seconds timeout) {
@@ -125,11 +133,7 @@ class WarthogE2E : public ::testing::Test {
 
 TEST_F(WarthogE2E, TheRobotReachesItsGoalAndAnEstopStopsIt) {
   startRobot(8.0, 5.0);  // e-stop engaged from t = 8 s to 13 s
-  const bool reached = waitFor(
-      [](const std::vector<Event>& ev) {
-        return std::any_of(ev.begin(), ev.end(), [](const Event& e) { return e.kind == "goal_reached"; });
-      },
-      120s);
+  const bool reached = waitForGoal(120s);
   const auto ev = events(*fake_);
   ASSERT_TRUE(reached) << logs();
   int paths = 0, trajs = 0;
@@ -160,11 +164,7 @@ TEST_F(WarthogE2E, ARobotFacingTheMapEdgeTurnsOrBacksAwayAsPlannedAndReachesItsG
   // Warthog reverses and turns in place; the plans do, with signed speeds and yaw rates on the
   // wire, and the adapter's tracking follows them.
   startRobot(-1.0, 0.0, "1.2", "3.14159");
-  const bool reached = waitFor(
-      [](const std::vector<Event>& ev) {
-        return std::any_of(ev.begin(), ev.end(), [](const Event& e) { return e.kind == "goal_reached"; });
-      },
-      120s);
+  const bool reached = waitForGoal(120s);
   const auto ev = events(*fake_);
   ASSERT_TRUE(reached) << logs();
   bool planned_manoeuvre = false;
@@ -194,11 +194,7 @@ TEST_F(WarthogE2E, TheRobotStopsWhileTheServerIsGoneAndGoesOnWhenItIsBack) {
     return e.kind == "path" && e.t > killed && e.fields.at(0) == "0";
   })) << "an empty path is published when the trajectory goes stale";
   startServer();  // the same port: the adapter reconnects and resends map, state and goal
-  const bool reached = waitFor(
-      [](const std::vector<Event>& all) {
-        return std::any_of(all.begin(), all.end(), [](const Event& e) { return e.kind == "goal_reached"; });
-      },
-      120s);
+  const bool reached = waitForGoal(120s);
   EXPECT_TRUE(reached) << logs();
   ev = events(*fake_);
   double after = 0.0;

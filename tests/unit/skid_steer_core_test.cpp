@@ -41,6 +41,20 @@ void turnBy(std::vector<TrajectoryPoint>& pts, double angle) {
     pts.push_back(p);
   }
 }
+/// A trajectory from (x, y) facing east, built by `steps` (calls of driveTo and turnBy).
+template <class Steps>
+Trajectory pathFrom(double x, double y, Direction first, Steps&& steps) {
+  std::vector<TrajectoryPoint> pts(1);
+  pts[0].x = x;
+  pts[0].y = y;
+  pts[0].direction = first;
+  steps(pts);
+  Trajectory t(std::move(pts));
+  t.recomputeArcLength();
+  t.recomputeCurvature();
+  return t;
+}
+
 /// Forward 4 m east, back 2 m (facing east), a quarter turn left, 3 m north.
 Trajectory pocketExit() {
   std::vector<TrajectoryPoint> pts(1);
@@ -209,16 +223,11 @@ TEST(SkidSteerRepair, RepairsTheOneSegmentThatCollidesAndKeepsTheRest) {
   test::fillBox(map, 19.6, 4.6, 20.4, 5.4, cost::kLethal);
   const auto m = std::make_shared<const CostMap>(map);
   const CollisionChecker checker(m, RobotModel::warthog(), UnknownCellPolicy{});
-  std::vector<TrajectoryPoint> pts(1);
-  pts[0].x = 30.0;
-  pts[0].y = 5.0;
-  pts[0].direction = Direction::kReverse;
-  driveTo(pts, 10.0, 5.0, 0.0, Direction::kReverse);
-  turnBy(pts, kPi / 2);
-  driveTo(pts, 10.0, 20.0, kPi / 2, Direction::kForward);
-  Trajectory ref(std::move(pts));
-  ref.recomputeArcLength();
-  ref.recomputeCurvature();
+  const Trajectory ref = pathFrom(30.0, 5.0, Direction::kReverse, [](auto& pts) {
+    driveTo(pts, 10.0, 5.0, 0.0, Direction::kReverse);
+    turnBy(pts, kPi / 2);
+    driveTo(pts, 10.0, 20.0, kPi / 2, Direction::kForward);
+  });
   ASSERT_FALSE(evaluatePath(ref, 0.0, checker).collision_free);
   const RepairOutcome out = repairAlongReference(ref, checker, {}, {});
   ASSERT_TRUE(out.found) << out.cannot;
@@ -240,21 +249,29 @@ TEST(SkidSteerRepair, SaysWhenTheCollisionIsInATurnOrOnBothSidesOfACusp) {
   CostMap map = test::emptyMap(200, 200, 0.2);
   // A tree the turn at (10, 5) sweeps into.
   test::fillBox(map, 10.7, 5.7, 10.9, 5.9, cost::kLethal);
-  const auto m = std::make_shared<const CostMap>(map);
-  const CollisionChecker checker(m, RobotModel::warthog(), UnknownCellPolicy{});
-  std::vector<TrajectoryPoint> pts(1);
-  pts[0].x = 3.0;
-  pts[0].y = 5.0;
-  driveTo(pts, 10.0, 5.0, 0.0, Direction::kForward);
-  turnBy(pts, kPi / 2);
-  driveTo(pts, 10.0, 20.0, kPi / 2, Direction::kForward);
-  Trajectory ref(std::move(pts));
-  ref.recomputeArcLength();
-  ref.recomputeCurvature();
-  ASSERT_FALSE(evaluatePath(ref, 0.0, checker).collision_free);
-  const RepairOutcome out = repairAlongReference(ref, checker, {}, {});
+  const auto turning = std::make_shared<const CostMap>(map);
+  const CollisionChecker checker(turning, RobotModel::warthog(), UnknownCellPolicy{});
+  const Trajectory turn = pathFrom(3.0, 5.0, Direction::kForward, [](auto& pts) {
+    driveTo(pts, 10.0, 5.0, 0.0, Direction::kForward);
+    turnBy(pts, kPi / 2);
+    driveTo(pts, 10.0, 20.0, kPi / 2, Direction::kForward);
+  });
+  ASSERT_FALSE(evaluatePath(turn, 0.0, checker).collision_free);
+  RepairOutcome out = repairAlongReference(turn, checker, {}, {});
   EXPECT_FALSE(out.found);
   EXPECT_NE(out.cannot.find("turn in place"), std::string::npos) << out.cannot;
+  // Forward through a tree and back through it: the collision on both sides of the cusp.
+  CostMap both = test::emptyMap(200, 200, 0.2);
+  test::fillBox(both, 14.8, 4.8, 15.2, 5.2, cost::kLethal);
+  const CollisionChecker both_checker(std::make_shared<const CostMap>(both), RobotModel::warthog(),
+                                      UnknownCellPolicy{});
+  const Trajectory there_and_back = pathFrom(3.0, 5.0, Direction::kForward, [](auto& pts) {
+    driveTo(pts, 25.0, 5.0, 0.0, Direction::kForward);
+    driveTo(pts, 5.0, 5.0, 0.0, Direction::kReverse);
+  });
+  out = repairAlongReference(there_and_back, both_checker, {}, {});
+  EXPECT_FALSE(out.found);
+  EXPECT_NE(out.cannot.find("both sides of a cusp"), std::string::npos) << out.cannot;
 }
 
 TEST(SkidSteerFollower, BacksUpAlongAReverseStretchThenTurnsInPlaceThenDrivesOn) {

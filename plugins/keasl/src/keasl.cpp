@@ -229,15 +229,7 @@ class StartEdges {
       const auto& sources = moving() ? c_.stop_sources : c_.sources;
       addSpirals(s, {at.x, at.y, HeadingSet::angle(k)}, 0.0, k, sources, 0, Direction::kForward, wanted);
     }
-    // The fastest edge to each state.
-    std::sort(expansion_.begin(), expansion_.end(), [&](std::size_t a, std::size_t b) {
-      return edges_[a].target != edges_[b].target ? edges_[a].target < edges_[b].target
-                                                  : edges_[a].cost < edges_[b].cost;
-    });
-    for (std::size_t i = 0; i < expansion_.size(); ++i) {
-      if (i == 0 || edges_[expansion_[i]].target != edges_[expansion_[i - 1]].target)
-        emit(edges_[expansion_[i]]);
-    }
+    emitFastest(emit);
   }
 
   /// The edges leaving the virtual start (built by buildFromRobot), the fastest to each state.
@@ -247,14 +239,7 @@ class StartEdges {
     for (std::size_t e = 0; e < edges_.size(); ++e) {
       if (edges_[e].from == virtualStart()) expansion_.push_back(e);
     }
-    std::stable_sort(expansion_.begin(), expansion_.end(), [&](std::size_t a, std::size_t b) {
-      return edges_[a].target != edges_[b].target ? edges_[a].target < edges_[b].target
-                                                  : edges_[a].cost < edges_[b].cost;
-    });
-    for (std::size_t i = 0; i < expansion_.size(); ++i) {
-      if (i == 0 || edges_[expansion_[i]].target != edges_[expansion_[i - 1]].target)
-        emit(edges_[expansion_[i]]);
-    }
+    emitFastest(emit);
   }
   [[nodiscard]] bool empty() const { return edges_.empty(); }
   [[nodiscard]] bool endsInMargin(std::uint32_t s) const {
@@ -281,6 +266,19 @@ class StartEdges {
   }
 
  private:
+  /// Emits the fastest of expansion_'s edges to each state (the first built among equals).
+  template <class Emit>
+  void emitFastest(Emit&& emit) {
+    std::stable_sort(expansion_.begin(), expansion_.end(), [&](std::size_t a, std::size_t b) {
+      return edges_[a].target != edges_[b].target ? edges_[a].target < edges_[b].target
+                                                  : edges_[a].cost < edges_[b].cost;
+    });
+    for (std::size_t i = 0; i < expansion_.size(); ++i) {
+      if (i == 0 || edges_[expansion_[i]].target != edges_[expansion_[i - 1]].target)
+        emit(edges_[expansion_[i]]);
+    }
+  }
+
   /// Adds an edge (none is ever removed: `tried_` and `expansion_` refer to them by index).
   std::size_t keep(StartEdge edge) {
     if (edge.ends_in_margin) in_margin_.push_back(edge.target);
