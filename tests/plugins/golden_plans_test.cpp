@@ -1,12 +1,15 @@
-// A profile that plans forward only (no turns in place, no reverse) gets the trajectories the
-// lattices planned before they learnt those motions: both lattices, a fixed query set on seeded
-// forests and on Nav2's 100by100_10 forest, compared with tests/data/forward_only_golden.json
-// (recorded with the forward-only planners, commit 30e30d6). Every 10th point, the last one and
-// the totals are compared.
+// Plans that must not change by accident, compared with recorded files: both lattices on a fixed
+// query set on seeded forests and on Nav2's 100by100_10 forest (every 10th point, the last one and
+// the totals).
+//  - tests/data/forward_only_golden.json: the forward-only Warthog (no turns in place, no
+//    reverse), recorded before the lattices learnt those motions (commit 30e30d6): a profile that
+//    turns both options off plans as it did.
+//  - tests/data/skid_steer_golden.json: the skid-steer Warthog (both on), on flat maps (no
+//    elevation), recorded before KEASL learnt terrain: without an elevation layer it plans as it did.
 //
-// Re-recording (only when a change is meant to alter forward-only plans, and say so in the commit):
-//   TSEASL_WRITE_GOLDEN=$PWD/tests/data/forward_only_golden.json build/bin/tseasl_plugin_tests
-//       --gtest_filter='ForwardOnlyGolden*'   (one command line)
+// Re-recording (only when a change is meant to alter these plans, and say so in the commit):
+//   TSEASL_WRITE_GOLDEN=1 build/bin/tseasl_plugin_tests --gtest_filter='GoldenPlans*'
+// writes the files into the source tree's tests/data/.
 #include "test_support.hpp"
 #include "tseasl/core/evaluation.hpp"
 #include "tseasl/core/forest.hpp"
@@ -63,7 +66,7 @@ std::vector<GoldenQuery> drawQueries(const std::string& name, const std::shared_
   return out;
 }
 
-class ForwardOnlyGolden : public ::testing::Test {
+class GoldenPlans : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     maps_ = new std::map<std::string, std::shared_ptr<const CostMap>>();
@@ -83,14 +86,11 @@ class ForwardOnlyGolden : public ::testing::Test {
     delete queries_;
   }
 
-  /// The forward-only Warthog (the robot model the golden file was recorded with).
-  static RobotModel forwardOnly() { return RobotModel::warthog().forwardOnly(); }
-
-  static nlohmann::json planAll(const std::string& type) {
+  static nlohmann::json planAll(const std::string& type, const RobotModel& robot) {
     host::PluginLoader loader({test::pluginDir()});
     auto space = loader.createSearchSpace(type);
     // Run to eps = 1 whatever the machine's speed, so that the plans do not depend on it.
-    const auto st = space->configure(forwardOnly(), {{"time_budget_ms", 3.6e6}});
+    const auto st = space->configure(robot, {{"time_budget_ms", 3.6e6}});
     EXPECT_TRUE(st.ok()) << st.toString();
     auto ctx = host::makeContext(space);
     nlohmann::json out = nlohmann::json::array();
@@ -108,6 +108,7 @@ class ForwardOnlyGolden : public ::testing::Test {
         if (k % kPointStride != 0 && k + 1 != r.trajectory.size()) continue;
         const auto& p = r.trajectory.points[k];
         pts.push_back({k, p.x, p.y, p.yaw, p.kappa, p.s, p.v, p.t});
+        if (p.direction != Direction::kForward) pts.back().push_back(static_cast<int>(p.direction));
       }
       j["samples"] = pts;
       out.push_back(j);
@@ -117,49 +118,61 @@ class ForwardOnlyGolden : public ::testing::Test {
 
   static inline std::map<std::string, std::shared_ptr<const CostMap>>* maps_ = nullptr;
   static inline std::vector<GoldenQuery>* queries_ = nullptr;
-};
 
-TEST_F(ForwardOnlyGolden, BothLatticesPlanTodaysTrajectoriesWithTheOptionsOff) {
-  nlohmann::json now{{"state_lattice", planAll("state_lattice")}, {"keasl", planAll("keasl")}};
-  if (const char* path = std::getenv("TSEASL_WRITE_GOLDEN")) {
-    // One query a line: small, and a diff shows which plan changed.
-    std::ofstream file(path);
-    file << "{\n";
-    for (const char* type : {"state_lattice", "keasl"}) {
-      file << " \"" << type << "\": [\n";
-      for (std::size_t q = 0; q < now[type].size(); ++q)
-        file << "  " << now[type][q].dump() << (q + 1 < now[type].size() ? ",\n" : "\n");
-      file << " ]" << (std::string(type) == "keasl" ? "\n" : ",\n");
+  /// Plans both lattices for `robot` and compares them with (or, with TSEASL_WRITE_GOLDEN set,
+  /// records them in) tests/data/<file>.
+  static void compare(const RobotModel& robot, const std::string& file) {
+    nlohmann::json now{{"state_lattice", planAll("state_lattice", robot)},
+                       {"keasl", planAll("keasl", robot)}};
+    const auto path = test::sourceDir() / "tests/data" / file;
+    if (std::getenv("TSEASL_WRITE_GOLDEN") != nullptr) {
+      // One query a line: small, and a diff shows which plan changed.
+      std::ofstream out(path);
+      out << "{\n";
+      for (const char* type : {"state_lattice", "keasl"}) {
+        out << " \"" << type << "\": [\n";
+        for (std::size_t q = 0; q < now[type].size(); ++q)
+          out << "  " << now[type][q].dump() << (q + 1 < now[type].size() ? ",\n" : "\n");
+        out << " ]" << (std::string(type) == "keasl" ? "\n" : ",\n");
+      }
+      out << "}\n";
+      GTEST_SKIP() << "recorded " << path;
     }
-    file << "}\n";
-    GTEST_SKIP() << "recorded " << path;
-  }
-  std::ifstream in(test::sourceDir() / "tests/data/forward_only_golden.json");
-  ASSERT_TRUE(in) << "tests/data/forward_only_golden.json is missing";
-  const nlohmann::json golden = nlohmann::json::parse(in);
-  for (const char* type : {"state_lattice", "keasl"}) {
-    const auto& g = golden.at(type);
-    const auto& n = now.at(type);
-    ASSERT_EQ(g.size(), n.size()) << type;
-    for (std::size_t q = 0; q < g.size(); ++q) {
-      SCOPED_TRACE(std::string(type) + " query " + std::to_string(q) + " on " +
-                   g[q]["map"].get<std::string>());
-      ASSERT_EQ(g[q]["found"], n[q]["found"]);
-      EXPECT_NEAR(g[q]["cost"].get<double>(), n[q]["cost"].get<double>(), 1e-9);
-      ASSERT_EQ(g[q]["points"], n[q]["points"]);
-      EXPECT_NEAR(g[q]["length"].get<double>(), n[q]["length"].get<double>(), 1e-9);
-      const auto& gs = g[q]["samples"];
-      const auto& ns = n[q]["samples"];
-      ASSERT_EQ(gs.size(), ns.size());
-      for (std::size_t k = 0; k < gs.size(); ++k) {
-        ASSERT_EQ(gs[k][0], ns[k][0]);
-        for (std::size_t f = 1; f < gs[k].size(); ++f) {
-          ASSERT_NEAR(gs[k][f].get<double>(), ns[k][f].get<double>(), 1e-9)
-              << "point " << gs[k][0] << " field " << f;
+    std::ifstream in(path);
+    ASSERT_TRUE(in) << path << " is missing";
+    const nlohmann::json golden = nlohmann::json::parse(in);
+    for (const char* type : {"state_lattice", "keasl"}) {
+      const auto& g = golden.at(type);
+      const auto& n = now.at(type);
+      ASSERT_EQ(g.size(), n.size()) << type;
+      for (std::size_t q = 0; q < g.size(); ++q) {
+        SCOPED_TRACE(std::string(type) + " query " + std::to_string(q) + " on " +
+                     g[q]["map"].get<std::string>());
+        ASSERT_EQ(g[q]["found"], n[q]["found"]);
+        EXPECT_NEAR(g[q]["cost"].get<double>(), n[q]["cost"].get<double>(), 1e-9);
+        ASSERT_EQ(g[q]["points"], n[q]["points"]);
+        EXPECT_NEAR(g[q]["length"].get<double>(), n[q]["length"].get<double>(), 1e-9);
+        const auto& gs = g[q]["samples"];
+        const auto& ns = n[q]["samples"];
+        ASSERT_EQ(gs.size(), ns.size());
+        for (std::size_t k = 0; k < gs.size(); ++k) {
+          ASSERT_EQ(gs[k][0], ns[k][0]);
+          for (std::size_t f = 1; f < gs[k].size(); ++f) {
+            ASSERT_NEAR(gs[k][f].get<double>(), ns[k][f].get<double>(), 1e-9)
+                << "point " << gs[k][0] << " field " << f;
+          }
         }
       }
     }
   }
+};
+
+TEST_F(GoldenPlans, BothLatticesPlanTodaysTrajectoriesWithTheOptionsOff) {
+  compare(RobotModel::warthog().forwardOnly(), "forward_only_golden.json");
+}
+
+TEST_F(GoldenPlans, BothLatticesPlanTheSkidSteerTrajectoriesOfFlatMapsAsRecorded) {
+  compare(RobotModel::warthog(), "skid_steer_golden.json");
 }
 
 }  // namespace
