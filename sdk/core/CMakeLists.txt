@@ -17,6 +17,7 @@ add_library(tseasl_core SHARED
   src/render.cpp
   src/robot_model.cpp
   src/spiral.cpp
+  src/terrain.cpp
   src/trajectory.cpp
   src/trajectory_repair.cpp
 )

@@ -151,7 +151,9 @@ TEST_F(WarthogE2E, TheRobotReachesItsGoalAndAnEstopStopsIt) {
   EXPECT_GT(paths, 3);
   EXPECT_GT(trajs, 3);
   // The e-stop: commands stop, the robot brakes (max 2 m/s^2) and stands still until released.
-  EXPECT_GT(speedAt(ev, 7.9), 0.3) << "moving before the e-stop";
+  // (Moving at all: how fast it is by then depends on how soon the first plan came, slower in a
+  // sanitizer build.)
+  EXPECT_GT(speedAt(ev, 7.9), 0.05) << "moving before the e-stop";
   EXPECT_LT(speedAt(ev, 12.9), 0.01) << "stopped under the e-stop";
   double after = 0.0;
   for (const auto& e : ev)

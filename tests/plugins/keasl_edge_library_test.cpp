@@ -27,7 +27,7 @@ TEST(KeaslEdgeLibrary, MinCostBoundsTheCostFromAnyEntrySpeedOnAnyTerrainForEvery
   const LatticeMapData free_ground(std::make_shared<const CostMap>(test::emptyMap(80, 80, 0.2)), robot,
                                    UnknownCellPolicy{});
   const LatticeMapData rough(std::make_shared<const CostMap>(brush), robot, UnknownCellPolicy{});
-  std::vector<float> v, ds;
+  TimingScratch scratch;
   int timed = 0;
   for (const LatticeMapData* data : {&free_ground, &rough}) {
     const CostMap& map = data->map();
@@ -52,7 +52,7 @@ TEST(KeaslEdgeLibrary, MinCostBoundsTheCostFromAnyEntrySpeedOnAnyTerrainForEvery
               const float v_in = fraction * limit;
               const Timing t =
                   timeMotion(e.motion, centre, map.width(), *data, v_in, static_cast<float>(robot.max_accel),
-                             static_cast<float>(robot.max_decel), v, ds);
+                             static_cast<float>(robot.max_decel), scratch);
               ASSERT_TRUE(std::isfinite(t.duration));
               // What the search charges: reverse time weighted by its factor.
               const double cost = static_cast<double>(e.motion.cost_factor) * t.duration;
@@ -77,7 +77,7 @@ TEST(KeaslEdgeLibrary, MinCostIsTightForAStraightEdgeAtFullSpeed) {
   const LatticeMapData data(std::make_shared<const CostMap>(test::emptyMap(80, 80, 0.2)), robot,
                             UnknownCellPolicy{});
   const auto& prims = controls.forHeading(0);
-  std::vector<float> v, ds;
+  TimingScratch scratch;
   int straight = 0;
   for (std::size_t p = 0; p < prims.size(); ++p) {
     if (prims[p].end_heading != 0 || prims[p].dy != 0) continue;
@@ -85,7 +85,7 @@ TEST(KeaslEdgeLibrary, MinCostIsTightForAStraightEdgeAtFullSpeed) {
     const Timing t =
         timeMotion(e.motion, data.map().cells().data() + data.map().index(40, 40), data.map().width(), data,
                    static_cast<float>(robot.max_speed), static_cast<float>(robot.max_accel),
-                   static_cast<float>(robot.max_decel), v, ds);
+                   static_cast<float>(robot.max_decel), scratch);
     EXPECT_NEAR(static_cast<double>(e.min_cost), t.duration, 1e-3 * t.duration);
     EXPECT_NEAR(t.duration, e.motion.length / robot.max_speed, 1e-4);
     ++straight;

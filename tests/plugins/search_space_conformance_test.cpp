@@ -218,7 +218,9 @@ TEST_P(SearchSpaceConformance, ReportsNoPathWhenTheGoalIsWalledOff) {
 }
 
 TEST_P(SearchSpaceConformance, ContextsOfOneManagerRunConcurrentlyWithoutInterference) {
-  auto space = configured();
+  // No time budget: the anytime search runs to eps = 1 however slow the machine (a sanitizer build,
+  // four threads on two cores), so alone and together must agree exactly.
+  auto space = configured({{"time_budget_ms", 600000.0}});
   std::vector<std::shared_ptr<const CostMap>> maps{testForest(11), testForest(12), testForest(13),
                                                    testForest(14)};
   std::vector<double> alone;

@@ -1,6 +1,6 @@
 tseasl_add_test(tseasl_core_tests
   SOURCES costmap_test.cpp map_io_test.cpp geometry_test.cpp lattice_test.cpp search_test.cpp
-          pure_pursuit_test.cpp skid_steer_core_test.cpp
+          pure_pursuit_test.cpp skid_steer_core_test.cpp terrain_test.cpp
   LIBS tseasl_core)
 tseasl_add_test(tseasl_movingai_tests SOURCES movingai_test.cpp LIBS tseasl_core)
 tseasl_add_test(tseasl_config_tests SOURCES config_test.cpp LIBS tseasl_plugin_host)

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 namespace tseasl::host {
 namespace {
 
@@ -120,6 +122,39 @@ robots:
   EXPECT_TRUE(mentions(errors, "robots.scalar.reverse: must be a mapping"));
   EXPECT_TRUE(mentions(errors, "robots.spin: max_yaw_accel must be a positive number"));
   EXPECT_FALSE(mentions(errors, "robots.skid"));
+  EXPECT_FALSE(mentions(errors, "robots.plain"));
+}
+
+TEST(Config, ReadsTheTerrainKeysInDegreesAndNamesEveryBadOne) {
+  std::vector<std::string> errors;
+  const Config c = parse(R"(
+robots:
+  hill: {terrain: {wheelbase: 1.0, track: 1.2, max_roll_deg: 15, max_pitch_deg: 18, traction: 0.5,
+                   speed_knee: 0.3, min_speed: 0.4}}
+  plain: {}
+  flat_limit: {terrain: {max_roll_deg: 95}}
+  no_grip: {terrain: {traction: 0}}
+  typo: {terrain: {max_roll: 10}}
+  knee: {terrain: {speed_knee: 1.0}}
+)",
+                         errors);
+  const RobotModel& hill = c.robots.at("hill");
+  EXPECT_DOUBLE_EQ(hill.terrain.wheelbase, 1.0);
+  EXPECT_DOUBLE_EQ(hill.terrain.track, 1.2);
+  EXPECT_NEAR(hill.terrain.max_roll, 15 * std::numbers::pi / 180, 1e-12);
+  EXPECT_NEAR(hill.terrain.max_pitch, 18 * std::numbers::pi / 180, 1e-12);
+  EXPECT_DOUBLE_EQ(hill.terrain.traction, 0.5);
+  EXPECT_DOUBLE_EQ(hill.terrain.speed_knee, 0.3);
+  EXPECT_DOUBLE_EQ(hill.terrain.min_speed, 0.4);
+  // The Warthog's defaults: 20 degrees of roll, 25 of pitch.
+  const RobotModel& plain = c.robots.at("plain");
+  EXPECT_NEAR(plain.terrain.max_roll * 180 / std::numbers::pi, 20.0, 1e-9);
+  EXPECT_NEAR(plain.terrain.max_pitch * 180 / std::numbers::pi, 25.0, 1e-9);
+  EXPECT_TRUE(mentions(errors, "robots.flat_limit: terrain.max_roll must be between 0 and 90 degrees"));
+  EXPECT_TRUE(mentions(errors, "robots.no_grip: terrain.traction must be a positive number"));
+  EXPECT_TRUE(mentions(errors, "robots.typo.terrain.max_roll: unknown key"));
+  EXPECT_TRUE(mentions(errors, "robots.knee: terrain.speed_knee must be in [0, 1)"));
+  EXPECT_FALSE(mentions(errors, "robots.hill"));
   EXPECT_FALSE(mentions(errors, "robots.plain"));
 }
 

@@ -42,6 +42,7 @@ void toMessage(const GridInfo& info, v1::GridInfo& out) {
 void toMessage(const CostMap& map, v1::CostMap& out) {
   toMessage(map.info(), *out.mutable_info());
   out.set_cells(map.cells().data(), map.cells().size());
+  out.mutable_elevation()->Assign(map.elevation().begin(), map.elevation().end());
 }
 
 void toMessage(const MapPatch& patch, v1::MapPatch& out) {
@@ -50,6 +51,7 @@ void toMessage(const MapPatch& patch, v1::MapPatch& out) {
   out.set_width(static_cast<std::uint32_t>(patch.width));
   out.set_height(static_cast<std::uint32_t>(patch.height));
   out.set_cells(patch.cells.data(), patch.cells.size());
+  out.mutable_elevation()->Assign(patch.elevation.begin(), patch.elevation.end());
 }
 
 void toMessage(const Trajectory& trajectory, v1::Trajectory& out) {
@@ -66,6 +68,8 @@ void toMessage(const Trajectory& trajectory, v1::Trajectory& out) {
     m->set_t(p.t);
     m->set_omega(p.omega);
     m->set_direction(static_cast<v1::Direction>(static_cast<int>(p.direction)));
+    m->set_roll(p.roll);
+    m->set_pitch(p.pitch);
   }
 }
 
@@ -89,6 +93,28 @@ RobotState fromMessage(const v1::RobotState& msg, const std::string& field) {
   s.speed = finite(msg.speed(), field + ".speed");
   return s;
 }
+
+namespace {
+/// An elevation layer off the wire: none, or one value per cell, each NaN (unknown) or finite
+/// within +-kMaxElevation metres.
+std::vector<float> elevationOf(const google::protobuf::RepeatedField<float>& values, std::size_t cells,
+                               const std::string& field) {
+  if (values.empty()) return {};
+  if (static_cast<std::size_t>(values.size()) != cells) {
+    throw WireError(field, "has " + std::to_string(values.size()) +
+                               " values, width * height = " + std::to_string(cells) + " (or none)");
+  }
+  constexpr float kMaxElevation = 20000.0F;
+  for (int k = 0; k < values.size(); ++k) {
+    const float z = values[k];
+    if (!std::isnan(z) && !(std::abs(z) <= kMaxElevation)) {
+      throw WireError(field, "value " + std::to_string(k) + " is " + std::to_string(z) +
+                                 ": must be NaN (unknown) or finite within +-20000 m");
+    }
+  }
+  return {values.begin(), values.end()};
+}
+}  // namespace
 
 GridInfo fromMessage(const v1::GridInfo& msg, const std::string& field, const MapLimits& limits) {
   GridInfo g;
@@ -124,7 +150,9 @@ CostMap fromMessage(const v1::CostMap& msg, const std::string& field, const MapL
                                           " bytes, width * height = " + std::to_string(info.cellCount()));
   }
   const auto* data = reinterpret_cast<const std::uint8_t*>(msg.cells().data());
-  return CostMap(std::move(info), std::vector<std::uint8_t>(data, data + msg.cells().size()));
+  CostMap map(std::move(info), std::vector<std::uint8_t>(data, data + msg.cells().size()));
+  map.setElevation(elevationOf(msg.elevation(), map.cells().size(), field + ".elevation"));
+  return map;
 }
 
 MapPatch fromMessage(const v1::MapPatch& msg, const std::string& field, const GridInfo& map) {
@@ -153,6 +181,7 @@ MapPatch fromMessage(const v1::MapPatch& msg, const std::string& field, const Gr
   p.height = static_cast<int>(msg.height());
   const auto* data = reinterpret_cast<const std::uint8_t*>(msg.cells().data());
   p.cells.assign(data, data + msg.cells().size());
+  p.elevation = elevationOf(msg.elevation(), p.cells.size(), field + ".elevation");
   return p;
 }
 
@@ -164,7 +193,8 @@ Trajectory fromMessage(const v1::Trajectory& msg) {
     const auto d = m.direction() == v1::DIRECTION_REVERSE         ? Direction::kReverse
                    : m.direction() == v1::DIRECTION_TURN_IN_PLACE ? Direction::kTurnInPlace
                                                                   : Direction::kForward;
-    t.points.push_back({m.x(), m.y(), m.yaw(), m.kappa(), m.s(), m.v(), m.t(), m.omega(), d});
+    t.points.push_back(
+        {m.x(), m.y(), m.yaw(), m.kappa(), m.s(), m.v(), m.t(), m.omega(), d, m.roll(), m.pitch()});
   }
   return t;
 }

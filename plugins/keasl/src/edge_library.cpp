@@ -3,7 +3,9 @@
 #include "tseasl/core/error.hpp"
 #include "tseasl/core/spiral.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace tseasl::keasl {
@@ -69,6 +71,115 @@ std::vector<Primitive::Sample> connect(const Pose2& start_pose, const Pose2& end
   out.back().pose = {end.x, end.y, normalizeAngle(end.yaw)};
   *length = spiral->sf;
   return out;
+}
+
+MotionContacts contactStencils(const std::vector<Primitive::Sample>& poses, const RobotModel& robot,
+                               double resolution) {
+  MotionContacts out;
+  const auto contacts = contactPoints(robot);
+  bool first = true;
+  for (std::size_t k = 1; k < poses.size(); ++k) {
+    const Pose2& p = poses[k].pose;
+    const double c = std::cos(p.yaw);
+    const double s = std::sin(p.yaw);
+    ContactStencil st{};
+    for (std::size_t w = 0; w < 4; ++w) {
+      // In cell units from the start cell's centre: cell centres sit on whole numbers.
+      const double u = (p.x + c * contacts[w].x() - s * contacts[w].y()) / resolution;
+      const double v = (p.y + s * contacts[w].x() + c * contacts[w].y()) / resolution;
+      const double i0 = std::floor(u);
+      const double j0 = std::floor(v);
+      st.di[w] = static_cast<std::int16_t>(i0);
+      st.dj[w] = static_cast<std::int16_t>(j0);
+      st.fu[w] = static_cast<float>(u - i0);
+      st.fv[w] = static_cast<float>(v - j0);
+      const int lo_i = st.di[w], lo_j = st.dj[w];
+      if (first) {
+        out.min_di = out.max_di = lo_i;
+        out.min_dj = out.max_dj = lo_j;
+        first = false;
+      }
+      out.min_di = std::min(out.min_di, lo_i);
+      out.max_di = std::max(out.max_di, lo_i + 1);
+      out.min_dj = std::min(out.min_dj, lo_j);
+      out.max_dj = std::max(out.max_dj, lo_j + 1);
+    }
+    out.poses.push_back(st);
+  }
+  return out;
+}
+
+TerrainView::TerrainView(const CostMap& map, const RobotModel& robot, bool active)
+    : active_(active && map.hasElevation()),
+      z_(map.hasElevation() ? map.elevation().data() : nullptr),
+      width_(map.width()),
+      height_(map.height()),
+      inv_wheelbase2_(1.0 / (2.0 * robot.terrain.wheelbase)),
+      inv_track2_(1.0 / (2.0 * robot.terrain.track)),
+      limits_(robot),
+      max_speed_(robot.max_speed),
+      knee_(robot.terrain.speed_knee),
+      min_speed_(std::min(robot.terrain.min_speed, robot.max_speed)),
+      traction_(robot.terrain.traction),
+      max_accel_(robot.max_accel),
+      max_decel_(robot.max_decel) {}
+
+TerrainView::Limits TerrainView::at(const ContactStencil& st, int i, int j, bool inside, bool reverse) const {
+  const Limits unknown{true, static_cast<float>(max_speed_), static_cast<float>(max_accel_),
+                       static_cast<float>(max_decel_)};
+  if (!active_) return unknown;
+  std::array<double, 4> z{};
+  for (std::size_t w = 0; w < 4; ++w) {
+    const int ci = i + st.di[w];
+    const int cj = j + st.dj[w];
+    double z00, z10, z01, z11;
+    if (inside) {
+      const float* p = z_ + static_cast<std::ptrdiff_t>(cj) * width_ + ci;
+      z00 = p[0];
+      z10 = p[1];
+      z01 = p[width_];
+      z11 = p[width_ + 1];
+    } else {
+      const auto cell = [&](int a, int b) {
+        return a >= 0 && b >= 0 && a < width_ && b < height_
+                   ? static_cast<double>(z_[static_cast<std::ptrdiff_t>(b) * width_ + a])
+                   : std::numeric_limits<double>::quiet_NaN();
+      };
+      z00 = cell(ci, cj);
+      z10 = cell(ci + 1, cj);
+      z01 = cell(ci, cj + 1);
+      z11 = cell(ci + 1, cj + 1);
+    }
+    const double fu = st.fu[w];
+    const double fv = st.fv[w];
+    z[w] = (1.0 - fv) * ((1.0 - fu) * z00 + fu * z10) + fv * ((1.0 - fu) * z01 + fu * z11);
+  }
+  if (!(std::isfinite(z[0]) && std::isfinite(z[1]) && std::isfinite(z[2]) && std::isfinite(z[3])))
+    return unknown;
+  // The least-squares plane through the contacts (terrain.hpp): b along the body's x, c along y.
+  const double b = ((z[0] + z[1]) - (z[2] + z[3])) * inv_wheelbase2_;
+  const double c = ((z[0] + z[2]) - (z[1] + z[3])) * inv_track2_;
+  const double use = attitudeUseOfPlane(b, c, limits_);
+  if (use > kUseMargin) return {false, 0.0F, 0.0F, 0.0F};
+  const double cap =
+      use <= knee_ ? max_speed_ : max_speed_ + (use - knee_) / (1.0 - knee_) * (min_speed_ - max_speed_);
+  // Gravity along the way of travel: the ground rises ahead (b > 0) when driving forwards.
+  const double k = std::sqrt(1.0 + b * b);
+  const double sin_climb = (reverse ? -b : b) / k;
+  const double cos_climb = 1.0 / k;
+  constexpr double kGravity = 9.80665;
+  const double grip = kGravity * traction_ * cos_climb;
+  const double along = kGravity * sin_climb;
+  return {true, static_cast<float>(cap),
+          static_cast<float>(std::max(0.1 * max_accel_, std::min(max_accel_, grip - along))),
+          static_cast<float>(std::max(0.1 * max_decel_, std::min(max_decel_, grip + along)))};
+}
+
+bool TerrainView::allFeasible(const MotionContacts& c, int i, int j) const {
+  if (!active_) return true;
+  const bool in = inside(c, i, j);
+  return std::all_of(c.poses.begin(), c.poses.end(),
+                     [&](const ContactStencil& st) { return at(st, i, j, in, false).feasible; });
 }
 
 namespace {
@@ -141,6 +252,7 @@ EdgeLibrary::EdgeLibrary(const ControlSet& controls, const AdaptationSet& adapta
                             prim.direction == Direction::kReverse);
           }
           if (poses.empty()) continue;
+          e.contacts = contactStencils(poses, robot, resolution);
           e.motion = makeMotion(std::move(poses), len, robot, resolution, prim.direction);
           e.motion.end_heading = prim.end_heading;
           e.motion.dx = prim.dx;
@@ -193,36 +305,63 @@ std::size_t EdgeLibrary::swathCellCount() const {
 }
 
 Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t width,
-                  const LatticeMapData& data, float v_in, float accel, float decel, std::vector<float>& v,
-                  std::vector<float>& ds) {
+                  const LatticeMapData& data, float v_in, float accel, float decel, TimingScratch& scratch,
+                  const EdgeGround* ground) {
   const std::size_t n = m.samples.size();
   const std::size_t steps = (n + 1) / 2;
+  auto& v = scratch.v;
+  auto& ds = scratch.ds;
   v.resize(steps + 1);
   ds.resize(steps);
   v[0] = v_in;
+  const bool on_ground = ground != nullptr && ground->view->active();
+  const bool inside = on_ground && ground->view->inside(*ground->contacts, ground->i, ground->j);
+  const bool reverse = m.direction == Direction::kReverse;
+  if (on_ground) scratch.decel.resize(steps);
+  // The ground at sample s (its pose is s + 1): lowers the cap and the step's acceleration and
+  // braking; false when the pose is beyond the attitude limits.
+  const auto groundAt = [&](std::size_t s, float& cap, float& step_accel, float& step_decel) {
+    const TerrainView::Limits g =
+        ground->view->at(ground->contacts->poses[s], ground->i, ground->j, inside, reverse);
+    cap = std::min(cap, g.cap);
+    step_accel = std::min(step_accel, g.accel);
+    step_decel = std::min(step_decel, g.decel);
+    return g.feasible;
+  };
   bool braked = false;  // a cap below the speed reached: the backward pass has work to do
   float t = 0.0F;
   for (std::size_t k = 0; k < steps; ++k) {
     const auto& a = m.samples[2 * k];
     float cap = std::min(a.curvature_cap, data.terrainSpeed(cells[a.di + a.dj * width]));
     float step = a.ds;
+    float step_accel = accel;
+    float step_decel = decel;
+    if (on_ground && !groundAt(2 * k, cap, step_accel, step_decel)) {
+      return {std::numeric_limits<double>::infinity(), 0.0F};
+    }
     if (2 * k + 1 < n) {
       const auto& b = m.samples[2 * k + 1];
       cap = std::min(cap, std::min(b.curvature_cap, data.terrainSpeed(cells[b.di + b.dj * width])));
       step += b.ds;
+      if (on_ground && !groundAt(2 * k + 1, cap, step_accel, step_decel)) {
+        return {std::numeric_limits<double>::infinity(), 0.0F};
+      }
     }
     ds[k] = step;
+    if (on_ground) scratch.decel[k] = step_decel;
     if (v[k] >= cap) {  // cruising at or above the cap: no square root needed
       braked = braked || v[k] > cap;
       v[k + 1] = cap;
     } else {
-      v[k + 1] = std::min(cap, std::sqrt(v[k] * v[k] + 2.0F * accel * step));
+      v[k + 1] = std::min(cap, std::sqrt(v[k] * v[k] + 2.0F * step_accel * step));
     }
     t += 2.0F * step / (v[k] + v[k + 1]);
   }
   if (braked) {
-    for (std::size_t k = steps; k-- > 0;)
-      v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0F * decel * ds[k]));
+    for (std::size_t k = steps; k-- > 0;) {
+      const float d = on_ground ? scratch.decel[k] : decel;
+      v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0F * d * ds[k]));
+    }
     t = 0.0F;
     for (std::size_t k = 0; k < steps; ++k) t += 2.0F * ds[k] / (v[k] + v[k + 1]);
   }

@@ -6,6 +6,7 @@
 #include "tseasl/core/lattice.hpp"
 #include "tseasl/core/lattice_search.hpp"
 #include "tseasl/core/robot_model.hpp"
+#include "tseasl/core/terrain.hpp"
 
 #include <array>
 #include <vector>
@@ -33,6 +34,68 @@ class AdaptationSet {
   int zero_ = 0;
 };
 
+/// The wheel contact points of one pose as bilinear stencils on the elevation layer: for each
+/// contact (front-left, front-right, rear-left, rear-right) the cell whose centre is below and
+/// left of it, relative to the motion's start cell, and the contact's fractional position from
+/// that centre towards the next ones. Precomputed per pose in the library, so the search reads
+/// 16 elevations and does no trigonometry.
+struct ContactStencil {
+  std::array<std::int16_t, 4> di;
+  std::array<std::int16_t, 4> dj;
+  std::array<float, 4> fu;
+  std::array<float, 4> fv;
+};
+
+/// The stencils of a motion's poses 1..n, and the cells they read (inclusive bounds).
+struct MotionContacts {
+  std::vector<ContactStencil> poses;
+  int min_di = 0, max_di = 0, min_dj = 0, max_dj = 0;
+};
+
+/// Stencils for poses relative to the start cell's centre (the first pose, the start, is left
+/// out: the edge before checked it).
+[[nodiscard]] MotionContacts contactStencils(const std::vector<Primitive::Sample>& poses,
+                                             const RobotModel& robot, double resolution);
+
+/// The ground under a map for the search: the attitude and the limits it sets at a pose from its
+/// stencil. Inactive (every answer "unknown") on a map without elevation or for a 2D search.
+class TerrainView {
+ public:
+  TerrainView(const CostMap& map, const RobotModel& robot, bool active);
+  [[nodiscard]] bool active() const { return active_; }
+
+  /// What the ground allows at one pose.
+  struct Limits {
+    bool feasible;  ///< within the attitude limits (with kUseMargin)
+    float cap;      ///< speed cap (m/s) from the attitude
+    float accel;    ///< acceleration and braking the slope leaves, the way the robot drives
+    float decel;
+  };
+  /// The limits at the pose of `stencil` for a motion from cell (i, j), driven backwards when
+  /// `reverse`. Unknown elevation under a contact: no limit.
+  [[nodiscard]] Limits at(const ContactStencil& stencil, int i, int j, bool inside, bool reverse) const;
+  /// True when every cell the contacts of a motion from (i, j) read is on the map (the fast path).
+  [[nodiscard]] bool inside(const MotionContacts& c, int i, int j) const {
+    return i + c.min_di >= 0 && j + c.min_dj >= 0 && i + c.max_di < width_ && j + c.max_dj < height_;
+  }
+  /// Whether every pose of a motion from (i, j) is within the attitude limits (a turn in place).
+  [[nodiscard]] bool allFeasible(const MotionContacts& c, int i, int j) const;
+
+  /// The search refuses poses using more than this of the limits, so that the evaluation of the
+  /// path it finds (in double precision, pose by pose) never finds one beyond them.
+  static constexpr double kUseMargin = 1.0 - 1e-3;
+
+ private:
+  bool active_;
+  const float* z_ = nullptr;
+  int width_ = 0;
+  int height_ = 0;
+  double inv_wheelbase2_ = 0.0;  ///< 1 / (2 wheelbase)
+  double inv_track2_ = 0.0;
+  AttitudeLimits limits_;
+  double max_speed_, knee_, min_speed_, traction_, max_accel_, max_decel_;
+};
+
 struct AdaptedEdge {
   bool feasible = false;
   /// A lower bound of the edge's cost from any entry speed up to the speed limit of its direction
@@ -42,6 +105,7 @@ struct AdaptedEdge {
   /// or timed.
   float min_cost = 0.0F;
   Motion motion;  ///< relative to the start lattice point's cell (not the adapted pose)
+  MotionContacts contacts;
 };
 
 /// What the search reads of an edge before it decides to check and time it, kept apart from the
@@ -107,6 +171,19 @@ struct Timing {
   double duration;
   float v_end;
 };
+/// Scratch of timeMotion, per context.
+struct TimingScratch {
+  std::vector<float> v;
+  std::vector<float> ds;
+  std::vector<float> decel;
+};
+/// The ground an edge is timed on: its contact stencils from cell (i, j) in `view`.
+struct EdgeGround {
+  const TerrainView* view;
+  const MotionContacts* contacts;
+  int i;
+  int j;
+};
 /// Duration of a motion from speed v_in (>= 0, along the way it drives): a forward pass under
 /// max_accel and the speed caps (max speed, reverse.max_speed backwards, lateral acceleration,
 /// terrain), then a backward pass inside the edge under max_decel so every cap within the edge can
@@ -114,9 +191,11 @@ struct Timing {
 /// map cell) with the lower cap of the two, which halves the work of this hot loop and only ever
 /// overestimates; the output trajectory is re-timed exactly at full resolution. +inf for an
 /// impassable cap. `cells` points at the map cell the motion's offsets are relative to, `width`
-/// is the map's row length; `v` and `ds` are scratch.
+/// is the map's row length. On `ground` (an active TerrainView) every pose also gets the
+/// attitude's speed cap and the slope's acceleration and braking (the lower of a pair's), and a
+/// pose beyond the attitude limits makes the edge infeasible (+inf).
 [[nodiscard]] Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t width,
                                 const LatticeMapData& data, float v_in, float accel, float decel,
-                                std::vector<float>& v, std::vector<float>& ds);
+                                TimingScratch& scratch, const EdgeGround* ground = nullptr);
 
 }  // namespace tseasl::keasl

@@ -23,6 +23,8 @@ using namespace tseasl::plugin;
 struct KeaslSettings {
   LatticeSettings lattice;
   bool world_anchor = true;
+  /// Plan with the ground's shape on maps with elevation (attitude limits and speeds).
+  bool terrain_aware = true;
   std::vector<int> lateral_cells;
   std::vector<int> longitudinal_cells;
 };
@@ -121,6 +123,7 @@ class StartEdges {
     const EdgeLibrary* library = nullptr;
     TimeHeuristic* heuristic = nullptr;
     const RobotModel* robot = nullptr;
+    const TerrainView* terrain = nullptr;
     RobotState start;
     int start_heading = 0;
     std::vector<CellIndex> sources;  ///< lattice points the spirals go from (their primitives)
@@ -312,6 +315,7 @@ class StartEdges {
     for (int i = 0; i <= count; ++i) {
       const Pose2 p{at.x, at.y, normalizeAngle(at.yaw + total * i / count)};
       if (i == 0 ? margin.blocked(p) : margin.blockedTurning(p)) return;
+      if (i > 0 && c_.data->checker().attitudeBlocked(p)) return;
       edge.poses.push_back({p, 0.0, 0.0});
     }
     edge.cost = c_.robot->turnInPlaceDuration(total);
@@ -334,7 +338,7 @@ class StartEdges {
     for (int i = 0; i <= count; ++i) {
       const double d = sense * length * i / count;
       const Pose2 q{p.x + d * std::cos(p.yaw), p.y + d * std::sin(p.yaw), p.yaw};
-      if (margin.blocked(q)) return;
+      if (margin.blocked(q) || (i > 0 && c_.data->checker().attitudeBlocked(q))) return;
       edge.poses.push_back({q, 0.0, length * i / count});
     }
     edge.poses.back().pose = c_.stop_pose;
@@ -366,6 +370,9 @@ class StartEdges {
     double length = 0.0;
     auto poses = connect(rel, to, robot.maxCurvature(), map.resolution(), &length, reverse);
     if (poses.empty()) return -1;
+    // The contacts relative to the source cell, as the library's edges have them.
+    const MotionContacts contacts =
+        c_.terrain->active() ? contactStencils(poses, robot, map.resolution()) : MotionContacts{};
     MarginExit margin(c_.data->checker());
     for (auto& p : poses) {
       p.pose.x += origin.x();
@@ -384,9 +391,10 @@ class StartEdges {
     }
     const std::uint8_t* cells =
         map.cells().data() + static_cast<std::ptrdiff_t>(map.index(source.i, source.j));
+    const EdgeGround ground{c_.terrain, &contacts, source.i, source.j};
     const Timing timing =
         timeMotion(m, cells, map.width(), *c_.data, entry.v_in, static_cast<float>(robot.max_accel),
-                   static_cast<float>(robot.max_decel), speeds_, steps_);
+                   static_cast<float>(robot.max_decel), scratch_, c_.terrain->active() ? &ground : nullptr);
     if (!std::isfinite(timing.duration)) return -1;
     StartEdge edge;
     edge.from = from;
@@ -538,8 +546,7 @@ class StartEdges {
   bool turns_from_stop_ = false;          ///< stopped()'s turns in place are built
   std::vector<std::uint32_t> in_margin_;  ///< targets of online edges that end inside the padding
   std::vector<std::pair<double, int>> order_;
-  std::vector<float> speeds_;
-  std::vector<float> steps_;
+  TimingScratch scratch_;
 };
 
 /// KEASL's search graph. A state is a lattice state with one of its adaptations, id =
@@ -555,9 +562,10 @@ class KeaslGraph {
  public:
   KeaslGraph(const LatticeFrame& frame, const LatticeMapData& data, const EdgeLibrary& library,
              TimeHeuristic& h, NodeScratch& nodes, StartEdges& starts, const GoalRegion& goal,
-             const RobotModel& robot, MotionFilter filter)
+             const RobotModel& robot, MotionFilter filter, const TerrainView& terrain)
       : frame_(frame),
         data_(data),
+        terrain_(terrain),
         library_(library),
         heuristic_(h),
         nodes_(nodes),
@@ -702,11 +710,14 @@ class KeaslGraph {
         if (in_margin ? leavingMarginBlocked(m, c) : data_.motionBlocked(m, c.i, c.j)) continue;
         pending_length_ = static_cast<float>(m.length);
         if (m.direction == Direction::kTurnInPlace) {
+          if (!terrain_.allFeasible(e.contacts, c.i, c.j)) continue;
           pending_speed_ = 0.0F;
           f(id(tl, b), entry.penalty + static_cast<double>(m.turn_duration));
           break;
         }
-        const Timing timing = timeMotion(m, cells, w, data_, entry.v_in, accel_, decel_, speeds_, steps_);
+        const EdgeGround ground{&terrain_, &e.contacts, c.i, c.j};
+        const Timing timing = timeMotion(m, cells, w, data_, entry.v_in, accel_, decel_, scratch_,
+                                         terrain_.active() ? &ground : nullptr);
         if (std::isfinite(timing.duration)) {
           const bool reverse = m.direction == Direction::kReverse;
           pending_speed_ = reverse ? -timing.v_end : timing.v_end;
@@ -729,6 +740,7 @@ class KeaslGraph {
 
   const LatticeFrame& frame_;
   const LatticeMapData& data_;
+  const TerrainView& terrain_;
   const EdgeLibrary& library_;
   TimeHeuristic& heuristic_;
   NodeScratch& nodes_;
@@ -746,14 +758,14 @@ class KeaslGraph {
   std::uint32_t restricted_start_ = std::numeric_limits<std::uint32_t>::max();
   Direction start_direction_ = Direction::kForward;
   std::vector<std::pair<double, int>> candidates_;
-  std::vector<float> speeds_;
-  std::vector<float> steps_;
+  TimingScratch scratch_;
 };
 
 class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
  public:
   explicit KeaslContext(std::shared_ptr<const SharedKeasl> shared)
-      : LatticeContextBase("keasl", shared->robot, shared->settings.lattice, shared->libraries),
+      : LatticeContextBase("keasl", shared->robot, shared->settings.lattice, shared->libraries,
+                           shared->settings.terrain_aware),
         shared_(std::move(shared)) {}
 
   Status plan(const PlanRequest& request, const StopCondition& stop, PlanResult& result) override {
@@ -794,12 +806,14 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     const CellIndex start_node = frame.cell(lattice_start);
     if (auto st = resetHeuristic(request, result); !st.ok()) return st;
     nodes_.prepare(KeaslGraph::stateCount(frame, lib), frame.numStates());
+    const TerrainView terrain(data().map(), shared_->robot, data().checker().terrainAware());
     StartEdges::Context sc;
     sc.frame = &frame;
     sc.data = &data();
     sc.library = &lib;
     sc.heuristic = &heuristic_;
     sc.robot = &shared_->robot;
+    sc.terrain = &terrain;
     sc.start = request.start;
     sc.start_heading = start_heading;
     sc.sources = startSources(frame, start_cell, start_node);
@@ -826,7 +840,8 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     const bool exact_start = !starts_.empty() || data().footprintBlocked(lib.startFootprint(start_heading),
                                                                          start_node.i, start_node.j);
     KeaslGraph graph(frame, data(), lib, heuristic_, nodes_, starts_,
-                     shared_->settings.lattice.goalRegion(request.goal), shared_->robot, request.motions);
+                     shared_->settings.lattice.goalRegion(request.goal), shared_->robot, request.motions,
+                     terrain);
     std::uint32_t start = graph.virtualStart();
     if (!exact_start) {
       start = graph.id(lattice_start, lib.adaptations().zero());
@@ -943,6 +958,15 @@ std::vector<ParameterDescription> keaslParameters() {
                     0.0,
                     50.0,
                     {}});
+  params.push_back({"terrain_aware",
+                    T::kBool,
+                    true,
+                    "on maps with elevation, hold every pose to the robot's attitude limits and time edges "
+                    "under the attitude's speed limit and the slope's acceleration and braking; false plans "
+                    "on the cost map alone (a 2D KEASL)",
+                    {},
+                    {},
+                    {}});
   return params;
 }
 
@@ -982,6 +1006,7 @@ class Keasl final : public SearchSpace {
       if (auto problem = shared->robot.validate(); !problem.empty()) return invalidArgument(problem);
       shared->settings.lattice = parseLatticeSettings(values, shared->robot);
       shared->settings.world_anchor = values.getString("lattice_anchor") == "world";
+      shared->settings.terrain_aware = values.getBool("terrain_aware");
       shared->settings.lateral_cells = wholeCells(values.getDoubleList("lateral_offsets"), "lateral_offsets");
       shared->settings.longitudinal_cells =
           wholeCells(values.getDoubleList("longitudinal_offsets"), "longitudinal_offsets");

@@ -3,10 +3,12 @@
 // heuristic, ARA*. The paper's "standard state lattice" baseline.
 
 #include "tseasl/core/lattice_search.hpp"
+#include "tseasl/core/terrain.hpp"
 #include "tseasl/plugin/export.hpp"
 #include "tseasl/plugin/lattice_parameters.hpp"
 #include "tseasl/plugin/lattice_support.hpp"
 
+#include <algorithm>
 #include <sstream>
 
 namespace tseasl::plugins {
@@ -19,6 +21,9 @@ using namespace tseasl::plugin;
 struct SharedLattice {
   RobotModel robot;
   LatticeSettings settings;
+  /// The slope cost layer on maps with elevation (withSlopeCost): off when lethal_slope is 0.
+  double free_slope = 0.0;
+  double lethal_slope = 0.0;
   ControlSet controls;
   PerResolution<MotionTable> tables{
       [this](double resolution) { return std::make_shared<const MotionTable>(controls, robot, resolution); }};
@@ -32,6 +37,15 @@ class StateLatticeContext final : public LatticeContextBase<MotionTable> {
 
   Status plan(const PlanRequest& request, const StopCondition& stop, PlanResult& result) override {
     return guard(planName().c_str(), [&] { return planImpl(request, stop, result); });
+  }
+
+ protected:
+  /// A 2D planner's view of the ground: the steepest slope near each cell as traversal cost,
+  /// lethal beyond slope_lethal_deg (the map itself without elevation or with slope_cost off).
+  std::shared_ptr<const CostMap> planningMap(const std::shared_ptr<const CostMap>& map) override {
+    if (!map->hasElevation() || !(shared_->lethal_slope > 0.0)) return map;
+    return std::make_shared<const CostMap>(
+        withSlopeCost(*map, shared_->robot, shared_->free_slope, shared_->lethal_slope));
   }
 
  private:
@@ -73,7 +87,30 @@ class StateLattice final : public SearchSpace {
   [[nodiscard]] std::string typeName() const override { return "state_lattice"; }
 
   [[nodiscard]] std::vector<ParameterDescription> describeParameters() const override {
-    return latticeParameterDescriptions();
+    using T = ParameterType;
+    auto params = latticeParameterDescriptions();
+    params.push_back(
+        {"slope_cost",
+         T::kBool,
+         true,
+         "on maps with elevation, add a heading-independent slope cost: the steepest slope within "
+         "the footprint's circumscribed radius of a cell, free up to slope_free_deg, rising to "
+         "the highest traversal cost at slope_lethal_deg and lethal beyond",
+         {},
+         {},
+         {}});
+    params.push_back(
+        {"slope_free_deg", T::kDouble, 5.0, "slopes up to this cost nothing (degrees)", 0.0, 89.0, {}});
+    params.push_back(
+        {"slope_lethal_deg",
+         T::kDouble,
+         0.0,
+         "slopes beyond this are lethal (degrees); 0 takes the robot's min(max_roll, max_pitch), "
+         "the steepest slope it may cross at any heading",
+         0.0,
+         89.0,
+         {}});
+    return params;
   }
 
   Status configure(const RobotModel& robot, const ParameterMap& parameters) override {
@@ -85,6 +122,16 @@ class StateLattice final : public SearchSpace {
       auto shared = std::make_shared<SharedLattice>();
       shared->robot = robot;
       shared->settings = parseLatticeSettings(*values, robot);
+      if (values->getBool("slope_cost")) {
+        const double lethal = values->getDouble("slope_lethal_deg");
+        shared->lethal_slope =
+            lethal > 0.0 ? fromDegrees(lethal) : std::min(robot.terrain.max_roll, robot.terrain.max_pitch);
+        shared->free_slope = fromDegrees(values->getDouble("slope_free_deg"));
+        if (!(shared->free_slope < shared->lethal_slope)) {
+          return invalidArgument(
+              "slope_free_deg must be below slope_lethal_deg (or the robot's attitude limit)");
+        }
+      }
       shared->controls = ControlSet::generate(shared->settings.controls);
       if (auto st = checkPrecomputeResolution(shared->settings); !st.ok()) return st;
       if (const double r = shared->settings.precompute_resolution; r > 0.0) (void)shared->tables.get(r);

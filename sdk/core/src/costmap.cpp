@@ -58,6 +58,20 @@ bool CostMap::containsWorld(double x, double y) const {
   return inBounds(c.i, c.j);
 }
 
+void CostMap::setElevation(std::vector<float> z) {
+  if (!z.empty() && z.size() != cells_.size()) {
+    std::ostringstream out;
+    out << "cost map: elevation has " << z.size() << " values, expected width x height = " << info_.width
+        << " x " << info_.height << " = " << cells_.size() << " (or none)";
+    throw Error(out.str());
+  }
+  elevation_ = std::move(z);
+}
+
+float CostMap::elevationAtCell(int i, int j) const {
+  return elevation_.empty() ? std::numeric_limits<float>::quiet_NaN() : elevation_[index(i, j)];
+}
+
 void CostMap::applyPatch(const MapPatch& patch) {
   std::ostringstream out;
   if (patch.width <= 0 || patch.height <= 0) {
@@ -70,12 +84,22 @@ void CostMap::applyPatch(const MapPatch& patch) {
              static_cast<std::size_t>(patch.width) * static_cast<std::size_t>(patch.height)) {
     out << "map patch: cells has " << patch.cells.size() << " values, expected " << patch.width << " x "
         << patch.height;
+  } else if (!patch.elevation.empty() && patch.elevation.size() != patch.cells.size()) {
+    out << "map patch: elevation has " << patch.elevation.size() << " values, expected " << patch.width
+        << " x " << patch.height << " (or none)";
   }
   if (!out.str().empty()) throw Error(out.str());
   for (int r = 0; r < patch.height; ++r) {
     const auto src = patch.cells.begin() + static_cast<std::ptrdiff_t>(r) * patch.width;
     std::copy(src, src + patch.width,
               cells_.begin() + static_cast<std::ptrdiff_t>(index(patch.x, patch.y + r)));
+  }
+  if (patch.elevation.empty()) return;
+  if (elevation_.empty()) elevation_.assign(cells_.size(), std::numeric_limits<float>::quiet_NaN());
+  for (int r = 0; r < patch.height; ++r) {
+    const auto src = patch.elevation.begin() + static_cast<std::ptrdiff_t>(r) * patch.width;
+    std::copy(src, src + patch.width,
+              elevation_.begin() + static_cast<std::ptrdiff_t>(index(patch.x, patch.y + r)));
   }
 }
 
@@ -88,6 +112,13 @@ MapPatch CostMap::extractPatch(int x, int y, int w, int h) const {
   for (int r = 0; r < h; ++r) {
     const auto src = cells_.begin() + static_cast<std::ptrdiff_t>(index(x, y + r));
     p.cells.insert(p.cells.end(), src, src + w);
+  }
+  if (!elevation_.empty()) {
+    p.elevation.reserve(p.cells.size());
+    for (int r = 0; r < h; ++r) {
+      const auto src = elevation_.begin() + static_cast<std::ptrdiff_t>(index(x, y + r));
+      p.elevation.insert(p.elevation.end(), src, src + w);
+    }
   }
   return p;
 }

@@ -1,5 +1,7 @@
 #include "tseasl/core/evaluation.hpp"
 
+#include "tseasl/core/terrain.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,10 +10,11 @@
 namespace tseasl {
 
 CollisionChecker::CollisionChecker(std::shared_ptr<const CostMap> map, const RobotModel& robot,
-                                   UnknownCellPolicy policy)
+                                   UnknownCellPolicy policy, bool terrain_aware)
     : map_(std::move(map)),
       robot_(robot),
       policy_(policy),
+      terrain_aware_(terrain_aware && map_->hasElevation()),
       distance_(*map_, policy),
       padded_(shapeOf(robot.footprint, map_->resolution())),
       body_(robot.footprint_padding > 0.0 ? shapeOf(robot.bodyFootprint(), map_->resolution()) : padded_),
@@ -73,6 +76,10 @@ bool CollisionChecker::coveredFree(const Shape& shape, const Pose2& pose) const 
   return true;
 }
 
+double CollisionChecker::attitudeUseAt(const Pose2& pose) const {
+  return attitudeUse(attitudeAt(*map_, pose, robot_), robot_);
+}
+
 bool CollisionChecker::inCollision(const Pose2& pose) const {
   return shapeInCollision(padded_, pose);
 }
@@ -121,6 +128,8 @@ std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& ch
     const CellIndex c = map.worldToCell(p.x, p.y);
     cap =
         map.inBounds(c.i, c.j) ? std::min(cap, robot.terrainSpeed(map.at(c.i, c.j), checker.policy())) : 0.0;
+    if (checker.terrainAware())
+      cap = std::min(cap, attitudeSpeedCap(attitudeAt(map, p.pose(), robot), robot));
     caps.push_back(cap);
   }
   return caps;
@@ -128,22 +137,42 @@ std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& ch
 
 namespace {
 
+/// The acceleration and braking of the step from point k - 1 to k: the robot's limits, or on
+/// slopes the worse of what the ground leaves at the two ends (`reverse`: the robot drives
+/// backwards, so it climbs where the nose is down).
+struct StepLimits {
+  double accel;
+  double decel;
+  const RobotModel* slopes = nullptr;  ///< the robot whose slope limits apply, or none (flat)
+  bool reverse = false;
+  [[nodiscard]] SlopeLimits at(const std::vector<TrajectoryPoint>& pts, std::size_t k) const {
+    if (slopes == nullptr) return {accel, decel};
+    const auto limits = [&](const TrajectoryPoint& p) {
+      return slopeLimits(climbAngle({p.roll, p.pitch, true}, reverse), *slopes);
+    };
+    const SlopeLimits a = limits(pts[k - 1]);
+    const SlopeLimits b = limits(pts[k]);
+    return {std::min(a.accel, b.accel), std::min(a.decel, b.decel)};
+  }
+};
+
 /// The forward-backward profile over points first..last (one segment that drives), from v_start
 /// to v_end, times from t0; speeds written unsigned. Returns the segment's duration.
 double profileSegment(std::vector<TrajectoryPoint>& pts, std::size_t first, std::size_t last,
-                      const std::vector<double>& caps, double v_start, double v_end, double accel,
-                      double decel, double t0) {
+                      const std::vector<double>& caps, double v_start, double v_end, const StepLimits& step,
+                      double t0) {
   const std::size_t n = last - first + 1;
   std::vector<double> v(n);
   v[0] = std::min(std::max(v_start, 0.0), caps[first]);
   for (std::size_t k = 1; k < n; ++k) {
     const double ds = std::max(0.0, pts[first + k].s - pts[first + k - 1].s);
-    v[k] = std::min(caps[first + k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * accel * ds));
+    v[k] =
+        std::min(caps[first + k], std::sqrt(v[k - 1] * v[k - 1] + 2.0 * step.at(pts, first + k).accel * ds));
   }
   v[n - 1] = std::min(v[n - 1], std::max(v_end, 0.0));
   for (std::size_t k = n - 1; k-- > 0;) {
     const double ds = std::max(0.0, pts[first + k + 1].s - pts[first + k].s);
-    v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * decel * ds));
+    v[k] = std::min(v[k], std::sqrt(v[k + 1] * v[k + 1] + 2.0 * step.at(pts, first + k + 1).decel * ds));
   }
   double t = 0.0;
   pts[first].v = v[0];
@@ -180,11 +209,11 @@ double profileTurn(std::vector<TrajectoryPoint>& pts, std::size_t first, std::si
 double applyVelocityProfile(Trajectory& traj, const std::vector<double>& caps, double v_start, double v_end,
                             double accel, double decel) {
   if (traj.points.empty()) return 0.0;
-  return profileSegment(traj.points, 0, traj.points.size() - 1, caps, v_start, v_end, accel, decel, 0.0);
+  return profileSegment(traj.points, 0, traj.points.size() - 1, caps, v_start, v_end, {accel, decel}, 0.0);
 }
 
 double timeTrajectory(Trajectory& traj, const std::vector<double>& caps, double start_speed,
-                      const RobotModel& robot, double* cost) {
+                      const RobotModel& robot, double* cost, bool on_slopes) {
   auto& pts = traj.points;
   if (pts.empty()) {
     if (cost != nullptr) *cost = 0.0;
@@ -193,7 +222,7 @@ double timeTrajectory(Trajectory& traj, const std::vector<double>& caps, double 
   if (traj.forwardOnly()) {
     // One segment: the profile from the robot's speed (at rest when it reverses now).
     const double t = profileSegment(pts, 0, pts.size() - 1, caps, std::max(0.0, start_speed), 0.0,
-                                    robot.max_accel, robot.max_decel, 0.0);
+                                    {robot.max_accel, robot.max_decel, on_slopes ? &robot : nullptr}, 0.0);
     for (auto& p : pts) p.omega = p.kappa * p.v;
     if (cost != nullptr) *cost = t;
     return t;
@@ -209,8 +238,8 @@ double timeTrajectory(Trajectory& traj, const std::vector<double>& caps, double 
       const bool reverse = seg.direction == Direction::kReverse;
       // The robot's speed carries into the first segment only when it already moves that way.
       const double carried = first_segment ? (reverse ? -start_speed : start_speed) : 0.0;
-      dt = profileSegment(pts, seg.first, seg.last, caps, std::max(0.0, carried), 0.0, robot.max_accel,
-                          robot.max_decel, t);
+      dt = profileSegment(pts, seg.first, seg.last, caps, std::max(0.0, carried), 0.0,
+                          {robot.max_accel, robot.max_decel, on_slopes ? &robot : nullptr, reverse}, t);
       for (std::size_t k = seg.first; k <= seg.last; ++k) {
         pts[k].omega = pts[k].kappa * pts[k].v;
         if (reverse && k > seg.first) pts[k].v = -pts[k].v;
@@ -266,8 +295,24 @@ PathEvaluation evaluatePath(const Trajectory& path, double start_speed, const Co
       break;
     }
   }
+  const CostMap& map = checker.map();
+  if (map.hasElevation()) {
+    out.attitude_limited = checker.terrainAware();
+    for (std::size_t k = 0; k < out.trajectory.size(); ++k) {
+      TrajectoryPoint& p = out.trajectory.points[k];
+      const Attitude attitude = attitudeAt(map, p.pose(), checker.robot());
+      p.roll = attitude.roll;
+      p.pitch = attitude.pitch;
+      out.max_abs_roll = std::max(out.max_abs_roll, std::abs(p.roll));
+      out.max_abs_pitch = std::max(out.max_abs_pitch, std::abs(p.pitch));
+      if (out.attitude_ok && attitudeUse(attitude, checker.robot()) > 1.0) {
+        out.attitude_ok = false;
+        out.first_attitude_violation = static_cast<int>(k);
+      }
+    }
+  }
   out.duration = timeTrajectory(out.trajectory, speedCaps(out.trajectory, checker), start_speed,
-                                checker.robot(), &out.cost);
+                                checker.robot(), &out.cost, checker.terrainAware());
   return out;
 }
 

@@ -32,8 +32,8 @@ std::pair<int, int> LatticeFrame::nearestPoint(CellIndex c) const {
 }
 
 LatticeMapData::LatticeMapData(std::shared_ptr<const CostMap> map, const RobotModel& robot,
-                               const UnknownCellPolicy& policy)
-    : checker_(std::move(map), robot, policy),
+                               const UnknownCellPolicy& policy, bool terrain_aware)
+    : checker_(std::move(map), robot, policy, terrain_aware),
       surely_free_(static_cast<float>(checker_.surelyFreeDistance())),
       surely_colliding_(static_cast<float>(checker_.surelyCollidingDistance())) {
   const auto speeds = robot.terrainSpeedTable(policy);

@@ -1,6 +1,7 @@
 #include "tseasl/core/map_ops.hpp"
 
 #include "tseasl/core/error.hpp"
+#include "tseasl/core/terrain.hpp"
 
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
@@ -47,6 +48,8 @@ CostMap resampleConservative(const CostMap& map, double resolution) {
       out.set(i, j, worst < 0 ? cost::kUnknown : static_cast<std::uint8_t>(worst));
     }
   }
+  // The ground is a surface, not an obstacle: sampled bilinearly at the new cell centres.
+  if (map.hasElevation()) setElevationFrom(out, ElevationGrid{map.info(), map.elevation()});
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 namespace tseasl {
@@ -50,6 +51,23 @@ std::string RobotModel::validate() const {
   if (out.str().empty() && reverse.enabled &&
       !(std::isfinite(reverse.cost_factor) && reverse.cost_factor >= 1.0 && reverse.cost_factor <= 100.0)) {
     out << "reverse.cost_factor must be in [1, 100], got " << reverse.cost_factor;
+  }
+  positive(terrain.wheelbase, "terrain.wheelbase");
+  positive(terrain.track, "terrain.track");
+  constexpr double kRightAngle = 1.5707963267948966;
+  if (out.str().empty() && !(terrain.max_roll > 0.0 && terrain.max_roll < kRightAngle)) {
+    out << "terrain.max_roll must be between 0 and 90 degrees, got " << toDegrees(terrain.max_roll);
+  }
+  if (out.str().empty() && !(terrain.max_pitch > 0.0 && terrain.max_pitch < kRightAngle)) {
+    out << "terrain.max_pitch must be between 0 and 90 degrees, got " << toDegrees(terrain.max_pitch);
+  }
+  positive(terrain.traction, "terrain.traction");
+  if (out.str().empty() && !(terrain.speed_knee >= 0.0 && terrain.speed_knee < 1.0)) {
+    out << "terrain.speed_knee must be in [0, 1), got " << terrain.speed_knee;
+  }
+  positive(terrain.min_speed, "terrain.min_speed");
+  if (out.str().empty() && terrain.min_speed > max_speed) {
+    out << "terrain.min_speed (" << terrain.min_speed << ") must not exceed max_speed (" << max_speed << ")";
   }
   if (out.str().empty() && !pointInPolygon(footprint, Vec2::Zero())) {
     out << "footprint must contain the robot's origin (0, 0)";

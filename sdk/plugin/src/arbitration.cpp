@@ -54,8 +54,8 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
 
   // 1. t_now.
   auto t0 = SteadyClock::now();
-  if (auto st = search.plan({input.map, input.state, input.goal, input.record_search_sets, input.motions}, stop,
-                            result.plan);
+  if (auto st = search.plan({input.map, input.state, input.goal, input.record_search_sets, input.motions},
+                            stop, result.plan);
       !st.ok()) {
     return st;
   }
@@ -91,8 +91,9 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
       updated.collision_free = false;  // nothing left to follow
     }
     d.update_ms = msSince(t0);
-    d.prev_collided = !updated.collision_free;
-    if (updated.collision_free) d.cost_prev_updated = updated.cost;
+    // Infeasible: it collides, or on a terrain-aware search space exceeds the attitude limits.
+    d.prev_collided = !updated.feasible();
+    if (updated.feasible()) d.cost_prev_updated = updated.cost;
     if (options.adaptive.enabled) {
       d.alpha = options.adaptive.alpha_open -
                 (options.adaptive.alpha_open - options.adaptive.alpha_clutter) *
@@ -122,7 +123,7 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
     };
     if (options.distance_threshold >= 0.0 && proj.distance > options.distance_threshold && have_now) {
       d.route = Route::kNewBeyondDistance;
-    } else if (updated.collision_free) {
+    } else if (updated.feasible()) {
       Route keep = Route::kPreviousKept;
       double keep_cost = d.cost_prev_updated;
       candidate = std::move(updated.trajectory);

@@ -135,7 +135,7 @@ RobotModel parseRobot(const YAML::Node& node, const std::string& path, std::vect
   checkKeys(node,
             {"footprint", "max_speed", "max_accel", "max_decel", "max_lateral_accel", "min_turning_radius",
              "max_yaw_rate", "min_terrain_speed", "footprint_padding", "turn_in_place", "max_yaw_accel",
-             "reverse"},
+             "reverse", "terrain"},
             path, errors);
   if (const auto fp = node["footprint"]) {
     std::vector<Vec2> points;
@@ -173,6 +173,31 @@ RobotModel parseRobot(const YAML::Node& node, const std::string& path, std::vect
       readBool(reverse["enabled"], path + ".reverse.enabled", robot.reverse.enabled, errors);
       readDouble(reverse["max_speed"], path + ".reverse.max_speed", robot.reverse.max_speed, errors);
       readDouble(reverse["cost_factor"], path + ".reverse.cost_factor", robot.reverse.cost_factor, errors);
+    }
+  }
+  if (const auto terrain = node["terrain"]) {
+    const std::string where = path + ".terrain";
+    if (!terrain.IsMap()) {
+      errors.push_back(where +
+                       ": must be a mapping {wheelbase, track, max_roll_deg, max_pitch_deg, traction, "
+                       "speed_knee, min_speed}");
+    } else {
+      checkKeys(
+          terrain,
+          {"wheelbase", "track", "max_roll_deg", "max_pitch_deg", "traction", "speed_knee", "min_speed"},
+          where, errors);
+      auto& t = robot.terrain;
+      readDouble(terrain["wheelbase"], where + ".wheelbase", t.wheelbase, errors);
+      readDouble(terrain["track"], where + ".track", t.track, errors);
+      double roll_deg = toDegrees(t.max_roll);
+      double pitch_deg = toDegrees(t.max_pitch);
+      readDouble(terrain["max_roll_deg"], where + ".max_roll_deg", roll_deg, errors);
+      readDouble(terrain["max_pitch_deg"], where + ".max_pitch_deg", pitch_deg, errors);
+      t.max_roll = fromDegrees(roll_deg);
+      t.max_pitch = fromDegrees(pitch_deg);
+      readDouble(terrain["traction"], where + ".traction", t.traction, errors);
+      readDouble(terrain["speed_knee"], where + ".speed_knee", t.speed_knee, errors);
+      readDouble(terrain["min_speed"], where + ".min_speed", t.min_speed, errors);
     }
   }
   double padding = 0.0;

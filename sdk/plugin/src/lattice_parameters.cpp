@@ -49,7 +49,8 @@ std::vector<ParameterDescription> latticeParameterDescriptions() {
       {"reverse_max_length",
        T::kDouble,
        5.0,
-       "reverse motions (when the robot model allows them): the reverse versions of the forward primitives up "
+       "reverse motions (when the robot model allows them): the reverse versions of the forward primitives "
+       "up "
        "to this length (m)",
        0.0,
        50.0,

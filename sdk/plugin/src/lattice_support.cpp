@@ -87,7 +87,7 @@ Status repairOnLattice(const RepairRequest& request, const CollisionChecker& che
   auto offer = [&](RepairOutcome& outcome, bool via_detour) {
     if (!outcome.found) return;
     PathEvaluation eval = evaluatePath(outcome.path, request.start_speed, checker);
-    if (!eval.collision_free || (result.found && !(eval.cost < result.cost))) return;
+    if (!eval.feasible() || (result.found && !(eval.cost < result.cost))) return;
     result.found = true;
     result.trajectory = std::move(eval.trajectory);
     result.cost = eval.cost;
@@ -125,6 +125,13 @@ Status acceptSearchPath(const Trajectory& path, double start_speed, const Collis
     const auto& p = eval.trajectory.points[static_cast<std::size_t>(eval.first_collision)];
     return internalError(caller + ": the path found collides at " + describePose(p.pose()) +
                          " on the map it was planned on (a bug: the search's checks missed it)");
+  }
+  if (!eval.feasible()) {
+    const auto& p = eval.trajectory.points[static_cast<std::size_t>(eval.first_attitude_violation)];
+    return internalError(caller + ": the path found exceeds the attitude limits at " +
+                         describePose(p.pose()) + " (roll " + std::to_string(toDegrees(p.roll)) +
+                         " deg, pitch " + std::to_string(toDegrees(p.pitch)) +
+                         " deg) on the map it was planned on (a bug: the search's checks missed it)");
   }
   result.found = true;
   result.trajectory = std::move(eval.trajectory);

@@ -42,13 +42,15 @@ struct GridInfo {
 };
 
 /// A rectangular block of cells to write into a map: lower-left cell (x, y), size w x h, cells
-/// row-major (row 0 is the patch's lowest row).
+/// row-major (row 0 is the patch's lowest row). `elevation`, when not empty, holds the block's
+/// ground elevation the same way (metres, NaN unknown); empty leaves the map's elevation alone.
 struct MapPatch {
   int x = 0;
   int y = 0;
   int width = 0;
   int height = 0;
   std::vector<std::uint8_t> cells;
+  std::vector<float> elevation = {};
 };
 
 class CostMap {
@@ -66,6 +68,17 @@ class CostMap {
   [[nodiscard]] const std::vector<std::uint8_t>& cells() const { return cells_; }
   [[nodiscard]] std::vector<std::uint8_t>& mutableCells() { return cells_; }
 
+  /// The ground elevation layer: metres per cell (the height at the cell's centre), row-major like
+  /// the cells, NaN where unknown; empty when the map has none (a flat-world 2D map).
+  [[nodiscard]] bool hasElevation() const { return !elevation_.empty(); }
+  [[nodiscard]] const std::vector<float>& elevation() const { return elevation_; }
+  [[nodiscard]] std::vector<float>& mutableElevation() { return elevation_; }
+  /// Sets the layer (width x height values) or, with an empty vector, removes it. Throws Error on
+  /// a wrong count.
+  void setElevation(std::vector<float> z);
+  /// The elevation of cell (i, j); NaN without a layer.
+  [[nodiscard]] float elevationAtCell(int i, int j) const;
+
   [[nodiscard]] bool inBounds(int i, int j) const {
     return i >= 0 && j >= 0 && i < info_.width && j < info_.height;
   }
@@ -81,15 +94,17 @@ class CostMap {
   [[nodiscard]] Vec2 cellCenter(int i, int j) const;
   [[nodiscard]] bool containsWorld(double x, double y) const;
 
-  /// Writes a patch into the map. Throws Error naming the problem when the patch does not fit or
-  /// its cell count is wrong.
+  /// Writes a patch into the map (and its elevation, creating an unknown layer first when the map
+  /// has none). Throws Error naming the problem when the patch does not fit or a count is wrong.
   void applyPatch(const MapPatch& patch);
-  /// Extracts the block [x, x + w) x [y, y + h) (clipped by nothing: must lie inside the map).
+  /// Extracts the block [x, x + w) x [y, y + h) (clipped by nothing: must lie inside the map),
+  /// with its elevation when the map has a layer.
   [[nodiscard]] MapPatch extractPatch(int x, int y, int w, int h) const;
 
  private:
   GridInfo info_;
   std::vector<std::uint8_t> cells_;
+  std::vector<float> elevation_;
 };
 
 /// How the planner treats unknown (255) cells: as a traversal cost (optimistic exploration, the

@@ -16,9 +16,25 @@ namespace tseasl {
 /// Footprint collision checks on one map: a distance-field test first (surely free beyond the
 /// circumscribed radius, surely in collision inside the inscribed radius), the oriented
 /// footprint's cells otherwise. Poses whose footprint leaves the map collide.
+///
+/// A terrain-aware checker also holds the robot to its attitude limits on a map with elevation
+/// (terrain.hpp): evaluations then cap speeds by the attitude, correct acceleration and braking
+/// by the slope, and count a pose beyond the limits as infeasible. A 2D checker (the default)
+/// only reports the attitude.
 class CollisionChecker {
  public:
-  CollisionChecker(std::shared_ptr<const CostMap> map, const RobotModel& robot, UnknownCellPolicy policy);
+  CollisionChecker(std::shared_ptr<const CostMap> map, const RobotModel& robot, UnknownCellPolicy policy,
+                   bool terrain_aware = false);
+
+  /// True when the attitude limits apply: terrain-aware and the map has elevation.
+  [[nodiscard]] bool terrainAware() const { return terrain_aware_; }
+  /// How much of its attitude limits the robot uses at `pose` (terrain.hpp's attitudeUse; 0
+  /// without elevation).
+  [[nodiscard]] double attitudeUseAt(const Pose2& pose) const;
+  /// terrainAware() and the pose is beyond the attitude limits.
+  [[nodiscard]] bool attitudeBlocked(const Pose2& pose) const {
+    return terrain_aware_ && attitudeUseAt(pose) > 1.0;
+  }
 
   [[nodiscard]] bool inCollision(const Pose2& pose) const;
   /// The same check for the robot's body (the footprint without its padding).
@@ -64,6 +80,7 @@ class CollisionChecker {
   std::shared_ptr<const CostMap> map_;
   RobotModel robot_;
   UnknownCellPolicy policy_;
+  bool terrain_aware_ = false;
   DistanceField distance_;
   Shape padded_;  ///< the footprint every check uses
   Shape body_;    ///< without its padding (the same as padded_ when there is none)
@@ -118,10 +135,21 @@ struct PathEvaluation {
   double cost = 0.0;
   bool collision_free = true;
   int first_collision = -1;  ///< index of the first colliding sample, -1 if none
+  /// On a map with elevation: whether every point is within the robot's attitude limits, the
+  /// first that is not (-1 if none), and the largest |roll| and |pitch| (rad) along the way.
+  bool attitude_ok = true;
+  int first_attitude_violation = -1;
+  double max_abs_roll = 0.0;
+  double max_abs_pitch = 0.0;
+  /// The attitude limits applied (a terrain-aware checker on a map with elevation).
+  bool attitude_limited = false;
+  /// The robot can follow it: free of collisions and, where the limits apply, within them.
+  [[nodiscard]] bool feasible() const { return collision_free && (attitude_ok || !attitude_limited); }
 };
 
 /// Speed cap per point: curvature (max speed, lateral acceleration, reverse.max_speed for points
-/// reached in reverse) and terrain under the point; 0 in a turn in place.
+/// reached in reverse), terrain under the point and, for a terrain-aware checker, the attitude
+/// there (attitudeSpeedCap); 0 in a turn in place.
 [[nodiscard]] std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& checker);
 
 /// Times a trajectory with its speed caps: each motion segment from rest to rest (the first from
@@ -129,12 +157,16 @@ struct PathEvaluation {
 /// reverse), every segment that drives by the forward-backward profile, every turn in place by the
 /// yaw-rate profile of RobotModel::turnInPlaceAt. Writes v (signed), omega and t; returns the
 /// duration (+inf when a cap of zero makes a stretch impassable) and, in `cost`, the duration with
-/// reverse time weighted by reverse.cost_factor.
+/// reverse time weighted by reverse.cost_factor. With `on_slopes`, each step's acceleration and
+/// braking are those the ground leaves (slopeLimits at the points' pitch, the worse of the step's
+/// two ends, the way the robot drives).
 double timeTrajectory(Trajectory& traj, const std::vector<double>& caps, double start_speed,
-                      const RobotModel& robot, double* cost = nullptr);
+                      const RobotModel& robot, double* cost = nullptr, bool on_slopes = false);
 
 /// Evaluates a geometric path on the checker's map from the robot's current (signed) speed to
-/// rest at the end: speed caps, velocity profile, duration, cost, first colliding sample. Samples
+/// rest at the end: speed caps, velocity profile, duration, cost, first colliding sample and, on
+/// a map with elevation, every point's roll and pitch (the limits applied when the checker is
+/// terrain-aware). Samples
 /// denser than `max_sample_step` are kept as they are; sparser paths are resampled first, and turns
 /// in place are checked at headings no farther apart than moves the footprint's farthest point by
 /// `max_sample_step` (its sweep).

@@ -56,8 +56,9 @@ struct LatticeFrame {
 /// speed table under the unknown-cell policy. Built once per map and reused while it is unchanged.
 class LatticeMapData {
  public:
-  LatticeMapData(std::shared_ptr<const CostMap> map, const RobotModel& robot,
-                 const UnknownCellPolicy& policy);
+  /// `terrain_aware`: the checker holds the robot to its attitude limits on a map with elevation.
+  LatticeMapData(std::shared_ptr<const CostMap> map, const RobotModel& robot, const UnknownCellPolicy& policy,
+                 bool terrain_aware = false);
 
   [[nodiscard]] const CostMap& map() const { return checker_.map(); }
   [[nodiscard]] const CollisionChecker& checker() const { return checker_; }

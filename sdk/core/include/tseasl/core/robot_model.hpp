@@ -44,6 +44,26 @@ struct RobotModel {
     double cost_factor = 2.0;  ///< reverse time counts this many times in the cost; >= 1
   } reverse;
 
+  // The ground's shape, for terrain-aware planning on maps with elevation (see terrain.hpp).
+  // Defaults: a Clearpath Warthog (its datasheet: 1.52 m x 1.38 m body, wheels 0.915 m apart
+  // along and 1.165 m across). With the centre of gravity about 0.52 m above the ground its
+  // static tip-over angles are atan(0.58 / 0.52) = 48 degrees in roll and atan(0.46 / 0.52) = 41
+  // in pitch; the limits keep well inside them (20 and 25 degrees), for dynamics, loose ground
+  // and the error of a plane through four contact points.
+  struct Terrain {
+    double wheelbase = 0.915;              ///< m, front to rear contact points
+    double track = 1.165;                  ///< m, left to right contact points
+    double max_roll = fromDegrees(20.0);   ///< rad
+    double max_pitch = fromDegrees(25.0);  ///< rad
+    /// Friction coefficient of the wheels on the ground: what acceleration and braking the slope
+    /// leaves (0.6, loose soil and grass).
+    double traction = 0.6;
+    /// The attitude speed limit: max_speed until the robot uses this fraction of its attitude
+    /// limits, then falling linearly to `min_speed` at the limits (see attitudeSpeedCap).
+    double speed_knee = 0.5;
+    double min_speed = 0.5;  ///< m/s
+  } terrain;
+
   /// A Clearpath Warthog planned with conservative off-road limits.
   static RobotModel warthog();
 
@@ -79,6 +99,9 @@ struct RobotModel {
     double omega;
   };
   [[nodiscard]] TurnSample turnInPlaceAt(double total, double turned) const;
+  /// The attitude limits in the form the checks compare them.
+  [[nodiscard]] double sinMaxRoll() const { return std::sin(terrain.max_roll); }
+  [[nodiscard]] double tanMaxPitch() const { return std::tan(terrain.max_pitch); }
   /// The same robot without turns in place or reverse: the forward-only planner.
   [[nodiscard]] RobotModel forwardOnly() const {
     RobotModel m = *this;

@@ -27,6 +27,10 @@ struct TrajectoryPoint {
   double t = 0.0;      ///< time from the first point (s)
   double omega = 0.0;  ///< yaw rate (rad/s), positive turning left
   Direction direction = Direction::kForward;
+  /// The attitude on the ground (terrain.hpp, REP 103): roll positive with the left side higher,
+  /// pitch positive nose down; 0 on maps without elevation or where it is unknown.
+  double roll = 0.0;
+  double pitch = 0.0;
 
   [[nodiscard]] Vec2 position() const { return {x, y}; }
   [[nodiscard]] Pose2 pose() const { return {x, y, yaw}; }

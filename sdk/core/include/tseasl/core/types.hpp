@@ -33,6 +33,14 @@ struct RobotState {
   return a;
 }
 
+/// Degrees from radians and back (configs and reports speak degrees; the code radians).
+[[nodiscard]] constexpr double toDegrees(double rad) {
+  return rad * 180.0 / std::numbers::pi;
+}
+[[nodiscard]] constexpr double fromDegrees(double deg) {
+  return deg * std::numbers::pi / 180.0;
+}
+
 /// Smallest absolute difference between two headings (rad, in [0, pi]).
 [[nodiscard]] inline double angleDistance(double a, double b) {
   return std::abs(normalizeAngle(a - b));

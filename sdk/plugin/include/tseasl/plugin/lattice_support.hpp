@@ -105,19 +105,29 @@ class LatticeContextBase : public SearchContext {
   }
 
  protected:
+  /// `terrain_aware`: the checks hold the robot to its attitude limits on maps with elevation
+  /// (CollisionChecker); a 2D lattice leaves it false.
   LatticeContextBase(const std::string& plugin, const RobotModel& robot, const LatticeSettings& settings,
-                     const PerResolution<Tables>& tables)
+                     const PerResolution<Tables>& tables, bool terrain_aware = false)
       : plan_name_(plugin + ".plan"),
         evaluate_name_(plugin + ".evaluate"),
         repair_name_(plugin + ".repair"),
         robot_(robot),
         settings_(settings),
-        per_resolution_(tables) {}
+        per_resolution_(tables),
+        terrain_aware_(terrain_aware) {}
+  /// The map a search space plans, evaluates and repairs on, made from the client's: the map
+  /// itself unless a plugin derives costs of its own (a 2D lattice's slope costs). Called once per
+  /// map object.
+  [[nodiscard]] virtual std::shared_ptr<const CostMap> planningMap(
+      const std::shared_ptr<const CostMap>& map) {
+    return map;
+  }
   /// The data of this map (and tables_ for its resolution), built on first use.
   const LatticeMapData& mapData(const std::shared_ptr<const CostMap>& map) {
     if (map_ != map || !data_) {
       auto tables = per_resolution_.get(map->resolution());
-      data_ = std::make_unique<LatticeMapData>(map, robot_, settings_.unknown);
+      data_ = std::make_unique<LatticeMapData>(planningMap(map), robot_, settings_.unknown, terrain_aware_);
       tables_ = std::move(tables);
       map_ = map;
     }
@@ -187,6 +197,7 @@ class LatticeContextBase : public SearchContext {
   const RobotModel& robot_;
   const LatticeSettings& settings_;
   const PerResolution<Tables>& per_resolution_;
+  bool terrain_aware_;
   std::shared_ptr<const CostMap> map_;
   std::unique_ptr<LatticeMapData> data_;
   AraStar ara_;

@@ -1,0 +1,275 @@
+#include "tseasl/core/terrain.hpp"
+
+#include "tseasl/core/error.hpp"
+
+#include <yaml-cpp/yaml.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+namespace tseasl {
+
+namespace {
+
+constexpr double kGravity = 9.80665;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// Bilinear between cell centres of a grid (`z` row-major from the lowest row); within half a cell
+/// of the grid's edge the edge cells' values extend outwards.
+double bilinear(const GridInfo& info, const std::vector<float>& z, double x, double y) {
+  if (z.empty() || !std::isfinite(x) || !std::isfinite(y)) return kNaN;
+  const double u = (x - info.origin_x) / info.resolution;
+  const double v = (y - info.origin_y) / info.resolution;
+  if (u < 0.0 || v < 0.0 || u >= info.width || v >= info.height) return kNaN;
+  const double cu = std::clamp(u - 0.5, 0.0, static_cast<double>(info.width - 1));
+  const double cv = std::clamp(v - 0.5, 0.0, static_cast<double>(info.height - 1));
+  const int i0 = std::min(static_cast<int>(cu), info.width - 1);
+  const int j0 = std::min(static_cast<int>(cv), info.height - 1);
+  const int i1 = std::min(i0 + 1, info.width - 1);
+  const int j1 = std::min(j0 + 1, info.height - 1);
+  const double fu = cu - i0;
+  const double fv = cv - j0;
+  const auto at = [&](int i, int j) {
+    return static_cast<double>(
+        z[static_cast<std::size_t>(j) * static_cast<std::size_t>(info.width) + static_cast<std::size_t>(i)]);
+  };
+  const double z00 = at(i0, j0), z10 = at(i1, j0), z01 = at(i0, j1), z11 = at(i1, j1);
+  return (1.0 - fv) * ((1.0 - fu) * z00 + fu * z10) + fv * ((1.0 - fu) * z01 + fu * z11);  // NaN spreads
+}
+
+}  // namespace
+
+double elevationAt(const CostMap& map, double x, double y) {
+  return bilinear(map.info(), map.elevation(), x, y);
+}
+
+std::array<Vec2, 4> contactPoints(const RobotModel& robot) {
+  const double hx = 0.5 * robot.terrain.wheelbase;
+  const double hy = 0.5 * robot.terrain.track;
+  return {Vec2{hx, hy}, Vec2{hx, -hy}, Vec2{-hx, hy}, Vec2{-hx, -hy}};
+}
+
+Attitude attitudeFromContacts(double z_fl, double z_fr, double z_rl, double z_rr, const RobotModel& robot) {
+  Attitude a;
+  if (!std::isfinite(z_fl) || !std::isfinite(z_fr) || !std::isfinite(z_rl) || !std::isfinite(z_rr)) return a;
+  // The least-squares plane z = z0 + b x + c y through a rectangle's corners.
+  const double b = ((z_fl + z_fr) - (z_rl + z_rr)) / (2.0 * robot.terrain.wheelbase);
+  const double c = ((z_fl + z_rl) - (z_fr + z_rr)) / (2.0 * robot.terrain.track);
+  // The body's z axis is the plane's normal (-b, -c, 1) / k; with R = Ry(pitch) Rx(roll) that
+  // gives roll = asin(c / k) and pitch = -atan(b).
+  a.roll = std::asin(c / std::sqrt(1.0 + b * b + c * c));
+  a.pitch = -std::atan(b);
+  a.known = true;
+  return a;
+}
+
+Attitude attitudeAt(const CostMap& map, const Pose2& pose, const RobotModel& robot) {
+  if (!map.hasElevation()) return {};
+  const double c = std::cos(pose.yaw);
+  const double s = std::sin(pose.yaw);
+  std::array<double, 4> z{};
+  const auto contacts = contactPoints(robot);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const Vec2& p = contacts[k];
+    z[k] = elevationAt(map, pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y());
+  }
+  return attitudeFromContacts(z[0], z[1], z[2], z[3], robot);
+}
+
+AttitudeLimits::AttitudeLimits(const RobotModel& robot)
+    : sin_max_roll(robot.sinMaxRoll()), tan_max_pitch(robot.tanMaxPitch()) {}
+
+double attitudeUse(const Attitude& attitude, const RobotModel& robot) {
+  if (!attitude.known) return 0.0;
+  return std::max(std::abs(std::sin(attitude.roll)) / robot.sinMaxRoll(),
+                  std::abs(std::tan(attitude.pitch)) / robot.tanMaxPitch());
+}
+
+double speedCapForAttitudeUse(double use, const RobotModel& robot) {
+  if (use > 1.0) return 0.0;
+  if (use <= robot.terrain.speed_knee) return robot.max_speed;
+  const double f = (use - robot.terrain.speed_knee) / (1.0 - robot.terrain.speed_knee);
+  return robot.max_speed + f * (std::min(robot.terrain.min_speed, robot.max_speed) - robot.max_speed);
+}
+
+double attitudeSpeedCap(const Attitude& attitude, const RobotModel& robot) {
+  return speedCapForAttitudeUse(attitudeUse(attitude, robot), robot);
+}
+
+SlopeLimits slopeLimits(double climb, const RobotModel& robot) {
+  const double along = kGravity * std::sin(climb);
+  const double grip = kGravity * robot.terrain.traction * std::cos(climb);
+  return {std::max(0.1 * robot.max_accel, std::min(robot.max_accel, grip - along)),
+          std::max(0.1 * robot.max_decel, std::min(robot.max_decel, grip + along))};
+}
+
+std::vector<float> slopeAngles(const CostMap& map) {
+  std::vector<float> out(map.cells().size(), std::numeric_limits<float>::quiet_NaN());
+  if (!map.hasElevation()) return out;
+  const auto& z = map.elevation();
+  const int w = map.width();
+  const int h = map.height();
+  const double r = map.resolution();
+  const auto value = [&](int i, int j) {
+    return (i < 0 || j < 0 || i >= w || j >= h) ? kNaN : static_cast<double>(z[map.index(i, j)]);
+  };
+  // d/di at (i, j): central where both neighbours are known, one-sided where one is, 0 otherwise.
+  const auto derivative = [&](int i, int j, int di, int dj) {
+    const double here = value(i, j);
+    const double ahead = value(i + di, j + dj);
+    const double behind = value(i - di, j - dj);
+    if (std::isfinite(ahead) && std::isfinite(behind)) return (ahead - behind) / (2.0 * r);
+    if (std::isfinite(ahead)) return (ahead - here) / r;
+    if (std::isfinite(behind)) return (here - behind) / r;
+    return 0.0;
+  };
+  for (int j = 0; j < h; ++j) {
+    for (int i = 0; i < w; ++i) {
+      if (!std::isfinite(value(i, j))) continue;
+      const double gx = derivative(i, j, 1, 0);
+      const double gy = derivative(i, j, 0, 1);
+      out[map.index(i, j)] = static_cast<float>(std::atan(std::hypot(gx, gy)));
+    }
+  }
+  return out;
+}
+
+CostMap withSlopeCost(const CostMap& map, const RobotModel& robot, double free_slope, double lethal_slope) {
+  if (!map.hasElevation()) return map;
+  std::vector<float> slopes = slopeAngles(map);
+  for (auto& s : slopes) s = std::isfinite(s) ? s : 0.0F;  // unknown ground costs nothing
+  // The steepest slope within the circumscribed radius: a dilation with a disc.
+  const cv::Mat src(map.height(), map.width(), CV_32F, slopes.data());
+  cv::Mat steepest;
+  const int radius = static_cast<int>(std::ceil(robot.circumscribedRadius() / map.resolution()));
+  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
+  cv::dilate(src, steepest, disc);
+  CostMap out = map;
+  for (int j = 0; j < map.height(); ++j) {
+    for (int i = 0; i < map.width(); ++i) {
+      const std::uint8_t c = map.at(i, j);
+      if (c == cost::kUnknown || c == cost::kLethal) continue;
+      const double s = steepest.at<float>(j, i);
+      std::uint8_t slope_cost = 0;
+      if (s > lethal_slope) {
+        slope_cost = cost::kLethal;
+      } else if (s > free_slope) {
+        slope_cost = static_cast<std::uint8_t>(
+            std::clamp(std::lround((s - free_slope) / (lethal_slope - free_slope) * cost::kMaxTraversable),
+                       1L, static_cast<long>(cost::kMaxTraversable)));
+      }
+      out.set(i, j, std::max(c, slope_cost));
+    }
+  }
+  return out;
+}
+
+ElevationGrid loadElevation(const std::filesystem::path& yaml_path) {
+  const std::string where = yaml_path.string();
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(where);
+  } catch (const YAML::Exception& e) {
+    throw Error(where + ": " + e.what());
+  }
+  if (!root || !root.IsMap()) throw Error(where + ": must be a YAML mapping");
+  const auto need = [&](const char* key) {
+    if (!root[key]) throw Error(where + ": missing '" + std::string(key) + "'");
+    return root[key];
+  };
+  ElevationGrid g;
+  double zmin = 0.0, zmax = 0.0;
+  std::filesystem::path image;
+  try {
+    image = need("image").as<std::string>();
+    g.info.resolution = need("resolution").as<double>();
+    const auto origin = need("origin");
+    if (!origin.IsSequence() || origin.size() < 2) throw Error(where + ": origin must be [x, y, yaw]");
+    g.info.origin_x = origin[0].as<double>();
+    g.info.origin_y = origin[1].as<double>();
+    if (root["elevation_min"]) zmin = root["elevation_min"].as<double>();
+    if (root["elevation_max"]) zmax = root["elevation_max"].as<double>();
+  } catch (const YAML::Exception& e) {
+    throw Error(where + ": " + e.what());
+  }
+  if (!(g.info.resolution > 0.0) || !std::isfinite(g.info.resolution)) {
+    throw Error(where + ": resolution must be a positive number of metres per pixel");
+  }
+  if (!std::isfinite(zmin) || !std::isfinite(zmax) || zmax < zmin) {
+    throw Error(where + ": elevation_min and elevation_max must be finite, min <= max");
+  }
+  if (image.is_relative()) image = yaml_path.parent_path() / image;
+  const cv::Mat raw = cv::imread(image.string(), cv::IMREAD_UNCHANGED);
+  if (raw.empty()) throw Error(where + ": cannot read the image " + image.string());
+  if (raw.channels() != 1) throw Error(where + ": the image must be grayscale, " + image.string());
+  g.info.width = raw.cols;
+  g.info.height = raw.rows;
+  g.info.frame_id = "map";
+  if (auto problem = g.info.validate(); !problem.empty()) throw Error(where + ": " + problem);
+  g.z.resize(static_cast<std::size_t>(raw.cols) * static_cast<std::size_t>(raw.rows));
+  for (int r = 0; r < raw.rows; ++r) {
+    for (int c = 0; c < raw.cols; ++c) {
+      double v = 0.0;
+      switch (raw.depth()) {
+        case CV_16U: v = zmin + raw.at<std::uint16_t>(r, c) / 65535.0 * (zmax - zmin); break;
+        case CV_8U: v = zmin + raw.at<std::uint8_t>(r, c) / 255.0 * (zmax - zmin); break;
+        case CV_32F: v = raw.at<float>(r, c); break;
+        default: throw Error(where + ": the image must be 8-bit, 16-bit or 32-bit float");
+      }
+      // Row 0 is the top of the map.
+      g.z[static_cast<std::size_t>(raw.rows - 1 - r) * static_cast<std::size_t>(raw.cols) +
+          static_cast<std::size_t>(c)] = static_cast<float>(v);
+    }
+  }
+  return g;
+}
+
+void saveElevation(const ElevationGrid& grid, const std::filesystem::path& yaml_path) {
+  float lo = std::numeric_limits<float>::infinity(), hi = -lo;
+  for (const float v : grid.z) {
+    if (!std::isfinite(v)) continue;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  if (!std::isfinite(lo)) lo = hi = 0.0F;
+  const double span = std::max(1e-6, static_cast<double>(hi - lo));
+  cv::Mat img(grid.info.height, grid.info.width, CV_16U);
+  for (int r = 0; r < grid.info.height; ++r) {
+    for (int c = 0; c < grid.info.width; ++c) {
+      const float v = grid.z[static_cast<std::size_t>(grid.info.height - 1 - r) *
+                                 static_cast<std::size_t>(grid.info.width) +
+                             static_cast<std::size_t>(c)];
+      img.at<std::uint16_t>(r, c) =
+          std::isfinite(v)
+              ? static_cast<std::uint16_t>(std::lround(static_cast<double>(v - lo) / span * 65535.0))
+              : 0;
+    }
+  }
+  auto png = yaml_path;
+  png.replace_extension(".png");
+  if (!cv::imwrite(png.string(), img)) throw Error(png.string() + ": cannot write the image");
+  std::ofstream out(yaml_path);
+  out.precision(10);
+  out << "image: " << png.filename().string() << "\nresolution: " << grid.info.resolution << "\norigin: ["
+      << grid.info.origin_x << ", " << grid.info.origin_y << ", 0.0]\nelevation_min: " << lo
+      << "\nelevation_max: " << static_cast<double>(lo) + span << "\n";
+  if (!out) throw Error(yaml_path.string() + ": cannot write");
+}
+
+void setElevationFrom(CostMap& map, const ElevationGrid& grid) {
+  std::vector<float> z(map.cells().size());
+  for (int j = 0; j < map.height(); ++j) {
+    for (int i = 0; i < map.width(); ++i) {
+      const Vec2 c = map.cellCenter(i, j);
+      z[map.index(i, j)] = static_cast<float>(bilinear(grid.info, grid.z, c.x(), c.y()));
+    }
+  }
+  map.setElevation(std::move(z));
+}
+
+}  // namespace tseasl
