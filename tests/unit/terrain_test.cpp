@@ -141,9 +141,10 @@ TEST(Terrain, TheSlopeCostOfA2DPlannerIsTheSteepestSlopeUnderTheFootprint) {
   const CostMap costed = withSlopeCost(map, robot, 5 * kDeg, 20 * kDeg);
   EXPECT_EQ(costed.at(80, 25), cost::kLethal) << "30 degrees is beyond the lethal slope";
   EXPECT_EQ(costed.at(10, 25), cost::kFree) << "flat ground far from the slope";
-  // Within the circumscribed radius of the slope the steepest slope under the footprint counts.
-  const int near_edge = static_cast<int>(std::floor((10.0 - 0.5 * robot.circumscribedRadius()) / 0.2));
-  EXPECT_EQ(costed.at(near_edge, 25), cost::kLethal);
+  // The slope the wheels feel, over about half a metre each way: just past the kink most of it,
+  // a metre before it none.
+  EXPECT_EQ(costed.at(51, 25), cost::kLethal) << "x = 10.3 m";
+  EXPECT_EQ(costed.at(45, 25), cost::kFree) << "x = 9.1 m";
   // A 12.5-degree slope costs half way.
   CostMap gentle = planeMap(60, 60, 0.2, std::tan(12.5 * kDeg), 0.0);
   const CostMap g = withSlopeCost(gentle, robot, 5 * kDeg, 20 * kDeg);

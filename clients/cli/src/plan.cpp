@@ -8,6 +8,7 @@
 #include "tseasl/core/map_io.hpp"
 #include "tseasl/core/map_ops.hpp"
 #include "tseasl/core/render.hpp"
+#include "tseasl/core/terrain.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +25,7 @@ namespace {
 struct PlanOptions {
   SetupOptions setup;
   std::string map;
+  std::string elevation;
   std::string start;
   std::string goal;
   double start_speed = 0.0;
@@ -89,8 +91,8 @@ void drawPicture(const PlanOptions& o, const CostMap& map, const RobotModel& rob
   if (res.found) {
     label << "duration " << res.trajectory.duration() << " s, length " << res.trajectory.length() << " m";
     if (!res.trajectory.forwardOnly()) {
-      label << " (" << res.trajectory.reverseLength() << " m reverse, dashed; " << res.trajectory.turnsInPlace()
-            << " turns in place, rings)";
+      label << " (" << res.trajectory.reverseLength() << " m reverse, dashed; "
+            << res.trajectory.turnsInPlace() << " turns in place, rings)";
     }
     label << ", " << res.planning_ms << " ms";
   } else {
@@ -106,6 +108,9 @@ Runner addPlanCommand(CLI::App& app) {
   auto opt = std::make_shared<PlanOptions>();
   auto* cmd = app.add_subcommand("plan", "Plan a trajectory on a map with a search-space plugin");
   cmd->add_option("--map", opt->map, "Map: ROS map_server .yaml or Moving AI .map")->required();
+  cmd->add_option("--elevation", opt->elevation,
+                  "Ground elevation: a .yaml as ../shared/data/terrain's (16-bit PNG between elevation_min "
+                  "and elevation_max), resampled bilinearly onto the map's cells");
   cmd->add_option("--start", opt->start, "Start pose x,y,yaw (m, m, rad) in the map frame")->required();
   cmd->add_option("--goal", opt->goal, "Goal pose x,y,yaw (m, m, rad)")->required();
   cmd->add_option("--start-speed", opt->start_speed, "Robot speed at the start (m/s, negative reversing)");
@@ -132,6 +137,7 @@ Runner addPlanCommand(CLI::App& app) {
     if (opt->resolution > 0.0 && std::abs(opt->resolution - loaded.resolution()) > 1e-12) {
       loaded = resampleConservative(loaded, opt->resolution);
     }
+    if (!opt->elevation.empty()) setElevationFrom(loaded, loadElevation(opt->elevation));
     auto map = std::make_shared<const CostMap>(std::move(loaded));
     plugin::PlanRequest req;
     req.map = map;
@@ -150,7 +156,8 @@ Runner addPlanCommand(CLI::App& app) {
       api::toMessage(req.start, *request.mutable_start());
       api::toMessage(req.goal, *request.mutable_goal());
       request.set_record_search_sets(req.record_search_sets);
-      api::toMessage(req.motions, *request.mutable_motions());  // every motion the robot model has, as offline
+      api::toMessage(req.motions,
+                     *request.mutable_motions());  // every motion the robot model has, as offline
       v1::PlanResponse response;
       if (auto st = client.plan(request, response); !st.ok()) throw Error(opt->server + ": " + st.toString());
       res = fromResponse(response);
@@ -169,6 +176,15 @@ Runner addPlanCommand(CLI::App& app) {
         collision_free = check.collision_free;
       }
     }
+    // The attitude along the plan on the map's elevation, against the robot's limits whatever the
+    // search space knew of them.
+    PathEvaluation attitude;
+    if (res.found && map->hasElevation()) {
+      attitude =
+          evaluatePath(res.trajectory, opt->start_speed,
+                       CollisionChecker(map, setup.robot, UnknownCellPolicy{}, /*terrain_aware=*/true));
+    }
+    const bool has_ground = res.found && map->hasElevation();
     const std::string status = res.found ? "ok" : (res.no_path ? "no_path" : "stopped");
     if (opt->json) {
       nlohmann::json j;
@@ -179,7 +195,9 @@ Runner addPlanCommand(CLI::App& app) {
       j["resolution"] = map->resolution();
       j["start"] = {start.x, start.y, start.yaw};
       j["goal"] = {goal.x, goal.y, goal.yaw};
-      const auto ifFound = [&](auto value) { return res.found ? nlohmann::json(value) : nlohmann::json(nullptr); };
+      const auto ifFound = [&](auto value) {
+        return res.found ? nlohmann::json(value) : nlohmann::json(nullptr);
+      };
       j["duration_s"] = ifFound(res.trajectory.duration());
       j["cost_s"] = ifFound(res.cost);
       j["length_m"] = ifFound(res.trajectory.length());
@@ -190,6 +208,18 @@ Runner addPlanCommand(CLI::App& app) {
       j["heuristic_ms"] = res.heuristic_ms;
       j["expansions"] = res.expansions;
       j["collision_free"] = collision_free;
+      const auto ifGround = [&](auto value) {
+        return has_ground ? nlohmann::json(value) : nlohmann::json(nullptr);
+      };
+      j["elevation"] = map->hasElevation();
+      j["max_roll_deg"] = ifGround(toDegrees(attitude.max_abs_roll));
+      j["max_pitch_deg"] = ifGround(toDegrees(attitude.max_abs_pitch));
+      j["attitude_ok"] = ifGround(attitude.attitude_ok);
+      // The plan's path driven under the robot's real limits on this ground (whatever the search
+      // space knew of it): null when it goes beyond the attitude limits.
+      j["ground_duration_s"] = has_ground && attitude.attitude_ok && std::isfinite(attitude.duration)
+                                   ? nlohmann::json(attitude.duration)
+                                   : nlohmann::json(nullptr);
       j["stop_reason"] = toString(res.stop);
       j["final_eps"] = std::isfinite(res.final_eps) ? nlohmann::json(res.final_eps) : nlohmann::json(nullptr);
       nlohmann::json sols = nlohmann::json::array();
@@ -203,9 +233,11 @@ Runner addPlanCommand(CLI::App& app) {
       if (opt->json_trajectory) {
         nlohmann::json pts = nlohmann::json::array();
         for (const auto& p : res.trajectory.points)
-          pts.push_back({p.x, p.y, p.yaw, p.kappa, p.s, p.v, p.t, p.omega, toString(p.direction)});
-        j["trajectory"] = {{"fields", {"x", "y", "yaw", "kappa", "s", "v", "t", "omega", "direction"}},
-                           {"points", pts}};
+          pts.push_back(
+              {p.x, p.y, p.yaw, p.kappa, p.s, p.v, p.t, p.omega, toString(p.direction), p.roll, p.pitch});
+        j["trajectory"] = {
+            {"fields", {"x", "y", "yaw", "kappa", "s", "v", "t", "omega", "direction", "roll", "pitch"}},
+            {"points", pts}};
       }
       std::cout << j.dump() << "\n";
     } else {
@@ -216,8 +248,15 @@ Runner addPlanCommand(CLI::App& app) {
         std::cout << "status        ok, collision " << (collision_free ? "free" : "IN COLLISION") << "\n"
                   << "duration      " << res.trajectory.duration() << " s (cost " << res.cost << " s)\n"
                   << "length        " << res.trajectory.length() << " m (" << res.trajectory.reverseLength()
-                  << " m in reverse, " << res.trajectory.turnsInPlace() << " turns in place)\n"
-                  << "first sol.    " << res.first_solution_ms << " ms (eps " << res.solutions.front().eps
+                  << " m in reverse, " << res.trajectory.turnsInPlace() << " turns in place)\n";
+        if (has_ground) {
+          std::cout << "attitude      max roll " << toDegrees(attitude.max_abs_roll) << " deg, max pitch "
+                    << toDegrees(attitude.max_abs_pitch)
+                    << " deg: " << (attitude.attitude_ok ? "within the limits" : "BEYOND THE LIMITS") << " ("
+                    << toDegrees(setup.robot.terrain.max_roll) << ", "
+                    << toDegrees(setup.robot.terrain.max_pitch) << ")\n";
+        }
+        std::cout << "first sol.    " << res.first_solution_ms << " ms (eps " << res.solutions.front().eps
                   << ")\n"
                   << "planning      " << res.planning_ms << " ms (final eps " << res.final_eps << ", "
                   << res.solutions.size() << " solutions"

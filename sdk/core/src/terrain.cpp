@@ -5,7 +5,6 @@
 #include <yaml-cpp/yaml.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -108,24 +107,25 @@ SlopeLimits slopeLimits(double climb, const RobotModel& robot) {
           std::max(0.1 * robot.max_decel, std::min(robot.max_decel, grip + along))};
 }
 
-std::vector<float> slopeAngles(const CostMap& map) {
+std::vector<float> slopeAngles(const CostMap& map, double baseline) {
   std::vector<float> out(map.cells().size(), std::numeric_limits<float>::quiet_NaN());
   if (!map.hasElevation()) return out;
   const auto& z = map.elevation();
   const int w = map.width();
   const int h = map.height();
   const double r = map.resolution();
+  const int k = std::max(1, static_cast<int>(std::lround(baseline / r)));
   const auto value = [&](int i, int j) {
     return (i < 0 || j < 0 || i >= w || j >= h) ? kNaN : static_cast<double>(z[map.index(i, j)]);
   };
-  // d/di at (i, j): central where both neighbours are known, one-sided where one is, 0 otherwise.
+  // d/di at (i, j) over k cells each way: central where both are known, one-sided where one is.
   const auto derivative = [&](int i, int j, int di, int dj) {
     const double here = value(i, j);
-    const double ahead = value(i + di, j + dj);
-    const double behind = value(i - di, j - dj);
-    if (std::isfinite(ahead) && std::isfinite(behind)) return (ahead - behind) / (2.0 * r);
-    if (std::isfinite(ahead)) return (ahead - here) / r;
-    if (std::isfinite(behind)) return (here - behind) / r;
+    const double ahead = value(i + k * di, j + k * dj);
+    const double behind = value(i - k * di, j - k * dj);
+    if (std::isfinite(ahead) && std::isfinite(behind)) return (ahead - behind) / (2.0 * k * r);
+    if (std::isfinite(ahead)) return (ahead - here) / (k * r);
+    if (std::isfinite(behind)) return (here - behind) / (k * r);
     return 0.0;
   };
   for (int j = 0; j < h; ++j) {
@@ -141,20 +141,17 @@ std::vector<float> slopeAngles(const CostMap& map) {
 
 CostMap withSlopeCost(const CostMap& map, const RobotModel& robot, double free_slope, double lethal_slope) {
   if (!map.hasElevation()) return map;
-  std::vector<float> slopes = slopeAngles(map);
-  for (auto& s : slopes) s = std::isfinite(s) ? s : 0.0F;  // unknown ground costs nothing
-  // The steepest slope within the circumscribed radius: a dilation with a disc.
-  const cv::Mat src(map.height(), map.width(), CV_32F, slopes.data());
-  cv::Mat steepest;
-  const int radius = static_cast<int>(std::ceil(robot.circumscribedRadius() / map.resolution()));
-  const cv::Mat disc = cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * radius + 1, 2 * radius + 1));
-  cv::dilate(src, steepest, disc);
+  // The slope the wheels feel: over the contact points' half spacing, not cell to cell (which
+  // would count the ground's small bumps as slopes).
+  const double baseline = 0.25 * (robot.terrain.wheelbase + robot.terrain.track);
+  const std::vector<float> slopes = slopeAngles(map, baseline);
   CostMap out = map;
   for (int j = 0; j < map.height(); ++j) {
     for (int i = 0; i < map.width(); ++i) {
       const std::uint8_t c = map.at(i, j);
-      if (c == cost::kUnknown || c == cost::kLethal) continue;
-      const double s = steepest.at<float>(j, i);
+      const double s = slopes[map.index(i, j)];
+      if (c == cost::kUnknown || c == cost::kLethal || !std::isfinite(s))
+        continue;  // unknown ground: no cost
       std::uint8_t slope_cost = 0;
       if (s > lethal_slope) {
         slope_cost = cost::kLethal;

@@ -81,14 +81,15 @@ struct SlopeLimits {
 }
 
 /// The steepest slope (rad) of the ground in each cell: the angle of the elevation's gradient by
-/// central differences (one-sided at unknown neighbours and the edge; NaN where the cell is
-/// unknown). Row-major like the cells.
-[[nodiscard]] std::vector<float> slopeAngles(const CostMap& map);
+/// central differences over `baseline` metres each way (one cell at least; one-sided at unknown
+/// cells and the edge; NaN where the cell is unknown). Row-major like the cells.
+[[nodiscard]] std::vector<float> slopeAngles(const CostMap& map, double baseline = 0.0);
 
-/// A 2D planner's view of the slopes, heading-independent: each cell costs what the steepest slope
-/// within the footprint's circumscribed radius of it asks, 0 up to `free_slope`, rising linearly
-/// to 252 at `lethal_slope`, lethal beyond (unknown elevation costs nothing); the larger of that
-/// and the cell's own cost. A map without elevation comes back unchanged.
+/// A 2D planner's view of the slopes, heading-independent: each cell costs what the steepest
+/// slope under the robot standing there asks (slopeAngles over half the contact points' mean
+/// spacing, the slope the wheels feel), 0 up to `free_slope`, rising linearly to 252 at
+/// `lethal_slope`, lethal beyond (unknown elevation costs nothing); the larger of that and the
+/// cell's own cost. A map without elevation comes back unchanged.
 [[nodiscard]] CostMap withSlopeCost(const CostMap& map, const RobotModel& robot, double free_slope,
                                     double lethal_slope);
 
