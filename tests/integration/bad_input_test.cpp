@@ -59,6 +59,31 @@ std::vector<BadMessage> badMessages() {
     m.mutable_map()->mutable_info()->set_origin_x(std::numeric_limits<double>::infinity());
     cases.push_back({"infinite origin", m, grpc::StatusCode::INVALID_ARGUMENT, "map.info.origin_x"});
   }
+  {
+    auto m = mapMessage(10, 10, 0.2, 100);
+    for (int k = 0; k < 99; ++k) m.mutable_map()->add_elevation(1.0F);
+    cases.push_back({"elevation of the wrong size", m, grpc::StatusCode::INVALID_ARGUMENT, "map.elevation"});
+  }
+  {
+    auto m = mapMessage(10, 10, 0.2, 100);
+    for (int k = 0; k < 100; ++k) m.mutable_map()->add_elevation(k == 42 ? 1e6F : 300.0F);
+    cases.push_back({"elevation out of range", m, grpc::StatusCode::INVALID_ARGUMENT, "map.elevation"});
+  }
+  {
+    auto m = mapMessage(10, 10, 0.2, 100);
+    for (int k = 0; k < 100; ++k)
+      m.mutable_map()->add_elevation(k == 7 ? std::numeric_limits<float>::infinity() : 300.0F);
+    cases.push_back({"infinite elevation", m, grpc::StatusCode::INVALID_ARGUMENT, "map.elevation"});
+  }
+  {
+    v1::ClientMessage m;
+    m.mutable_patch()->set_width(5);
+    m.mutable_patch()->set_height(5);
+    m.mutable_patch()->set_cells(std::string(25, '\0'));
+    for (int k = 0; k < 24; ++k) m.mutable_patch()->add_elevation(2.0F);
+    cases.push_back(
+        {"patch elevation of the wrong size", m, grpc::StatusCode::INVALID_ARGUMENT, "patch.elevation"});
+  }
   cases.push_back(
       {"NaN state", stateMessage(nan, 1, 0, 0), grpc::StatusCode::INVALID_ARGUMENT, "state.pose.x"});
   cases.push_back({"infinite speed", stateMessage(1, 1, 0, -std::numeric_limits<double>::infinity()),

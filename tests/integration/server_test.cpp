@@ -110,6 +110,40 @@ TEST(Server, FullSessionOverSeveralCyclesWithPatches) {
   EXPECT_TRUE(s->close().ok());
 }
 
+TEST(Server, TheGroundsShapeTravelsOverTheWireAndKeaslPlansOnIt) {
+  ServerProcess server(defaultConfig());
+  ASSERT_TRUE(server.running()) << server.startError();
+  client::Client c(server.address());
+  auto s = c.navigate("hill-1", "default");  // keasl under TSEASL
+  // The forest on a slope of 12 degrees rising towards +x: heading for the goal is a climb.
+  CostMap map = smallForest(7);
+  std::vector<float> z(map.cells().size());
+  const double grade = std::tan(12.0 * M_PI / 180.0);
+  for (int j = 0; j < map.height(); ++j)
+    for (int i = 0; i < map.width(); ++i)
+      z[map.index(i, j)] = static_cast<float>(50.0 + grade * map.cellCenter(i, j).x());
+  map.setElevation(z);
+  sendWorld(*s, map, smallForestStart(), smallForestGoal());
+  auto first = s->cycle();
+  ASSERT_TRUE(first.ok()) << first.status.toString();
+  const Trajectory t = api::fromMessage(first.result.selected());
+  ASSERT_GT(t.size(), 10U);
+  double pitch = 0.0;
+  for (const auto& p : t.points) pitch = std::min(pitch, p.pitch);
+  EXPECT_LT(pitch, -0.5 * std::atan(grade)) << "the plan climbs, nose up";
+  // A patch that brings its block's elevation: a 2 m wall of ground across the way, far too steep
+  // at any heading, makes the route go round it as it would round an obstacle.
+  MapPatch patch = map.extractPatch(90, 0, 10, 200);
+  for (auto& v : patch.elevation) v += 2.0F;
+  ASSERT_TRUE(s->sendPatch(patch).ok());
+  auto second = s->cycleWith(nullptr, stateAfter(first.result.selected(), 0.0));
+  ASSERT_TRUE(second.ok()) << second.status.toString();
+  EXPECT_EQ(second.result.map_version(), 2u);
+  EXPECT_EQ(second.result.decision().route(), v1::ROUTE_NO_PATH)
+      << "a step all along the map: nothing gets over it";
+  EXPECT_TRUE(s->close().ok());
+}
+
 TEST(Server, EveryProfileOfTheDefaultConfigPlansOverGrpc) {
   ServerProcess server(defaultConfig());
   ASSERT_TRUE(server.running()) << server.startError();

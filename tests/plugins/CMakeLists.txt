@@ -14,7 +14,7 @@ tseasl_test_plugin(tseasl_not_a_plugin not_a_plugin.cpp)
 tseasl_test_plugin(tseasl_slow slow.cpp)
 
 tseasl_add_test(tseasl_plugin_tests SOURCES loader_test.cpp search_space_conformance_test.cpp keasl_test.cpp
-  arbiter_test.cpp repair_test.cpp golden_plans_test.cpp skid_steer_test.cpp
+  arbiter_test.cpp repair_test.cpp golden_plans_test.cpp skid_steer_test.cpp terrain_planning_test.cpp
   keasl_edge_library_test.cpp ${CMAKE_SOURCE_DIR}/plugins/keasl/src/edge_library.cpp
   LIBS tseasl_plugin_host nlohmann_json::nlohmann_json)
 target_include_directories(tseasl_plugin_tests PRIVATE ${CMAKE_SOURCE_DIR}/plugins/keasl/src)

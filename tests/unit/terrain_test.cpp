@@ -3,6 +3,7 @@
 #include "tseasl/core/terrain.hpp"
 #include "test_support.hpp"
 #include "tseasl/core/error.hpp"
+#include "tseasl/core/evaluation.hpp"
 #include "tseasl/core/map_ops.hpp"
 
 #include <gtest/gtest.h>
@@ -223,6 +224,52 @@ TEST(Terrain, TheElevationLayerTravelsWithPatchesAndResampling) {
   EXPECT_NEAR(coarse.elevationAtCell(7, 9), 3.0 + 0.5 * c.x() + 0.25 * c.y(), 1e-4);
   map.setElevation({});
   EXPECT_FALSE(map.hasElevation());
+}
+
+TEST(Terrain, TheEvaluationReportsTheAttitudeAndATerrainAwareCheckerHoldsThePathToIt) {
+  const RobotModel robot = RobotModel::warthog();
+  // 22 degrees rising towards +y: along x that is 22 degrees of roll (limit 20), along y of pitch.
+  const auto map = std::make_shared<const CostMap>(planeMap(200, 200, 0.2, 0.0, std::tan(22 * kDeg)));
+  std::vector<Pose2> across, up;
+  for (int k = 0; k <= 100; ++k) {
+    across.push_back({10.0 + 0.1 * k, 20.0, 0.0});
+    up.push_back({20.0, 10.0 + 0.1 * k, std::numbers::pi / 2});
+  }
+  const CollisionChecker flat_checker(map, robot, UnknownCellPolicy{});
+  const CollisionChecker ground_checker(map, robot, UnknownCellPolicy{}, true);
+  EXPECT_FALSE(flat_checker.terrainAware());
+  EXPECT_TRUE(ground_checker.terrainAware());
+  const PathEvaluation reported = evaluatePath(Trajectory::fromPoses(across), 0.0, flat_checker);
+  EXPECT_FALSE(reported.attitude_ok);
+  EXPECT_FALSE(reported.attitude_limited);
+  EXPECT_TRUE(reported.feasible()) << "a 2D checker only reports it";
+  EXPECT_NEAR(reported.max_abs_roll, 22 * kDeg, 1e-3);
+  EXPECT_NEAR(reported.trajectory.points[50].roll, 22 * kDeg, 1e-3) << "the left side is higher";
+  const PathEvaluation held = evaluatePath(Trajectory::fromPoses(across), 0.0, ground_checker);
+  EXPECT_FALSE(held.feasible());
+  EXPECT_EQ(held.first_attitude_violation, 0);
+  EXPECT_TRUE(ground_checker.attitudeBlocked(across.front()));
+  // Straight up it is within the limits and slower than on the flat; with less traction the
+  // slope takes from the acceleration uphill and from the braking downhill.
+  const PathEvaluation climb = evaluatePath(Trajectory::fromPoses(up), 0.0, ground_checker);
+  EXPECT_TRUE(climb.feasible());
+  EXPECT_NEAR(climb.max_abs_pitch, 22 * kDeg, 1e-3);
+  const PathEvaluation level = evaluatePath(Trajectory::fromPoses(up), 0.0, flat_checker);
+  EXPECT_GT(climb.duration, level.duration * 1.1);
+  for (const auto& p : climb.trajectory.points) {
+    EXPECT_LE(p.v, attitudeSpeedCap({p.roll, p.pitch, true}, robot) + 1e-9);
+  }
+  RobotModel grippy = robot;
+  grippy.terrain.traction = 0.45;  // braking downhill at 22 degrees: 9.81 (0.45 cos 22 - sin 22) = 0.42 m/s^2
+  const auto down_map = std::make_shared<const CostMap>(planeMap(200, 200, 0.2, 0.0, -std::tan(22 * kDeg)));
+  const PathEvaluation down = evaluatePath(Trajectory::fromPoses(up), 0.0,
+                                           CollisionChecker(down_map, grippy, UnknownCellPolicy{}, true));
+  const PathEvaluation upwards =
+      evaluatePath(Trajectory::fromPoses(up), 0.0, CollisionChecker(map, grippy, UnknownCellPolicy{}, true));
+  const PathEvaluation down_full =
+      evaluatePath(Trajectory::fromPoses(up), 0.0, CollisionChecker(down_map, robot, UnknownCellPolicy{}, true));
+  EXPECT_GT(upwards.duration, climb.duration + 0.5) << "speeding up uphill takes longer";
+  EXPECT_GT(down.duration, down_full.duration + 0.5) << "the stop at the end starts further back";
 }
 
 }  // namespace
