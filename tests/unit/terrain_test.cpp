@@ -266,10 +266,34 @@ TEST(Terrain, TheEvaluationReportsTheAttitudeAndATerrainAwareCheckerHoldsThePath
                                            CollisionChecker(down_map, grippy, UnknownCellPolicy{}, true));
   const PathEvaluation upwards =
       evaluatePath(Trajectory::fromPoses(up), 0.0, CollisionChecker(map, grippy, UnknownCellPolicy{}, true));
-  const PathEvaluation down_full =
-      evaluatePath(Trajectory::fromPoses(up), 0.0, CollisionChecker(down_map, robot, UnknownCellPolicy{}, true));
+  const PathEvaluation down_full = evaluatePath(Trajectory::fromPoses(up), 0.0,
+                                                CollisionChecker(down_map, robot, UnknownCellPolicy{}, true));
   EXPECT_GT(upwards.duration, climb.duration + 0.5) << "speeding up uphill takes longer";
   EXPECT_GT(down.duration, down_full.duration + 0.5) << "the stop at the end starts further back";
+}
+
+TEST(Terrain, GeneratedGroundIsSeededWithMostSlopesDrivable) {
+  GridInfo grid;
+  grid.resolution = 0.2;
+  grid.width = 500;
+  grid.height = 500;
+  TerrainOptions o;
+  o.seed = 7;
+  const ElevationGrid a = generateTerrain(grid, o);
+  EXPECT_EQ(a.z, generateTerrain(grid, o).z) << "the same seed, the same ground";
+  o.seed = 8;
+  EXPECT_NE(a.z, generateTerrain(grid, o).z);
+  CostMap map(grid);
+  map.setElevation(a.z);
+  auto slopes = slopeAngles(map, 0.5);
+  std::sort(slopes.begin(), slopes.end());
+  const double median = slopes[slopes.size() / 2] / kDeg;
+  const double p90 = slopes[slopes.size() * 9 / 10] / kDeg;
+  EXPECT_GT(median, 3.0) << "hills, not a plain";
+  EXPECT_LT(p90, 25.0) << "most of it is drivable";
+  EXPECT_GT(p90, 12.0) << "some of it is steep (median " << median << ")";
+  const auto [lo, hi] = std::minmax_element(a.z.begin(), a.z.end());
+  EXPECT_GT(*hi - *lo, 3.0);
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <numbers>
+#include <random>
 
 namespace tseasl {
 
@@ -267,6 +269,64 @@ void setElevationFrom(CostMap& map, const ElevationGrid& grid) {
     }
   }
   map.setElevation(std::move(z));
+}
+
+ElevationGrid generateTerrain(const GridInfo& grid, const TerrainOptions& options) {
+  if (auto problem = grid.validate(); !problem.empty()) throw Error("terrain: " + problem);
+  if (!(options.relief >= 0.0) || !(options.feature_size > 0.0)) {
+    throw Error("terrain: relief must be >= 0 and feature_size > 0");
+  }
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  struct Feature {
+    double x, y, cos_a, sin_a, sigma_long, sigma_short, height;
+  };
+  const double area = grid.widthMetres() * grid.heightMetres();
+  const double f = options.feature_size;
+  const int count = std::max(1, static_cast<int>(std::lround(area / (f * f) * 0.6)));
+  std::vector<Feature> features;
+  for (int k = 0; k < count; ++k) {
+    const double kind = unit(rng);
+    Feature ft{};
+    // Features may lie a little beyond the grid, so the edges are not flat.
+    ft.x = grid.origin_x + (unit(rng) * 1.2 - 0.1) * grid.widthMetres();
+    ft.y = grid.origin_y + (unit(rng) * 1.2 - 0.1) * grid.heightMetres();
+    const double angle = unit(rng) * std::numbers::pi;
+    ft.cos_a = std::cos(angle);
+    ft.sin_a = std::sin(angle);
+    if (kind < 0.5) {  // a hill
+      ft.sigma_long = ft.sigma_short = f * (0.35 + 0.3 * unit(rng));
+      ft.height = options.relief * (0.4 + 0.6 * unit(rng));
+    } else if (kind < 0.8) {  // a ridge
+      ft.sigma_long = f * (1.0 + 1.0 * unit(rng));
+      ft.sigma_short = f * (0.3 + 0.2 * unit(rng));
+      ft.height = options.relief * (0.3 + 0.5 * unit(rng));
+    } else {  // a gully
+      ft.sigma_long = f * (1.0 + 1.5 * unit(rng));
+      ft.sigma_short = f * (0.15 + 0.1 * unit(rng));
+      ft.height = -0.5 * options.relief * (0.4 + 0.6 * unit(rng));
+    }
+    features.push_back(ft);
+  }
+  ElevationGrid out{grid, std::vector<float>(grid.cellCount())};
+  for (int j = 0; j < grid.height; ++j) {
+    for (int i = 0; i < grid.width; ++i) {
+      const double x = grid.origin_x + (i + 0.5) * grid.resolution;
+      const double y = grid.origin_y + (j + 0.5) * grid.resolution;
+      double z = options.base;
+      for (const auto& ft : features) {
+        const double dx = x - ft.x;
+        const double dy = y - ft.y;
+        const double along = (ft.cos_a * dx + ft.sin_a * dy) / ft.sigma_long;
+        const double across = (-ft.sin_a * dx + ft.cos_a * dy) / ft.sigma_short;
+        const double e = 0.5 * (along * along + across * across);
+        if (e < 12.0) z += ft.height * std::exp(-e);
+      }
+      out.z[static_cast<std::size_t>(j) * static_cast<std::size_t>(grid.width) +
+            static_cast<std::size_t>(i)] = static_cast<float>(z);
+    }
+  }
+  return out;
 }
 
 }  // namespace tseasl

@@ -109,4 +109,16 @@ void saveElevation(const ElevationGrid& grid, const std::filesystem::path& yaml_
 /// the map's elevation layer, whatever the two resolutions.
 void setElevationFrom(CostMap& map, const ElevationGrid& grid);
 
+/// Seeded ground for generated worlds: rounded hills, long ridges and narrow gullies (Gaussian
+/// features, summed) on a base elevation. Most slopes stay below about 25 degrees; where features
+/// overlap some get steeper, as real ground does.
+struct TerrainOptions {
+  double relief = 5.0;         ///< m, the largest feature's height (gullies: half of it, downwards)
+  double feature_size = 16.0;  ///< m, the typical width of a hill
+  double base = 100.0;         ///< m, the elevation without features
+  std::uint64_t seed = 1;
+};
+/// The elevation (one value per cell of `grid`, row-major from the lowest row).
+[[nodiscard]] ElevationGrid generateTerrain(const GridInfo& grid, const TerrainOptions& options);
+
 }  // namespace tseasl
