@@ -33,3 +33,6 @@ add_dependencies(tseasl_server_bench tseasl-server tseasl_keasl tseasl_tseasl_al
 tseasl_add_benchmark(tseasl_skid_steer_bench SOURCES skid_steer_bench.cpp LIBS tseasl_plugin_host)
 target_include_directories(tseasl_skid_steer_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 add_dependencies(tseasl_skid_steer_bench tseasl_state_lattice tseasl_keasl)
+
+tseasl_add_benchmark(tseasl_terrain_bench SOURCES terrain_bench.cpp LIBS tseasl_plugin_host)
+add_dependencies(tseasl_terrain_bench tseasl_state_lattice tseasl_keasl)

@@ -44,6 +44,7 @@ struct Options {
   int brush_max_cost = 140;
   double range = 20.0;
   double terrain_noise = 0.0;
+  bool hills = false;
   int max_cycles = 250;
   int parallel = 2;
   std::string out = std::string(TSEASL_SOURCE_DIR) + "/bench/results/stability";
@@ -67,7 +68,9 @@ struct ProfileStats {
   double mhd_above_free_mean = 0.0, mhd_above_blocked_mean = 0.0;
   // Cycles whose new guidance passes a known obstacle on the other side than the guidance before.
   int side_defined = 0, side_changes = 0, side_changes_free = 0;
-  int interventions = 0, near_misses = 0, recoveries = 0;
+  int interventions = 0, near_misses = 0, recoveries = 0, attitude_interventions = 0;
+  double max_roll_deg = 0.0, max_pitch_deg = 0.0;
+  double distance_to_prev_p95 = 0.0, distance_to_prev_max = 0.0;
   double distance_km = 0.0, mean_time_to_goal = 0.0, mean_path_length = 0.0;
   double plan_p50 = 0.0, plan_p95 = 0.0;
   std::map<std::string, int> routes;
@@ -76,12 +79,15 @@ struct ProfileStats {
 ProfileStats summarise(const std::string& profile, const std::vector<RunSummary>& runs) {
   ProfileStats s;
   s.profile = profile;
-  std::vector<double> plan;
+  std::vector<double> plan, to_prev;
   double above_sum = 0.0, all_sum = 0.0, time_sum = 0.0, length_sum = 0.0;
   double free_sum = 0.0, blocked_sum = 0.0;
   for (const auto& r : runs) {
     ++s.runs;
     s.interventions += r.interventions;
+    s.attitude_interventions += r.attitude;
+    s.max_roll_deg = std::max(s.max_roll_deg, r.max_roll_deg);
+    s.max_pitch_deg = std::max(s.max_pitch_deg, r.max_pitch_deg);
     s.recoveries += r.recoveries;
     s.near_misses += r.near_misses;
     s.distance_km += r.distance_m / 1000.0;
@@ -98,6 +104,7 @@ ProfileStats summarise(const std::string& profile, const std::vector<RunSummary>
       ++s.cycles;
       ++s.routes[c.route];
       plan.push_back(c.plan_ms);
+      if (c.distance_to_prev >= 0.0) to_prev.push_back(c.distance_to_prev);
       if (c.side_change >= 0) {
         ++s.side_defined;
         s.side_changes += c.side_change;
@@ -129,6 +136,8 @@ ProfileStats summarise(const std::string& profile, const std::vector<RunSummary>
   s.mean_path_length = s.reached ? length_sum / s.reached : 0.0;
   s.plan_p50 = percentile(plan, 0.5);
   s.plan_p95 = percentile(plan, 0.95);
+  s.distance_to_prev_p95 = percentile(to_prev, 0.95);
+  s.distance_to_prev_max = to_prev.empty() ? 0.0 : *std::max_element(to_prev.begin(), to_prev.end());
   return s;
 }
 
@@ -141,9 +150,10 @@ std::string table(const std::vector<ProfileStats>& stats) {
   md << "| profile | cycles | mean MHD > 0.2 m (m) | MHDs > 0.2 m | MHD = 0 | MHDs > 1 m | mean MHD (m) "
         "| MHDs > 0.2 m, t_prev free: n (mean m) | MHDs > 0.2 m, t_prev blocked: n (mean m) "
         "| side changes (t_prev free) "
-        "| interventions / km | near misses / km "
+        "| interventions / km | near misses / km | attitude interventions | max roll / pitch (deg) "
+        "| distance to t_prev p95 / max (m) "
         "| reached | mean time to goal (s) | mean path (m) | plan p50 / p95 (ms) | routes |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   char buf[512];
   for (const auto& s : stats) {
     std::string routes;
@@ -155,13 +165,14 @@ std::string table(const std::vector<ProfileStats>& stats) {
     // The numbers have a bounded width; the names (the profile's and the routes') go around them.
     std::snprintf(buf, sizeof buf,
                   " | %d | %.3f | %d | %d (%.0f%%) | %d | %.3f | %d (%.3f) | %d (%.3f) | %d (%d) | %.2f | "
-                  "%.2f | %d / %d | %.1f | %.1f | %.0f / %.0f | ",
+                  "%.2f | %d | %.1f / %.1f | %.2f / %.2f | %d / %d | %.1f | %.1f | %.0f / %.0f | ",
                   s.cycles, s.mhd_above_mean, s.mhd_above, s.mhd_zero,
                   100.0 * s.mhd_zero / std::max(1, s.mhd_defined), s.mhd_above_1m, s.mhd_mean,
                   s.mhd_above_free, s.mhd_above_free_mean, s.mhd_above_blocked, s.mhd_above_blocked_mean,
                   s.side_changes, s.side_changes_free, perKm(s.interventions, s.distance_km),
-                  perKm(s.near_misses, s.distance_km), s.reached, s.runs, s.mean_time_to_goal,
-                  s.mean_path_length, s.plan_p50, s.plan_p95);
+                  perKm(s.near_misses, s.distance_km), s.attitude_interventions, s.max_roll_deg,
+                  s.max_pitch_deg, s.distance_to_prev_p95, s.distance_to_prev_max, s.reached, s.runs,
+                  s.mean_time_to_goal, s.mean_path_length, s.plan_p50, s.plan_p95);
     md << "| " << s.profile << buf << routes << " |\n";
   }
   return md.str();
@@ -188,6 +199,10 @@ int main(int argc, char** argv) {
                  "Standard deviation (cost units) of the sensor's terrain cost, drawn per cell and scan")
       ->check(CLI::Range(0.0, 252.0))
       ->capture_default_str();
+  app.add_flag(
+      "--hills", o.hills,
+      "The forests stand on seeded hills, ridges and gullies (the robot's attitude, slip and attitude "
+      "interventions come into play)");
   app.add_option("--max-cycles", o.max_cycles, "Cycle limit per run")->capture_default_str();
   app.add_option("--parallel", o.parallel, "Robots driven at once")
       ->check(CLI::Range(1, 64))
@@ -223,7 +238,7 @@ int main(int argc, char** argv) {
       threads.emplace_back([&] {
         for (int w; (w = next++) < o.worlds;) {
           const std::uint64_t seed = o.first_seed + static_cast<std::uint64_t>(w);
-          auto sc = tseasl::sim::forestScenario(seed, o.size, o.tree_cover, o.brush_max_cost);
+          auto sc = tseasl::sim::forestScenario(seed, o.size, o.tree_cover, o.brush_max_cost, o.hills);
           tseasl::sim::World world(sc.world, o.range, {o.terrain_noise, seed});
           tseasl::sim::RunOptions ro;
           ro.profile = profile;
@@ -282,6 +297,11 @@ int main(int argc, char** argv) {
                  {"side_changes", s.side_changes},
                  {"side_changes_prev_free", s.side_changes_free},
                  {"interventions", s.interventions},
+                 {"attitude_interventions", s.attitude_interventions},
+                 {"max_roll_deg", s.max_roll_deg},
+                 {"max_pitch_deg", s.max_pitch_deg},
+                 {"distance_to_prev_p95", s.distance_to_prev_p95},
+                 {"distance_to_prev_max", s.distance_to_prev_max},
                  {"near_misses", s.near_misses},
                  {"recoveries", s.recoveries},
                  {"distance_km", s.distance_km},
@@ -293,14 +313,10 @@ int main(int argc, char** argv) {
                  {"plan_ms_p95", s.plan_p95},
                  {"routes", s.routes}});
   }
-  nlohmann::json doc = {{"worlds", o.worlds},
-                        {"first_seed", o.first_seed},
-                        {"size_m", o.size},
-                        {"tree_cover", o.tree_cover},
-                        {"sensor_range_m", o.range},
-                        {"terrain_noise", o.terrain_noise},
-                        {"max_expansions", o.max_expansions},
-                        {"profiles", j}};
+  nlohmann::json doc = {
+      {"worlds", o.worlds},         {"first_seed", o.first_seed},         {"size_m", o.size},
+      {"tree_cover", o.tree_cover}, {"sensor_range_m", o.range},          {"terrain_noise", o.terrain_noise},
+      {"hills", o.hills},           {"max_expansions", o.max_expansions}, {"profiles", j}};
   std::ofstream(std::filesystem::path(o.out) / "table.json") << doc.dump(2) << "\n";
   std::printf("\n%s\n", md.c_str());
 

@@ -93,5 +93,62 @@ TEST(KeaslEdgeLibrary, MinCostIsTightForAStraightEdgeAtFullSpeed) {
   EXPECT_GE(straight, 1);
 }
 
+TEST(KeaslEdgeLibrary, TheContactStencilsGiveTheAttitudeOfTheCoreAndGentleGroundIsExactlyFlat) {
+  ControlSetOptions options;
+  options.reverse = true;
+  options.turn_in_place = true;
+  const ControlSet controls = ControlSet::generate(options);
+  const RobotModel robot = RobotModel::warthog();
+  const AdaptationSet adaptations({-2, 0, 2}, {0});
+  const EdgeLibrary library(controls, adaptations, robot, 0.2);
+  // Rolling ground: gentle in the west, steep in the east.
+  CostMap map = test::emptyMap(200, 100, 0.2);
+  std::vector<float> z(map.cells().size());
+  for (int j = 0; j < map.height(); ++j) {
+    for (int i = 0; i < map.width(); ++i) {
+      const Vec2 c = map.cellCenter(i, j);
+      const double amplitude = c.x() < 20.0 ? 0.15 : 1.2;
+      z[map.index(i, j)] =
+          static_cast<float>(300.0 + amplitude * std::sin(c.x() / 2.3) * std::cos(c.y() / 1.7));
+    }
+  }
+  map.setElevation(std::move(z));
+  const TerrainView view(map, robot, true);
+  const CollisionChecker truth(std::make_shared<const CostMap>(map), robot, UnknownCellPolicy{}, true);
+  int gentle = 0, steep = 0;
+  for (const int ci : {40, 150}) {
+    const int cj = 50;
+    const Vec2 origin = map.cellCenter(ci, cj);
+    for (int k = 0; k < kNumHeadings; ++k) {
+      for (std::size_t p = 0; p < controls.forHeading(k).size(); ++p) {
+        const AdaptedEdge& e = library.edge(k, p, adaptations.zero(), adaptations.zero());
+        if (!e.feasible) continue;
+        ASSERT_EQ(e.contacts.poses.size() + 1, e.motion.poses.size());
+        const bool is_gentle = view.gentle(e.contacts, ci, cj);
+        (is_gentle ? gentle : steep) += 1;
+        for (std::size_t q = 0; q < e.contacts.poses.size(); ++q) {
+          const Pose2& rel = e.motion.poses[q + 1].pose;
+          const Pose2 pose{origin.x() + rel.x, origin.y() + rel.y, rel.yaw};
+          const double use = truth.attitudeUseAt(pose);
+          const auto limits = view.at(e.contacts.poses[q], ci, cj, view.inside(e.contacts, ci, cj), false);
+          // The stencil's answer is the core's (up to float rounding of the fractions).
+          EXPECT_EQ(limits.feasible, use <= TerrainView::kUseMargin) << use;
+          if (limits.feasible && use > robot.terrain.speed_knee) {
+            EXPECT_NEAR(limits.cap, speedCapForAttitudeUse(use, robot), 1e-3);
+          }
+          if (is_gentle) {
+            EXPECT_LE(use, robot.terrain.speed_knee);
+            EXPECT_EQ(limits.cap, static_cast<float>(robot.max_speed));
+            EXPECT_EQ(limits.accel, static_cast<float>(robot.max_accel));
+            EXPECT_EQ(limits.decel, static_cast<float>(robot.max_decel));
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(gentle, 20);
+  EXPECT_GT(steep, 20);
+}
+
 }  // namespace
 }  // namespace tseasl::keasl

@@ -5,6 +5,7 @@
 #include "tseasl/sim/records.hpp"
 
 #include "tseasl/core/map_io.hpp"
+#include "tseasl/core/terrain.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -25,6 +26,8 @@ struct Options {
   double tree_cover = 0.08;
   int brush_max_cost = 140;
   std::string world_map;
+  std::string elevation;
+  bool hills = false;
   std::string start, goal;
   double range = 20.0;
   double terrain_noise = 0.0;
@@ -54,6 +57,16 @@ int main(int argc, char** argv) {
   app.add_option("--brush-max-cost", o.brush_max_cost, "Highest brush cost (0: none)")
       ->check(CLI::Range(0, 252));
   app.add_option("--world-map", o.world_map, "A ROS map_server map as the hidden world instead of a forest");
+  app.add_flag("--hills", o.hills,
+               "Generated forests stand on seeded hills, ridges and gullies (the world's seed); the robot "
+               "feels roll and pitch, slips downhill on side slopes, and the safety driver intervenes beyond "
+               "its attitude limits");
+  app.add_option("--elevation", o.elevation,
+                 "The world's ground from an elevation file (.yaml as ../shared/data/terrain's), resampled "
+                 "onto the world's cells");
+  app.add_option("--slip", o.run.slip_per_metre,
+                 "Sideways slip downhill, m per m driven at sin(roll) = 1 (0: none)")
+      ->capture_default_str();
   app.add_option("--start", o.start, "Start x,y,yaw (default: west edge, middle)");
   app.add_option("--goal", o.goal, "Goal x,y,yaw (default: east edge, middle)");
   app.add_option("--range", o.range, "Sensor range, m")->check(CLI::Range(1.0, 200.0))->capture_default_str();
@@ -93,7 +106,10 @@ int main(int argc, char** argv) {
         sc.goal = {g.origin_x + g.widthMetres() - 5.0, g.origin_y + g.heightMetres() / 2, 0.0};
       } else {
         sc = tseasl::sim::forestScenario(o.seed + static_cast<std::uint64_t>(k), o.size, o.tree_cover,
-                                         o.brush_max_cost);
+                                         o.brush_max_cost, o.hills && o.elevation.empty());
+      }
+      if (!o.elevation.empty()) {
+        tseasl::setElevationFrom(sc.world, tseasl::loadElevation(o.elevation));
       }
       if (!o.start.empty() && !parsePose(o.start, sc.start.pose))
         throw std::runtime_error("--start expects x,y,yaw");
@@ -160,12 +176,13 @@ int main(int argc, char** argv) {
       }
     }
     std::printf(
-        "  %s: %s after %d cycles, %.1f s, %.1f m; %d interventions (%d collisions, %d off track), %d near "
+        "  %s: %s after %d cycles, %.1f s, %.1f m; %d interventions (%d collisions, %d off track, %d "
+        "attitude), %d near "
         "misses, %d recoveries, %.1f m in reverse and %d turns in place as planned; MHD exactly 0 on %d of "
         "%d cycles, %d above 0.2 m (mean %.2f m); %d side changes\n",
         r.robot_id.c_str(), r.outcome.c_str(), r.cycles, r.time_s, r.distance_m, r.interventions,
-        r.collisions, r.off_track, r.near_misses, r.recoveries, r.reverse_driven_m, r.turns_driven, zero,
-        defined, above, above ? sum_above / above : 0.0, side_changes);
+        r.collisions, r.off_track, r.attitude, r.near_misses, r.recoveries, r.reverse_driven_m,
+        r.turns_driven, zero, defined, above, above ? sum_above / above : 0.0, side_changes);
     all = all && r.reached_goal;
   }
   if (!o.run.render_dir.empty()) std::printf("pictures in %s\n", o.run.render_dir.c_str());

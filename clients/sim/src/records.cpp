@@ -1,5 +1,10 @@
 #include "tseasl/sim/records.hpp"
 
+#include "tseasl/core/terrain.hpp"
+
+#include <algorithm>
+#include <cmath>
+
 #include "tseasl/core/forest.hpp"
 
 namespace tseasl::sim {
@@ -24,7 +29,25 @@ void writeCsvRow(std::ostream& out, const CycleRecord& r) {
       << r.planned_reverse_m << ',' << r.planned_turns << '\n';
 }
 
-Scenario forestScenario(std::uint64_t seed, double size_m, double tree_cover, int brush_max_cost) {
+void levelAround(CostMap& map, const Vec2& at, double flat_m, double blend_m) {
+  if (!map.hasElevation()) return;
+  const double centre = elevationAt(map, at.x(), at.y());
+  if (!std::isfinite(centre)) return;
+  auto& z = map.mutableElevation();
+  for (int j = 0; j < map.height(); ++j) {
+    for (int i = 0; i < map.width(); ++i) {
+      const double r = (map.cellCenter(i, j) - at).norm();
+      if (r >= blend_m) continue;
+      const double u = std::clamp((r - flat_m) / (blend_m - flat_m), 0.0, 1.0);
+      const double keep = u * u * (3.0 - 2.0 * u);
+      float& v = z[map.index(i, j)];
+      v = static_cast<float>(centre + keep * (static_cast<double>(v) - centre));
+    }
+  }
+}
+
+Scenario forestScenario(std::uint64_t seed, double size_m, double tree_cover, int brush_max_cost,
+                        bool hills) {
   ForestOptions o;
   o.width_m = size_m;
   o.height_m = size_m;
@@ -34,7 +57,15 @@ Scenario forestScenario(std::uint64_t seed, double size_m, double tree_cover, in
   o.seed = seed;
   const double mid = size_m / 2.0;
   o.keep_clear = {{5.0, mid, 3.5}, {size_m - 5.0, mid, 3.5}};
-  return {generateForest(o), {{5.0, mid, 0.0}, 0.0}, {size_m - 5.0, mid, 0.0}};
+  Scenario sc{generateForest(o), {{5.0, mid, 0.0}, 0.0}, {size_m - 5.0, mid, 0.0}};
+  if (hills) {
+    TerrainOptions t;
+    t.seed = seed;
+    sc.world.setElevation(generateTerrain(sc.world.info(), t).z);
+    levelAround(sc.world, sc.start.pose.position());
+    levelAround(sc.world, sc.goal.position());
+  }
+  return sc;
 }
 
 }  // namespace tseasl::sim

@@ -23,7 +23,8 @@ std::vector<Vec2> footprintAt(const RobotModel& robot, const Pose2& p) {
   return out;
 }
 
-/// The nearest pose of `t` (by distance to `p`) where the robot is clear of true obstacles.
+/// The nearest pose of `t` (by distance to `p`) where the robot is clear of true obstacles and
+/// within its attitude limits.
 std::optional<RobotState> nearestSafePose(const World& world, const RobotModel& robot, const Trajectory& t,
                                           const Vec2& p, double clearance) {
   std::vector<std::pair<double, std::size_t>> order;
@@ -31,7 +32,8 @@ std::optional<RobotState> nearestSafePose(const World& world, const RobotModel& 
   std::sort(order.begin(), order.end());
   for (const auto& [d, k] : order) {
     const Pose2 pose = t.points[k].pose();
-    if (world.truth().containsWorld(pose.x, pose.y) && world.clearance(robot, pose) >= clearance) {
+    if (world.truth().containsWorld(pose.x, pose.y) && world.clearance(robot, pose) >= clearance &&
+        attitudeUse(world.attitude(robot, pose), robot) <= 1.0) {
       return RobotState{pose, 0.0};
     }
   }
@@ -282,14 +284,26 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
       if (spinning && !was_spinning) ++sum.turns_driven;
       was_spinning = spinning;
       state = next;
+      const Attitude attitude = world.attitude(robot, state.pose);
+      if (attitude.known) {
+        // Slipping downhill: sideways towards the lower side (positive roll: the left is higher).
+        const double drift = o.slip_per_metre * std::sin(attitude.roll) * step_m;
+        state.pose.x += drift * std::sin(state.pose.yaw);
+        state.pose.y -= drift * std::cos(state.pose.yaw);
+        sum.max_roll_deg = std::max(sum.max_roll_deg, toDegrees(std::abs(attitude.roll)));
+        sum.max_pitch_deg = std::max(sum.max_pitch_deg, toDegrees(std::abs(attitude.pitch)));
+      }
       drove(state.pose);
       sum.time_s += o.step_s;
       const bool collided = world.collides(robot, state.pose);
+      const bool tipping = o.attitude_interventions && attitudeUse(attitude, robot) > 1.0;
+      if (tracker.trajectory().size() >= 2)
+        sum.max_off_track_m = std::max(sum.max_off_track_m, tracker.offTrack());
       const bool lost = tracker.trajectory().size() >= 2 && tracker.offTrack() > o.off_track_limit_m;
-      if (collided || lost) {
+      if (collided || lost || tipping) {
         // The safety driver puts the robot back on the nearest safe pose of its trajectory.
         ++sum.interventions;
-        collided ? ++sum.collisions : ++sum.off_track;
+        collided ? ++sum.collisions : tipping ? ++sum.attitude : ++sum.off_track;
         if (auto safe =
                 nearestSafePose(world, robot, tracker.trajectory(), state.pose.position(), o.near_miss_m)) {
           state = *safe;
@@ -302,7 +316,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
         break;
       }
       const bool now_near = world.clearance(robot, state.pose) < o.near_miss_m;
-      if (!now_near) last_safe = state;
+      if (!now_near && attitudeUse(attitude, robot) <= 1.0) last_safe = state;
       if (now_near && !near) ++sum.near_misses;
       near = now_near;
     }

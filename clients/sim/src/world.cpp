@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace tseasl::sim {
 
@@ -13,7 +14,15 @@ World::World(CostMap truth, double sensor_range, SensorNoise noise)
       known_(truth_.info(), cost::kUnknown),
       truth_distance_(truth_, UnknownCellPolicy{}),
       range_(sensor_range),
-      noise_(noise) {}
+      noise_(noise) {
+  if (truth_.hasElevation()) {
+    known_.setElevation(std::vector<float>(truth_.cells().size(), std::numeric_limits<float>::quiet_NaN()));
+  }
+}
+
+Attitude World::attitude(const RobotModel& robot, const Pose2& pose) const {
+  return attitudeAt(truth_, pose, robot);
+}
 
 std::optional<MapPatch> World::observe(const Vec2& at) {
   const CellIndex c = known_.worldToCell(at.x(), at.y());
@@ -32,9 +41,18 @@ std::optional<MapPatch> World::observe(const Vec2& at) {
                                     static_cast<double>(cost::kInscribed - 1));
     return static_cast<std::uint8_t>(noisy);
   };
+  const bool ground = truth_.hasElevation();
   const auto reveal = [&](int i, int j) {
     const std::uint8_t v = measured(i, j);
-    if (known_.at(i, j) != v) {
+    // The ground is seen once and for all (the sensor measures it exactly).
+    bool seen_ground = false;
+    if (ground) {
+      float& z = known_.mutableElevation()[known_.index(i, j)];
+      const float truth = truth_.elevationAtCell(i, j);
+      seen_ground = std::isnan(z) && !std::isnan(truth);
+      if (seen_ground) z = truth;
+    }
+    if (known_.at(i, j) != v || seen_ground) {
       known_.set(i, j, v);
       lo_i = std::min(lo_i, i);
       lo_j = std::min(lo_j, j);

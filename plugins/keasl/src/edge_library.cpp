@@ -122,7 +122,56 @@ TerrainView::TerrainView(const CostMap& map, const RobotModel& robot, bool activ
       min_speed_(std::min(robot.terrain.min_speed, robot.max_speed)),
       traction_(robot.terrain.traction),
       max_accel_(robot.max_accel),
-      max_decel_(robot.max_decel) {}
+      max_decel_(robot.max_decel) {
+  if (!active_) return;
+  // The steepest grade g0 at which nothing changes: every contact plane's slopes b and c are at
+  // most the ground's steepest gradient G under the contacts, so with G <= g0 the use is at most
+  // speed_knee and gravity leaves the acceleration and braking limits as they are.
+  constexpr double kGravity = 9.80665;
+  double g0 = knee_ * std::min(limits_.sin_max_roll, limits_.tan_max_pitch);
+  for (int k = 0; k < 200 && g0 > 0.0 &&
+                  kGravity * (traction_ / std::sqrt(1.0 + g0 * g0) - g0) < std::max(max_accel_, max_decel_);
+       ++k) {
+    g0 *= 0.95;
+  }
+  // A tile is steep when one of its cells rises to its right or upper neighbour by more than
+  // g0 r / sqrt(2) (then |grad z| <= sqrt(dx^2 + dy^2) / r could exceed g0 there).
+  const double r = map.resolution();
+  const double rise = g0 * r / std::numbers::sqrt2;
+  tiles_w_ = (width_ + kTile - 1) / kTile;
+  tiles_h_ = (height_ + kTile - 1) / kTile;
+  steep_.assign(static_cast<std::size_t>(tiles_w_) * static_cast<std::size_t>(tiles_h_), 0);
+  const auto z = [&](int a, int b) {
+    return static_cast<double>(z_[static_cast<std::ptrdiff_t>(b) * width_ + a]);
+  };
+  for (int j = 0; j < height_; ++j) {
+    for (int i = 0; i < width_; ++i) {
+      const double here = z(i, j);
+      double d = 0.0;
+      if (i + 1 < width_) d = std::max(d, std::abs(z(i + 1, j) - here));
+      if (j + 1 < height_) d = std::max(d, std::abs(z(i, j + 1) - here));
+      // Unknown elevation sets no limit (the stencil answers "unknown"), so NaN rises do not count.
+      if (d > rise)
+        steep_[static_cast<std::size_t>(j / kTile) * static_cast<std::size_t>(tiles_w_) +
+               static_cast<std::size_t>(i / kTile)] = 1;
+    }
+  }
+}
+
+bool TerrainView::gentle(const MotionContacts& c, int i, int j) const {
+  if (!active_) return true;
+  const int ti0 = std::max(0, (i + c.min_di) / kTile);
+  const int tj0 = std::max(0, (j + c.min_dj) / kTile);
+  const int ti1 = std::min(tiles_w_ - 1, std::max(0, i + c.max_di) / kTile);
+  const int tj1 = std::min(tiles_h_ - 1, std::max(0, j + c.max_dj) / kTile);
+  for (int tj = tj0; tj <= tj1; ++tj) {
+    const std::uint8_t* row = steep_.data() + static_cast<std::ptrdiff_t>(tj) * tiles_w_;
+    for (int ti = ti0; ti <= ti1; ++ti) {
+      if (row[ti] != 0) return false;
+    }
+  }
+  return true;
+}
 
 TerrainView::Limits TerrainView::at(const ContactStencil& st, int i, int j, bool inside, bool reverse) const {
   const Limits unknown{true, static_cast<float>(max_speed_), static_cast<float>(max_accel_),
@@ -176,7 +225,7 @@ TerrainView::Limits TerrainView::at(const ContactStencil& st, int i, int j, bool
 }
 
 bool TerrainView::allFeasible(const MotionContacts& c, int i, int j) const {
-  if (!active_) return true;
+  if (!active_ || gentle(c, i, j)) return true;
   const bool in = inside(c, i, j);
   return std::all_of(c.poses.begin(), c.poses.end(),
                      [&](const ContactStencil& st) { return at(st, i, j, in, false).feasible; });
@@ -314,7 +363,8 @@ Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t wid
   v.resize(steps + 1);
   ds.resize(steps);
   v[0] = v_in;
-  const bool on_ground = ground != nullptr && ground->view->active();
+  const bool on_ground = ground != nullptr && ground->view->active() &&
+                         !ground->view->gentle(*ground->contacts, ground->i, ground->j);
   const bool inside = on_ground && ground->view->inside(*ground->contacts, ground->i, ground->j);
   const bool reverse = m.direction == Direction::kReverse;
   if (on_ground) scratch.decel.resize(steps);

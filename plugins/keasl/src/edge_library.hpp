@@ -80,6 +80,12 @@ class TerrainView {
   }
   /// Whether every pose of a motion from (i, j) is within the attitude limits (a turn in place).
   [[nodiscard]] bool allFeasible(const MotionContacts& c, int i, int j) const;
+  /// True when the ground under every contact of a motion from (i, j) is so gentle that no pose
+  /// of it can feel the attitude or the slope (use at most speed_knee, acceleration and braking
+  /// unchanged): the motion is timed as on flat ground, with exactly the same result. Decided on
+  /// tiles of kTile x kTile cells holding their steepest cell-to-cell rise.
+  [[nodiscard]] bool gentle(const MotionContacts& c, int i, int j) const;
+  static constexpr int kTile = 8;
 
   /// The search refuses poses using more than this of the limits, so that the evaluation of the
   /// path it finds (in double precision, pose by pose) never finds one beyond them.
@@ -94,6 +100,9 @@ class TerrainView {
   double inv_track2_ = 0.0;
   AttitudeLimits limits_;
   double max_speed_, knee_, min_speed_, traction_, max_accel_, max_decel_;
+  int tiles_w_ = 0;
+  int tiles_h_ = 0;
+  std::vector<std::uint8_t> steep_;  ///< per tile: a rise steep enough to matter somewhere in it
 };
 
 struct AdaptedEdge {

@@ -41,6 +41,14 @@ struct RunOptions {
   /// turn must end this clear of known obstacles, and straight ahead of it, since a plan from a
   /// robot that stands closer to a tree grazes it; prev_blocked checks the guidance with it.
   double planner_padding_m = 0.1;
+  /// On a world with elevation, the robot slips downhill on side slopes: it drifts sideways, to
+  /// its lower side, by slip_per_metre x sin(roll) for each metre it drives (0.3: 8 cm per metre
+  /// at 15 degrees of roll), as wheels on loose ground do; the tracker sees it off its trajectory
+  /// and steers back. 0 turns it off.
+  double slip_per_metre = 0.3;
+  /// The safety driver also intervenes when the true roll or pitch exceeds the robot's limits
+  /// (counted apart from collisions, as attitude interventions).
+  bool attitude_interventions = true;
   std::string render_dir;      ///< a PNG per cycle when set
   bool render_search = false;  ///< draw open and closed nodes too
 };
@@ -74,7 +82,7 @@ struct CycleRecord {
   /// place (0 when it drives forward only).
   double planned_reverse_m = 0.0;
   int planned_turns = 0;
-  std::string error;      ///< a failed cycle's status
+  std::string error;  ///< a failed cycle's status
   // Measured by the sim, alike for every profile, when the robot had guidance and gets new
   // guidance (-1 otherwise):
   int prev_blocked = -1;  ///< 1: the guidance it had collides, from where it is, on this cycle's map
@@ -90,6 +98,12 @@ struct RunSummary {
   int interventions = 0;
   int collisions = 0;
   int off_track = 0;
+  int attitude = 0;  ///< interventions for a true roll or pitch beyond the limits
+  /// The largest true |roll| and |pitch| (degrees) driven, and the largest distance (m) to the
+  /// trajectory the robot followed, measured each step (the slip shows here).
+  double max_roll_deg = 0.0;
+  double max_pitch_deg = 0.0;
+  double max_off_track_m = 0.0;
   int near_misses = 0;
   int recoveries = 0;  ///< last-resort manoeuvres without guidance
   /// Manoeuvres the robot drove as planned: metres in reverse and turns in place (started).

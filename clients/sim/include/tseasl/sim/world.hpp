@@ -4,11 +4,16 @@
 // the block of known cells that changed, which the robot sends as a map patch. Optionally the
 // sensor misjudges terrain: each observation of a cell that is not an obstacle reports its true
 // cost plus Gaussian noise, as a terrain classifier's costs flicker from scan to scan.
+//
+// A world with elevation (its truth has a layer) is seen with it: the sensor reports the ground's
+// elevation of every cell it reveals (NaN beyond its range, until seen), and the robot's true
+// attitude is the world's (attitudeAt on the true ground).
 
 #include "tseasl/core/costmap.hpp"
 #include "tseasl/core/evaluation.hpp"
 #include "tseasl/core/map_ops.hpp"
 #include "tseasl/core/robot_model.hpp"
+#include "tseasl/core/terrain.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -38,6 +43,9 @@ class World {
   /// with the cost this observation measures (the true one when the sensor is exact).
   /// Returns the smallest block holding every cell that changed, or nullopt when none did.
   std::optional<MapPatch> observe(const Vec2& at);
+
+  /// The robot's true attitude at `pose` (unknown on a world without elevation).
+  [[nodiscard]] Attitude attitude(const RobotModel& robot, const Pose2& pose) const;
 
   /// True when the robot's true footprint at `pose` overlaps a true lethal cell.
   [[nodiscard]] bool collides(const RobotModel& robot, const Pose2& pose) const;
