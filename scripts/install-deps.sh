@@ -11,7 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc prometheus-cpp-dev
   python3-minimal python3-matplotlib
-  ros-core libroscpp-dev libnav-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev libmap-msgs-dev libstd-msgs-dev
+  ros-core libroscpp-dev libnav-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev libmap-msgs-dev libstd-msgs-dev libsensor-msgs-dev
 )
 missing=()
 for p in "${packages[@]}"; do

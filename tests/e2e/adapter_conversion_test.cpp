@@ -7,7 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
 #include <fstream>
+#include <limits>
 
 namespace tseasl::warthog {
 namespace {
@@ -130,6 +135,57 @@ TEST(AdapterConversion, TheRegionalMapCoversRobotAndGoalAndKeepsWhatWasSeen) {
   EXPECT_TRUE(region.cover({Vec2{3.0, 2.0}, Vec2{30.0, 40.0}}, moved.info()));
   EXPECT_TRUE(region.map()->containsWorld(30.0, 40.0));
   EXPECT_EQ(cell(4.75, 0.25), cost::kLethal);
+}
+
+TEST(AdapterConversion, ElevationImagesBecomeTheGroundOfTheRegionalMap) {
+  const CostMap window = fromGrid(grid(10.0, 10.0, std::vector<std::int8_t>(6, 0), 3, 2));
+  const auto image = [](std::vector<float> z, std::string encoding = "32FC1", bool bigendian = false) {
+    ImageData m;
+    m.frame = "odom";
+    m.width = 3;
+    m.height = 2;
+    m.encoding = std::move(encoding);
+    m.bigendian = bigendian;
+    m.step = 12;
+    m.data.resize(24);
+    for (std::size_t k = 0; k < z.size() && k < 6; ++k) {
+      std::array<std::uint8_t, 4> b{};
+      std::memcpy(b.data(), &z[k], 4);
+      if (bigendian) std::reverse(b.begin(), b.end());
+      std::memcpy(m.data.data() + 4 * k, b.data(), 4);
+    }
+    return m;
+  };
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const auto z = elevationFromImage(image({1, 2, 3, 4, nan, 6}), window.info());
+  ASSERT_EQ(z.size(), 6U);
+  EXPECT_EQ(z[3], 4.0F);
+  EXPECT_TRUE(std::isnan(z[4]));
+  EXPECT_EQ(elevationFromImage(image({1, 2, 3, 4, 5, 6}, "32FC1", true), window.info())[5], 6.0F)
+      << "big-endian";
+  EXPECT_THROW((void)elevationFromImage(image({1, 2, 3, 4, 5, 6}, "16UC1"), window.info()), Error);
+  EXPECT_THROW(
+      (void)elevationFromImage(image({1, 2, 3, 4, 5, std::numeric_limits<float>::infinity()}), window.info()),
+      Error);
+  ImageData small = image({1, 2, 3, 4, 5, 6});
+  small.data.resize(20);
+  EXPECT_THROW((void)elevationFromImage(small, window.info()), Error);
+  // Into the regional map: the block that changed carries it, a NaN never erases what was seen,
+  // and growing the region keeps it.
+  RegionalMap region(1.0);
+  ASSERT_TRUE(region.cover({Vec2{11.0, 10.5}}, window.info()));
+  (void)region.paste(window);
+  const auto patch = region.pasteElevation(window.info(), z);
+  ASSERT_TRUE(patch.has_value());
+  EXPECT_EQ(patch->elevation.size(), patch->cells.size());
+  ASSERT_TRUE(region.map()->hasElevation());
+  const CellIndex c = region.map()->worldToCell(11.25, 10.75);  // window cell (2, 1)... value 6
+  EXPECT_EQ(region.map()->elevationAtCell(c.i, c.j), 6.0F);
+  (void)region.pasteElevation(window.info(), std::vector<float>(6, nan));
+  EXPECT_EQ(region.map()->elevationAtCell(c.i, c.j), 6.0F);
+  ASSERT_TRUE(region.cover({Vec2{30.0, 30.0}}, window.info()));
+  const CellIndex moved = region.map()->worldToCell(11.25, 10.75);
+  EXPECT_EQ(region.map()->elevationAtCell(moved.i, moved.j), 6.0F);
 }
 
 TEST(AdapterConversion, TheConfigNamesUnknownKeysAndBadValues) {

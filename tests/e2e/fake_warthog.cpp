@@ -14,12 +14,14 @@
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/ros.h>
+#include <sensor_msgs/Image.h>
 #include <std_msgs/Bool.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -104,6 +106,10 @@ int main(int argc, char** argv) {
   auto upd_pub = nh.advertise<map_msgs::OccupancyGridUpdate>("/move_base/local_costmap/costmap_updates", 2);
   auto goal_pub = nh.advertise<geometry_msgs::PoseStamped>("/move_base_simple/goal", 1, true);
   auto estop_pub = nh.advertise<std_msgs::Bool>("/estop", 1, true);
+  // --slope DEG: the ground rises towards +x at this grade; its elevation goes out with every
+  // grid, as a 32FC1 image cell for cell.
+  const double slope = std::tan(arg(argc, argv, "--slope", 0.0) * M_PI / 180.0);
+  auto elevation_pub = nh.advertise<sensor_msgs::Image>("/elevation", 2);
 
   std::mutex mutex;
   double cmd_v = 0.0, cmd_w = 0.0, cmd_stamp = -1.0;
@@ -124,9 +130,16 @@ int main(int argc, char** argv) {
       if (k > 0 && m->poses[k].header.stamp < m->poses[k - 1].header.stamp) why = "stamps_decrease";
     }
     if (!m->poses.empty() && m->poses.front().header.stamp != m->header.stamp) why = "first_stamp";
+    // The planned attitude rides in the orientations: the largest pitch (degrees) along the path.
+    double pitch = 0.0;
+    for (const auto& ps : m->poses) {
+      const auto& q = ps.pose.orientation;
+      const double sp = std::clamp(2.0 * (q.w * q.y - q.z * q.x), -1.0, 1.0);
+      pitch = std::max(pitch, std::abs(std::asin(sp)) * 180.0 / M_PI);
+    }
     std::ostringstream s;
     s << "path " << since() << " " << m->poses.size() << " " << (why.empty() ? 1 : 0) << " "
-      << (why.empty() ? "-" : why);
+      << (why.empty() ? "-" : why) << " " << pitch;
     emit(s.str());
   });
   auto traj_sub = nh.subscribe<trajectory_msgs::MultiDOFJointTrajectory>(
@@ -232,6 +245,23 @@ int main(int argc, char** argv) {
         for (int i = 0; i < n; ++i)
           grid.data[static_cast<std::size_t>(j * n + i)] = static_cast<std::int8_t>(world.at(i0 + i, j0 + j));
       map_pub.publish(grid);
+      if (slope > 0.0) {
+        sensor_msgs::Image img;
+        img.header = grid.header;
+        img.width = grid.info.width;
+        img.height = grid.info.height;
+        img.encoding = "32FC1";
+        img.is_bigendian = 0;
+        img.step = img.width * 4;
+        img.data.resize(static_cast<std::size_t>(img.step) * img.height);
+        for (int j = 0; j < n; ++j) {
+          for (int i = 0; i < n; ++i) {
+            const float z = static_cast<float>(slope * (i0 + i + 0.5) * world.resolution);
+            std::memcpy(img.data.data() + (static_cast<std::size_t>(j) * n + i) * 4, &z, 4);
+          }
+        }
+        elevation_pub.publish(img);
+      }
     } else if (tick % 50 == 25 && grid.info.width > 0) {
       // An update of the grid's lowest rows (unchanged values: exercises the patch path).
       map_msgs::OccupancyGridUpdate u;

@@ -73,7 +73,8 @@ class WarthogE2E : public ::testing::Test {
     saveRosMap(generateForest(o), dir_ / "world.yaml");
     std::ofstream(dir_ / "adapter.yaml") << "server: \"127.0.0.1:" << server_port_ << "\"\n"
                                          << "robot_id: warthog-e2e\ntrack: true\nstaleness_s: 2.0\n"
-                                         << "reconnect_initial_s: 0.2\nreconnect_max_s: 1.0\n";
+                                         << "reconnect_initial_s: 0.2\nreconnect_max_s: 1.0\n"
+                                         << "elevation_topic: /elevation\n";
   }
   void TearDown() override {
     adapter_.reset();
@@ -88,13 +89,13 @@ class WarthogE2E : public ::testing::Test {
         std::vector<std::string>{"--listen", "127.0.0.1:" + std::to_string(server_port_)});
     ASSERT_TRUE(server_->running()) << server_->startError();
   }
-  void startRobot(double estop_at, double estop_for, const std::string& x = "4",
-                  const std::string& yaw = "0") {
+  void startRobot(double estop_at, double estop_for, const std::string& x = "4", const std::string& yaw = "0",
+                  const std::string& slope_deg = "0") {
     fake_ = std::make_unique<ChildProcess>(
         std::vector<std::string>{binary("tseasl_fake_warthog").string(), "--world",
                                  (dir_ / "world.pgm").string(), "--x", x, "--y", "20", "--yaw", yaw,
                                  "--goal-x", "36", "--goal-y", "20", "--estop-at", std::to_string(estop_at),
-                                 "--estop-for", std::to_string(estop_for)},
+                                 "--estop-for", std::to_string(estop_for), "--slope", slope_deg},
         env_, dir_ / "fake.log");
     adapter_ =
         std::make_unique<ChildProcess>(std::vector<std::string>{binary("tseasl-warthog-adapter").string(),
@@ -150,6 +151,11 @@ TEST_F(WarthogE2E, TheRobotReachesItsGoalAndAnEstopStopsIt) {
   }
   EXPECT_GT(paths, 3);
   EXPECT_GT(trajs, 3);
+  for (const auto& e : ev) {
+    if (e.kind == "path" && e.fields.at(0) != "0") {
+      EXPECT_EQ(std::stod(e.fields.at(3)), 0.0) << "flat ground";
+    }
+  }
   // The e-stop: commands stop, the robot brakes (max 2 m/s^2) and stands still until released.
   // (Moving at all: how fast it is by then depends on how soon the first plan came, slower in a
   // sanitizer build.)
@@ -159,6 +165,21 @@ TEST_F(WarthogE2E, TheRobotReachesItsGoalAndAnEstopStopsIt) {
   for (const auto& e : ev)
     if (e.kind == "odom" && e.t > 13.0 && e.t < 20.0) after = std::max(after, std::stod(e.fields.at(3)));
   EXPECT_GT(after, 0.3) << "moving again after the release";
+}
+
+TEST_F(WarthogE2E, TheElevationImageReachesThePlannerAndThePathCarriesTheAttitude) {
+  // The ground rises 10 degrees towards the goal; the fake publishes its elevation with every
+  // grid (sensor_msgs/Image, 32FC1). The paths' orientations then hold the planned pitch.
+  startRobot(-1.0, 0.0, "4", "0", "10");
+  const bool reached = waitForGoal(120s);
+  const auto ev = events(*fake_);
+  ASSERT_TRUE(reached) << logs();
+  double pitch = 0.0;
+  for (const auto& e : ev) {
+    if (e.kind == "path" && e.fields.at(0) != "0") pitch = std::max(pitch, std::stod(e.fields.at(3)));
+  }
+  EXPECT_GT(pitch, 5.0) << logs();
+  EXPECT_LT(pitch, 12.0);
 }
 
 TEST_F(WarthogE2E, ARobotFacingTheMapEdgeTurnsOrBacksAwayAsPlannedAndReachesItsGoal) {

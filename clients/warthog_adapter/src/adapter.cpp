@@ -31,6 +31,7 @@ AdapterConfig loadAdapterConfig(const std::filesystem::path& file) {
                                                        {"path_topic", &c.path_topic},
                                                        {"trajectory_topic", &c.trajectory_topic},
                                                        {"cmd_vel_topic", &c.cmd_vel_topic},
+                                                       {"elevation_topic", &c.elevation_topic},
                                                        {"odom_frame", &c.odom_frame},
                                                        {"base_frame", &c.base_frame}};
   const std::map<std::string, std::pair<double*, std::pair<double, double>>> numbers = {
@@ -86,11 +87,14 @@ Adapter::Adapter(AdapterConfig config)
       backoff_s_(config_.reconnect_initial_s) {
   RosTopics t{config_.odometry_topic,   config_.costmap_topic, config_.costmap_updates_topic,
               config_.goal_topic,       config_.estop_topic,   config_.path_topic,
-              config_.trajectory_topic, config_.cmd_vel_topic, config_.track};
+              config_.trajectory_topic, config_.cmd_vel_topic, config_.track,
+              config_.elevation_topic};
   RosCallbacks cb{[this](const OdometryData& m) { onOdometry(m); },
                   [this](const GridData& m) { onCostmap(m); },
                   [this](const GridUpdateData& m) { onCostmapUpdate(m); },
-                  [this](const GoalData& m) { onGoal(m); }, [this](bool e) { onEstop(e); }};
+                  [this](const GoalData& m) { onGoal(m); },
+                  [this](bool e) { onEstop(e); },
+                  [this](const ImageData& m) { onElevation(m); }};
   ros_ = std::make_unique<RosIo>(t, std::move(cb));
 }
 
@@ -117,6 +121,20 @@ void Adapter::onCostmap(const GridData& m) {
     pending_updates_.clear();
   } catch (const Error& e) {
     RosIo::warn(std::string("cost map ignored: ") + e.what());
+  }
+}
+
+void Adapter::onElevation(const ImageData& m) {
+  std::lock_guard lock(mutex_);
+  if (!grid_) return;  // an image is read against the cost map it belongs to
+  if (m.frame != grid_->frame_id) {
+    RosIo::warn("elevation in frame '" + m.frame + "', grid in '" + grid_->frame_id + "': ignored");
+    return;
+  }
+  try {
+    pending_elevation_.emplace(*grid_, elevationFromImage(m, *grid_));
+  } catch (const Error& e) {
+    RosIo::warn(std::string("elevation ignored: ") + e.what());
   }
 }
 
@@ -157,10 +175,9 @@ bool Adapter::ensureSession(double now) {
   if (session_ && !session_->ended()) return true;
   if (now < next_reconnect_) return false;
   // A restarted server gets the same robot id; reconnect() resends the map, state and goal.
-  const client::CallStatus st =
-      session_ ? session_->reconnect(std::chrono::seconds(2))
-               : client_.tryNavigate(config_.robot_id, config_.profile, session_, {config_.motions},
-                                     std::chrono::seconds(2));
+  const client::CallStatus st = session_ ? session_->reconnect(std::chrono::seconds(2))
+                                         : client_.tryNavigate(config_.robot_id, config_.profile, session_,
+                                                               {config_.motions}, std::chrono::seconds(2));
   if (st.ok() && session_) {
     RosIo::info("connected to " + config_.server + " as '" + config_.robot_id + "' (profile " +
                 config_.profile + ")");
@@ -221,6 +238,11 @@ void Adapter::run() {
               if (auto p = region_.pastePatch(*grid_, u)) changed.push_back(std::move(*p));
             }
             pending_updates_.clear();
+            if (pending_elevation_) {
+              if (auto p = region_.pasteElevation(pending_elevation_->first, pending_elevation_->second))
+                changed.push_back(std::move(*p));
+              pending_elevation_.reset();
+            }
             if (!region_sent_) {
               session_->sendMap(*region_.map());
               region_sent_ = true;

@@ -2,7 +2,12 @@
 
 #include "tseasl/core/error.hpp"
 
+#include <algorithm>
+#include <array>
+#include <bit>
 #include <cmath>
+#include <cstring>
+#include <limits>
 
 namespace tseasl::warthog {
 
@@ -61,10 +66,44 @@ MapPatch fromGridUpdate(const GridUpdateData& u, const GridInfo& info) {
   return p;
 }
 
+std::vector<float> elevationFromImage(const ImageData& m, const GridInfo& info) {
+  if (m.encoding != "32FC1")
+    throw Error("encoding: '" + m.encoding + "', expected 32FC1 (metres, NaN unknown)");
+  if (static_cast<int>(m.width) != info.width || static_cast<int>(m.height) != info.height) {
+    throw Error("width, height: " + std::to_string(m.width) + " x " + std::to_string(m.height) +
+                ", the cost map is " + std::to_string(info.width) + " x " + std::to_string(info.height));
+  }
+  const std::size_t row = std::size_t{m.width} * 4;
+  if (m.step < row)
+    throw Error("step: " + std::to_string(m.step) + " bytes, a row needs " + std::to_string(row));
+  if (m.data.size() < std::size_t{m.step} * m.height) {
+    throw Error("data: " + std::to_string(m.data.size()) +
+                " bytes, step * height = " + std::to_string(std::size_t{m.step} * m.height));
+  }
+  const bool swap = m.bigendian != (std::endian::native == std::endian::big);
+  std::vector<float> z(info.cellCount());
+  for (std::uint32_t r = 0; r < m.height; ++r) {
+    for (std::uint32_t c = 0; c < m.width; ++c) {
+      std::array<std::uint8_t, 4> b{};
+      std::memcpy(b.data(), m.data.data() + std::size_t{r} * m.step + std::size_t{c} * 4, 4);
+      if (swap) std::reverse(b.begin(), b.end());
+      float v = 0.0F;
+      std::memcpy(&v, b.data(), 4);
+      if (!std::isnan(v) && !(std::abs(v) <= 20000.0F)) {
+        throw Error("data: pixel (" + std::to_string(c) + ", " + std::to_string(r) + ") is " +
+                    std::to_string(v) + ": NaN (unknown) or finite within +-20000 m");
+      }
+      z[std::size_t{r} * m.width + c] = v;
+    }
+  }
+  return z;
+}
+
 std::vector<PathPoint> toPathPoints(const Trajectory& t) {
   std::vector<PathPoint> out;
   out.reserve(t.size());
-  for (const auto& p : t.points) out.push_back({p.x, p.y, p.yaw, p.kappa, p.v, p.t, p.omega});
+  for (const auto& p : t.points)
+    out.push_back({p.x, p.y, p.yaw, p.kappa, p.v, p.t, p.omega, p.roll, p.pitch});
   return out;
 }
 
@@ -109,17 +148,29 @@ bool RegionalMap::cover(const std::vector<Vec2>& points, const GridInfo& local) 
     const auto& old = *map_;
     const int di = static_cast<int>(std::lround((old.info().origin_x - ox) / r));
     const int dj = static_cast<int>(std::lround((old.info().origin_y - oy) / r));
-    for (int j = 0; j < old.height(); ++j)
-      for (int i = 0; i < old.width(); ++i)
-        if (grown.inBounds(i + di, j + dj)) grown.set(i + di, j + dj, old.at(i, j));
+    if (old.hasElevation()) {
+      grown.setElevation(std::vector<float>(grown.cells().size(), std::numeric_limits<float>::quiet_NaN()));
+    }
+    for (int j = 0; j < old.height(); ++j) {
+      for (int i = 0; i < old.width(); ++i) {
+        if (!grown.inBounds(i + di, j + dj)) continue;
+        grown.set(i + di, j + dj, old.at(i, j));
+        if (old.hasElevation())
+          grown.mutableElevation()[grown.index(i + di, j + dj)] = old.elevationAtCell(i, j);
+      }
+    }
   }
   map_ = std::move(grown);
   return true;
 }
 
 std::optional<MapPatch> RegionalMap::write(const GridInfo& local, int x0, int y0, int w, int h,
-                                           const std::function<std::uint8_t(int, int)>& value) {
+                                           const std::function<std::uint8_t(int, int)>& value,
+                                           const std::function<float(int, int)>& z) {
   if (!map_) return std::nullopt;
+  if (z && !map_->hasElevation()) {
+    map_->setElevation(std::vector<float>(map_->cells().size(), std::numeric_limits<float>::quiet_NaN()));
+  }
   const double r = map_->resolution();
   if (std::abs(local.resolution - r) > 1e-9)
     throw Error("info.resolution: the cost map's resolution changed");
@@ -128,10 +179,25 @@ std::optional<MapPatch> RegionalMap::write(const GridInfo& local, int x0, int y0
   int lo_i = map_->width(), lo_j = map_->height(), hi_i = -1, hi_j = -1;
   for (int j = y0; j < y0 + h; ++j) {
     for (int i = x0; i < x0 + w; ++i) {
-      const std::uint8_t v = value(i - x0, j - y0);
       const int gi = i + di, gj = j + dj;
-      if (v == cost::kUnknown || !map_->inBounds(gi, gj) || map_->at(gi, gj) == v) continue;
-      map_->set(gi, gj, v);  // the window's unknown cells never erase what was seen
+      if (!map_->inBounds(gi, gj)) continue;
+      bool changed = false;
+      if (value) {
+        const std::uint8_t v = value(i - x0, j - y0);
+        if (v != cost::kUnknown && map_->at(gi, gj) != v) {  // unknown cells never erase what was seen
+          map_->set(gi, gj, v);
+          changed = true;
+        }
+      }
+      if (z) {
+        const float e = z(i - x0, j - y0);
+        float& known = map_->mutableElevation()[map_->index(gi, gj)];
+        if (!std::isnan(e) && !(known == e)) {
+          known = e;
+          changed = true;
+        }
+      }
+      if (!changed) continue;
       lo_i = std::min(lo_i, gi);
       lo_j = std::min(lo_j, gj);
       hi_i = std::max(hi_i, gi);
@@ -145,6 +211,14 @@ std::optional<MapPatch> RegionalMap::write(const GridInfo& local, int x0, int y0
 std::optional<MapPatch> RegionalMap::paste(const CostMap& local) {
   return write(local.info(), 0, 0, local.width(), local.height(),
                [&](int i, int j) { return local.at(i, j); });
+}
+
+std::optional<MapPatch> RegionalMap::pasteElevation(const GridInfo& local, const std::vector<float>& z) {
+  if (z.size() != local.cellCount()) throw Error("elevation: does not match the cost map");
+  return write(local, 0, 0, local.width, local.height, {}, [&](int i, int j) {
+    return z[static_cast<std::size_t>(j) * static_cast<std::size_t>(local.width) +
+             static_cast<std::size_t>(i)];
+  });
 }
 
 std::optional<MapPatch> RegionalMap::pastePatch(const GridInfo& local, const MapPatch& p) {

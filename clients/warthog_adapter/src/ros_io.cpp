@@ -11,7 +11,7 @@ struct RosIo::Impl {
   ros::NodeHandle nh;
   ros::AsyncSpinner spinner{2};
   RosCallbacks callbacks;
-  ros::Subscriber odom, costmap, updates, goal, estop;
+  ros::Subscriber odom, costmap, updates, goal, estop, elevation;
   ros::Publisher path, trajectory, cmd_vel;
 };
 
@@ -33,6 +33,11 @@ RosIo::RosIo(const RosTopics& t, RosCallbacks callbacks) : impl_(std::make_uniqu
       [this](const geometry_msgs::PoseStamped::ConstPtr& m) { impl_->callbacks.goal(fromRos(*m)); });
   i.estop = i.nh.subscribe<std_msgs::Bool>(
       t.estop, 2, [this](const std_msgs::Bool::ConstPtr& m) { impl_->callbacks.estop(m->data); });
+  if (!t.elevation.empty()) {
+    i.elevation = i.nh.subscribe<sensor_msgs::Image>(
+        t.elevation, 2,
+        [this](const sensor_msgs::Image::ConstPtr& m) { impl_->callbacks.elevation(fromRos(*m)); });
+  }
   i.path = i.nh.advertise<nav_msgs::Path>(t.path, 2, true);
   i.trajectory = i.nh.advertise<trajectory_msgs::MultiDOFJointTrajectory>(t.trajectory, 2, true);
   if (t.publish_cmd_vel) i.cmd_vel = i.nh.advertise<geometry_msgs::Twist>(t.cmd_vel, 2);

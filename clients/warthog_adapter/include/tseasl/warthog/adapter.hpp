@@ -28,6 +28,9 @@ struct AdapterConfig {
   std::string path_topic = "/tseasl/path";
   std::string trajectory_topic = "/tseasl/trajectory";
   std::string cmd_vel_topic = "/cmd_vel";
+  /// sensor_msgs/Image (32FC1, metres, NaN unknown) of the ground under the local cost map, cell
+  /// for cell (the same width, height and row order); empty: the cost map alone (2D planning).
+  std::string elevation_topic;
   // Frames: odometry, cost map and goals must all be in `odom_frame`.
   std::string odom_frame = "odom";
   std::string base_frame = "base_link";
@@ -61,6 +64,7 @@ class Adapter {
   void onCostmapUpdate(const GridUpdateData& msg);
   void onGoal(const GoalData& msg);
   void onEstop(bool engaged);
+  void onElevation(const ImageData& msg);
 
   bool ensureSession(double now);
   void drainResults(double now);
@@ -80,6 +84,8 @@ class Adapter {
   bool estop_ = false;
   std::optional<CostMap> pending_window_;  ///< the latest local grid, not yet pasted
   std::vector<MapPatch> pending_updates_;  ///< updates of grid_, not yet pasted
+  /// The latest elevation of the window grid_ (the image that came with it), not yet pasted.
+  std::optional<std::pair<GridInfo, std::vector<float>>> pending_elevation_;
   RegionalMap region_;
   bool region_sent_ = false;
 

@@ -19,6 +19,10 @@ namespace tseasl::warthog {
 [[nodiscard]] CostMap fromGrid(const GridData& grid);
 /// An update of the grid `info` (the last whole grid) as a patch of it.
 [[nodiscard]] MapPatch fromGridUpdate(const GridUpdateData& update, const GridInfo& info);
+/// The elevation image of the grid `info`: sensor_msgs/Image, encoding 32FC1 (metres, NaN
+/// unknown), the grid's width and height, its rows in the grid's order (row 0 the lowest y, as
+/// OccupancyGrid.data). Known values must be finite within +-20000 m.
+[[nodiscard]] std::vector<float> elevationFromImage(const ImageData& image, const GridInfo& info);
 [[nodiscard]] std::vector<PathPoint> toPathPoints(const Trajectory& t);
 
 }  // namespace tseasl::warthog
@@ -40,11 +44,17 @@ class RegionalMap {
   std::optional<MapPatch> paste(const CostMap& local);
   /// Writes an update of the window `local` into the region.
   std::optional<MapPatch> pastePatch(const GridInfo& local, const MapPatch& patch);
+  /// Writes the window's elevation (one value per cell of `local`) into the region's (NaN cells
+  /// leave what was known).
+  std::optional<MapPatch> pasteElevation(const GridInfo& local, const std::vector<float>& z);
   [[nodiscard]] const std::optional<CostMap>& map() const { return map_; }
 
  private:
+  /// Writes cells (`value`, unknown ones skipped) and/or elevation (`z`, NaN skipped) of the
+  /// block (x0, y0, w, h) of window `local`; either may be empty.
   std::optional<MapPatch> write(const GridInfo& local, int x0, int y0, int w, int h,
-                                const std::function<std::uint8_t(int, int)>& value);
+                                const std::function<std::uint8_t(int, int)>& value,
+                                const std::function<float(int, int)>& z = {});
   double margin_;
   std::optional<CostMap> map_;
 };

@@ -25,6 +25,14 @@ struct GridUpdateData {  ///< map_msgs/OccupancyGridUpdate
   std::uint32_t width = 0, height = 0;
   std::vector<std::int8_t> data;
 };
+struct ImageData {  ///< sensor_msgs/Image
+  std::string frame;
+  std::uint32_t width = 0, height = 0;
+  std::string encoding;
+  bool bigendian = false;
+  std::uint32_t step = 0;  ///< bytes per row
+  std::vector<std::uint8_t> data;
+};
 struct OdometryData {  ///< nav_msgs/Odometry
   std::string frame;
   double x = 0.0, y = 0.0, yaw = 0.0;
@@ -39,11 +47,13 @@ struct GoalData {  ///< geometry_msgs/PoseStamped
 /// (a turn in place: v = 0, omega != 0).
 struct PathPoint {
   double x = 0.0, y = 0.0, yaw = 0.0, kappa = 0.0, v = 0.0, t = 0.0, omega = 0.0;
+  double roll = 0.0, pitch = 0.0;  ///< the planned attitude on the ground (0 without elevation)
 };
 
 struct RosTopics {
   std::string odometry, costmap, costmap_updates, goal, estop, path, trajectory, cmd_vel;
   bool publish_cmd_vel = false;
+  std::string elevation;  ///< sensor_msgs/Image 32FC1 aligned with the cost map; empty: none
 };
 
 struct RosCallbacks {
@@ -52,6 +62,7 @@ struct RosCallbacks {
   std::function<void(const GridUpdateData&)> costmap_update;
   std::function<void(const GoalData&)> goal;
   std::function<void(bool)> estop;
+  std::function<void(const ImageData&)> elevation;
 };
 
 /// ROS node handle, subscriptions (on a two-thread async spinner) and publishers.

@@ -10,6 +10,7 @@
 #include <nav_msgs/OccupancyGrid.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
+#include <sensor_msgs/Image.h>
 #include <std_msgs/Bool.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 
@@ -25,6 +26,31 @@ inline geometry_msgs::Quaternion quaternionOf(double yaw) {
   q.z = std::sin(yaw / 2.0);
   q.w = std::cos(yaw / 2.0);
   return q;
+}
+
+/// The rotation R = Rz(yaw) Ry(pitch) Rx(roll) (REP 103).
+inline geometry_msgs::Quaternion quaternionOf(double roll, double pitch, double yaw) {
+  const double cr = std::cos(roll / 2.0), sr = std::sin(roll / 2.0);
+  const double cp = std::cos(pitch / 2.0), sp = std::sin(pitch / 2.0);
+  const double cy = std::cos(yaw / 2.0), sy = std::sin(yaw / 2.0);
+  geometry_msgs::Quaternion q;
+  q.w = cr * cp * cy + sr * sp * sy;
+  q.x = sr * cp * cy - cr * sp * sy;
+  q.y = cr * sp * cy + sr * cp * sy;
+  q.z = cr * cp * sy - sr * sp * cy;
+  return q;
+}
+
+inline ImageData fromRos(const sensor_msgs::Image& m) {
+  ImageData d;
+  d.frame = m.header.frame_id;
+  d.width = m.width;
+  d.height = m.height;
+  d.encoding = m.encoding;
+  d.bigendian = m.is_bigendian != 0;
+  d.step = m.step;
+  d.data = m.data;
+  return d;
 }
 
 inline GridData fromRos(const nav_msgs::OccupancyGrid& g) {
@@ -68,7 +94,7 @@ inline nav_msgs::Path toPath(const std::vector<PathPoint>& points, const std::st
     ps.header.stamp = start + ros::Duration(p.t);
     ps.pose.position.x = p.x;
     ps.pose.position.y = p.y;
-    ps.pose.orientation = quaternionOf(p.yaw);
+    ps.pose.orientation = quaternionOf(p.roll, p.pitch, p.yaw);
     path.poses.push_back(ps);
   }
   return path;
