@@ -4,6 +4,7 @@
 #include "integration_support.hpp"
 
 #include "tseasl/core/evaluation.hpp"
+#include "tseasl/core/terrain.hpp"
 #include "tseasl/sim/records.hpp"
 #include "tseasl/sim/robot_run.hpp"
 
@@ -282,6 +283,59 @@ std::vector<std::map<std::string, std::string>> readCsv(const std::filesystem::p
     rows.push_back(std::move(row));
   }
   return rows;
+}
+
+TEST(SimWorld, HillsAreSeenWithTheirElevationWithinRangeAndTheRobotFeelsThem) {
+  const auto sc = sim::forestScenario(5, 60.0, 0.05, 140, /*hills=*/true);
+  ASSERT_TRUE(sc.world.hasElevation());
+  EXPECT_EQ(sc.world.elevation(), sim::forestScenario(5, 60.0, 0.05, 140, true).world.elevation());
+  const RobotModel robot = RobotModel::warthog();
+  // Levelled where the robot starts and ends.
+  EXPECT_LT(attitudeUse(attitudeAt(sc.world, sc.start.pose, robot), robot), 0.05);
+  EXPECT_LT(attitudeUse(attitudeAt(sc.world, {sc.goal.x, sc.goal.y, 0.0}, robot), robot), 0.05);
+  sim::World world(sc.world, 20.0);
+  ASSERT_TRUE(world.known().hasElevation());
+  const auto patch = world.observe(sc.start.pose.position());
+  ASSERT_TRUE(patch.has_value());
+  ASSERT_EQ(patch->elevation.size(), patch->cells.size());
+  const CellIndex near = world.known().worldToCell(sc.start.pose.x + 5.0, sc.start.pose.y);
+  const CellIndex far = world.known().worldToCell(sc.start.pose.x + 40.0, sc.start.pose.y);
+  EXPECT_EQ(world.known().elevationAtCell(near.i, near.j), sc.world.elevationAtCell(near.i, near.j));
+  EXPECT_TRUE(std::isnan(world.known().elevationAtCell(far.i, far.j))) << "beyond the sensor's range";
+  EXPECT_TRUE(world.attitude(robot, sc.start.pose).known);
+}
+
+TEST(SimClosedLoop, OnASideSlopeTheRobotSlipsOffItsTrajectoryAndTheTrackerBringsItBack) {
+  ServerProcess server(defaultConfig());
+  ASSERT_TRUE(server.running()) << server.startError();
+  client::Client client(server.address());
+  // A 14-degree slope rising to the left of the way east: 14 degrees of roll all along.
+  CostMap ground = emptyMap(250, 100, 0.2);
+  std::vector<float> z(ground.cells().size());
+  for (int j = 0; j < ground.height(); ++j)
+    for (int i = 0; i < ground.width(); ++i)
+      z[ground.index(i, j)] = static_cast<float>(std::tan(14.0 * M_PI / 180.0) * ground.cellCenter(i, j).y());
+  ground.setElevation(std::move(z));
+  const RobotModel robot = RobotModel::warthog();
+  const auto drive = [&](double slip) {
+    sim::World world(ground, 20.0);
+    sim::RunOptions o;
+    o.robot_id = "slope-" + std::to_string(slip);
+    o.slip_per_metre = slip;
+    o.max_cycles = 60;
+    return sim::runRobot(client, world, robot, {{5.0, 10.0, 0.0}, 0.0}, {45.0, 10.0, 0.0}, o);
+  };
+  const sim::RunSummary slipping = drive(0.3);
+  const sim::RunSummary dry = drive(0.0);
+  ASSERT_TRUE(slipping.reached_goal) << slipping.outcome;
+  ASSERT_TRUE(dry.reached_goal) << dry.outcome;
+  EXPECT_NEAR(slipping.max_roll_deg, 14.0, 1.0);
+  EXPECT_EQ(slipping.attitude, 0) << "14 degrees is within the limits";
+  EXPECT_GT(slipping.max_off_track_m, dry.max_off_track_m + 0.02) << "it slips";
+  EXPECT_LT(slipping.max_off_track_m, 0.5) << "and the tracker brings it back";
+  double to_prev = 0.0;
+  for (const auto& r : slipping.records) to_prev = std::max(to_prev, r.distance_to_prev);
+  EXPECT_GT(to_prev, 0.03) << "the arbiter sees the robot off t_prev";
 }
 
 TEST(SimClosedLoop, ARobotFacingTheMapEdgeTurnsInPlaceAsPlannedOrAsALastResortWhenItCannotFollowTurns) {
