@@ -42,8 +42,8 @@ arbiters:
   distance_threshold: {plugin: distance_threshold, alpha: 0.95, distance_threshold: 2.0}
   # For the hilly forests, where the robot slips off its trajectory: thresholds inside the
   # deviation that experiment shows (bench/results/stability-hills).
-  distance_015: {plugin: distance_threshold, alpha: 0.95, distance_threshold: 0.15}
-  distance_030: {plugin: distance_threshold, alpha: 0.95, distance_threshold: 0.3}
+  distance_005: {plugin: distance_threshold, alpha: 0.95, distance_threshold: 0.05}
+  distance_010: {plugin: distance_threshold, alpha: 0.95, distance_threshold: 0.1}
   adaptive: {plugin: adaptive_alpha, alpha_open: 0.999, alpha_clutter: 0.95}
 profiles:
   keasl_baseline: {search_space: keasl, arbiter: baseline, robot: warthog}
@@ -54,6 +54,6 @@ profiles:
   tseasl_0.99: {search_space: keasl, arbiter: alpha_0990, robot: warthog}
   tseasl_0.999: {search_space: keasl, arbiter: alpha_0999, robot: warthog}
   tseasl_distance_threshold: {search_space: keasl, arbiter: distance_threshold, robot: warthog}
-  tseasl_distance_0.15: {search_space: keasl, arbiter: distance_015, robot: warthog}
-  tseasl_distance_0.3: {search_space: keasl, arbiter: distance_030, robot: warthog}
+  tseasl_distance_0.05: {search_space: keasl, arbiter: distance_005, robot: warthog}
+  tseasl_distance_0.1: {search_space: keasl, arbiter: distance_010, robot: warthog}
   tseasl_adaptive: {search_space: keasl, arbiter: adaptive, robot: warthog}

@@ -967,6 +967,15 @@ std::vector<ParameterDescription> keaslParameters() {
                     {},
                     {},
                     {}});
+  params.push_back({"attitude_margin",
+                    T::kDouble,
+                    0.9,
+                    "plans use at most this fraction of the robot's attitude limits (sin roll / sin max_roll, "
+                    "tan pitch / tan max_pitch), leaving room for tracking error and slip: the limits it plans "
+                    "with are asin(m sin max_roll) and atan(m tan max_pitch)",
+                    0.1,
+                    1.0,
+                    {}});
   return params;
 }
 
@@ -1007,6 +1016,10 @@ class Keasl final : public SearchSpace {
       shared->settings.lattice = parseLatticeSettings(values, shared->robot);
       shared->settings.world_anchor = values.getString("lattice_anchor") == "world";
       shared->settings.terrain_aware = values.getBool("terrain_aware");
+      // The limits it plans with, inside the robot's (the speed limit's curve follows them).
+      const double m = values.getDouble("attitude_margin");
+      shared->robot.terrain.max_roll = std::asin(m * std::sin(robot.terrain.max_roll));
+      shared->robot.terrain.max_pitch = std::atan(m * std::tan(robot.terrain.max_pitch));
       shared->settings.lateral_cells = wholeCells(values.getDoubleList("lateral_offsets"), "lateral_offsets");
       shared->settings.longitudinal_cells =
           wholeCells(values.getDoubleList("longitudinal_offsets"), "longitudinal_offsets");
