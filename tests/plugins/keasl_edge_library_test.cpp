@@ -11,14 +11,25 @@
 namespace tseasl::keasl {
 namespace {
 
+/// The Warthog's library with reverse and turns in place, at 0.2 m, and what it is built from.
+struct SkidSteerLibrary {
+  ControlSet controls = [] {
+    ControlSetOptions options;
+    options.reverse = true;
+    options.turn_in_place = true;
+    return ControlSet::generate(options);
+  }();
+  RobotModel robot = RobotModel::warthog();
+  AdaptationSet adaptations{{-2, 0, 2}, {0}};
+  EdgeLibrary library{controls, adaptations, robot, 0.2};
+};
+
 TEST(KeaslEdgeLibrary, MinCostBoundsTheCostFromAnyEntrySpeedOnAnyTerrainForEveryDirection) {
-  ControlSetOptions options;
-  options.reverse = true;
-  options.turn_in_place = true;
-  const ControlSet controls = ControlSet::generate(options);
-  const RobotModel robot = RobotModel::warthog();
-  const AdaptationSet adaptations({-2, 0, 2}, {0});
-  const EdgeLibrary library(controls, adaptations, robot, 0.2);
+  const SkidSteerLibrary skid;
+  const ControlSet& controls = skid.controls;
+  const RobotModel& robot = skid.robot;
+  const AdaptationSet& adaptations = skid.adaptations;
+  const EdgeLibrary& library = skid.library;
   std::mt19937 rng(9);
   CostMap brush = test::emptyMap(80, 80, 0.2);
   for (int j = 0; j < brush.height(); ++j) {
@@ -94,13 +105,11 @@ TEST(KeaslEdgeLibrary, MinCostIsTightForAStraightEdgeAtFullSpeed) {
 }
 
 TEST(KeaslEdgeLibrary, TheContactStencilsGiveTheAttitudeOfTheCoreAndGentleGroundIsExactlyFlat) {
-  ControlSetOptions options;
-  options.reverse = true;
-  options.turn_in_place = true;
-  const ControlSet controls = ControlSet::generate(options);
-  const RobotModel robot = RobotModel::warthog();
-  const AdaptationSet adaptations({-2, 0, 2}, {0});
-  const EdgeLibrary library(controls, adaptations, robot, 0.2);
+  const SkidSteerLibrary skid;
+  const ControlSet& controls = skid.controls;
+  const RobotModel& robot = skid.robot;
+  const AdaptationSet& adaptations = skid.adaptations;
+  const EdgeLibrary& library = skid.library;
   // Rolling ground: gentle in the west, steep in the east.
   CostMap map = test::emptyMap(200, 100, 0.2);
   std::vector<float> z(map.cells().size());
