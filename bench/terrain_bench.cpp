@@ -8,7 +8,8 @@
 // attitude limits on the true ground (CollisionChecker::attitudeUseAt). The lattice's durations
 // are given twice: as it planned them (its slope costs slow it down) and as its path takes when
 // driven under the robot's real limits on that ground (re-timed by the terrain-aware evaluation,
-// the fair comparison; only for paths within the limits).
+// the fair comparison; only for paths within the limits). KEASL plans up to the robot's limits
+// here (attitude_margin 1), so that both are held to the same ones.
 //
 //   tseasl_terrain_bench --benchmark_out=terrain.json --benchmark_out_format=json
 // prints the table of the queries on stderr.
@@ -134,10 +135,12 @@ Outcome run(Planner& p, const World& w) {
 }
 
 void BM_TerrainQueries(benchmark::State& state) {
-  Planner keasl = loadPlanner("keasl");
+  // Both planners judged against the same limits, the robot's: KEASL plans up to them here
+  // (attitude_margin 1; the closed loop keeps the default margin for slip and tracking error).
+  Planner keasl = loadPlanner("keasl", {{"attitude_margin", 1.0}});
   Planner lattice = loadPlanner("state_lattice");
   Planner flat = loadPlanner("state_lattice", {{"slope_cost", false}});
-  Planner keasl2d = loadPlanner("keasl", {{"terrain_aware", false}});
+  Planner keasl2d = loadPlanner("keasl", {{"terrain_aware", false}, {"attitude_margin", 1.0}});
   for (auto _ : state) {
     int keasl_found = 0, keasl_beyond = 0, lattice_found = 0, lattice_beyond = 0, flat_found = 0,
         flat_beyond = 0, compared = 0, faster_ground = 0, faster_planned = 0, planned_pairs = 0;
