@@ -3,8 +3,12 @@
 #include "test_support.hpp"
 #include "tseasl/core/forest.hpp"
 #include "tseasl/core/map_io.hpp"
+#include "tseasl/core/terrain.hpp"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -52,6 +56,43 @@ TEST_F(Cli, PlanPrintsJsonWithTheDocumentedFieldsAndDrawsAPicture) {
   EXPECT_GT(fs::file_size(png), 1000U);
 }
 
+TEST_F(Cli, PlanOnElevationReportsTheAttitudeAgainstTheRobotsLimits) {
+  // The ground rises 12 degrees towards +x under the forest: a climb, within the limits.
+  ElevationGrid ground;
+  ground.info.resolution = 0.5;
+  ground.info.width = 100;
+  ground.info.height = 100;
+  for (int j = 0; j < 100; ++j)
+    for (int i = 0; i < 100; ++i)
+      ground.z.push_back(static_cast<float>(std::tan(12.0 * M_PI / 180.0) * (i + 0.5) * 0.5));
+  saveElevation(ground, dir_ / "slope.yaml");
+  for (const char* space : {"keasl", "state_lattice"}) {
+    const auto r = tseasl(
+        "plan --map " + (dir_ / "forest.yaml").string() + " --elevation " + (dir_ / "slope.yaml").string() +
+        " --start 4,4,0 --goal 35,35,0 --json --json-trajectory " + "--search-space " + space);
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    const auto j = nlohmann::json::parse(test::lastLine(r.output));
+    EXPECT_TRUE(j["elevation"].get<bool>());
+    EXPECT_GT(j["max_pitch_deg"].get<double>(), 4.0) << space;
+    EXPECT_LT(j["max_pitch_deg"].get<double>(), 13.0) << space;
+    EXPECT_TRUE(j["attitude_ok"].get<bool>());
+    // Driven under the robot's own limits it is no slower than planned: KEASL plans inside them
+    // (attitude_margin), the lattice slows on its slope costs.
+    EXPECT_GT(j["ground_duration_s"].get<double>(), 0.0);
+    EXPECT_LE(j["ground_duration_s"].get<double>(), j["duration_s"].get<double>() * 1.001) << space;
+    const auto& fields = j["trajectory"]["fields"];
+    EXPECT_NE(std::find(fields.begin(), fields.end(), "pitch"), fields.end());
+  }
+  const auto plain =
+      tseasl("plan --map " + (dir_ / "forest.yaml").string() + " --start 4,4,0 --goal 35,35,0 --json");
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_TRUE(nlohmann::json::parse(test::lastLine(plain.output))["attitude_ok"].is_null()) << "no elevation";
+  const auto missing = tseasl("plan --map " + (dir_ / "forest.yaml").string() + " --elevation " +
+                              (dir_ / "none.yaml").string() + " --start 4,4,0 --goal 35,35,0");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("none.yaml"), std::string::npos) << missing.output;
+}
+
 TEST_F(Cli, PlanReportsReverseMetresAndTurnsInPlaceOfABoxedInStart) {
   // 1.2 m from the west edge facing it: the plan turns in place or backs away first.
   const auto r = tseasl("plan --map " + (dir_ / "forest.yaml").string() +
@@ -64,9 +105,11 @@ TEST_F(Cli, PlanReportsReverseMetresAndTurnsInPlaceOfABoxedInStart) {
   EXPECT_GT(j["reverse_m"].get<double>() + j["turns_in_place"].get<int>(), 0.0);
   EXPECT_GE(j["cost_s"].get<double>(), j["duration_s"].get<double>() - 1e-9) << "reverse time weighs more";
   const auto& fields = j["trajectory"]["fields"];
-  EXPECT_EQ(fields.back(), "direction");
+  const auto direction = std::find(fields.begin(), fields.end(), "direction");
+  ASSERT_NE(direction, fields.end());
+  const auto column = static_cast<std::size_t>(direction - fields.begin());
   int moves_back_or_turns = 0;
-  for (const auto& p : j["trajectory"]["points"]) moves_back_or_turns += p.back() != "forward" ? 1 : 0;
+  for (const auto& p : j["trajectory"]["points"]) moves_back_or_turns += p.at(column) != "forward" ? 1 : 0;
   EXPECT_GT(moves_back_or_turns, 0);
   // With a forward-only robot there is no way out.
   std::ofstream(dir_ / "fwd.yaml") << "robots:\n  old: {turn_in_place: false, reverse: {enabled: false}}\n"
