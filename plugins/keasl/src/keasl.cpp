@@ -967,15 +967,16 @@ std::vector<ParameterDescription> keaslParameters() {
                     {},
                     {},
                     {}});
-  params.push_back({"attitude_margin",
-                    T::kDouble,
-                    0.9,
-                    "plans use at most this fraction of the robot's attitude limits (sin roll / sin max_roll, "
-                    "tan pitch / tan max_pitch), leaving room for tracking error and slip: the limits it plans "
-                    "with are asin(m sin max_roll) and atan(m tan max_pitch)",
-                    0.1,
-                    1.0,
-                    {}});
+  params.push_back(
+      {"attitude_margin",
+       T::kDouble,
+       0.9,
+       "plans use at most this fraction of the robot's attitude limits (sin roll / sin max_roll, "
+       "tan pitch / tan max_pitch), leaving room for tracking error and slip: the limits it plans "
+       "with are asin(m sin max_roll) and atan(m tan max_pitch)",
+       0.1,
+       1.0,
+       {}});
   return params;
 }
 
