@@ -117,23 +117,18 @@ TerrainView::TerrainView(const CostMap& map, const RobotModel& robot, bool activ
       inv_wheelbase2_(1.0 / (2.0 * robot.terrain.wheelbase)),
       inv_track2_(1.0 / (2.0 * robot.terrain.track)),
       limits_(robot),
-      max_speed_(robot.max_speed),
-      knee_(robot.terrain.speed_knee),
-      min_speed_(std::min(robot.terrain.min_speed, robot.max_speed)),
-      traction_(robot.terrain.traction),
-      max_accel_(robot.max_accel),
-      max_decel_(robot.max_decel) {
+      robot_(robot) {
   if (!active_) return;
   // The steepest grade g0 at which nothing changes: every contact plane's slopes b and c are at
   // most the ground's steepest gradient G under the contacts, so with G <= g0 the use is at most
   // speed_knee and gravity leaves the acceleration and braking limits as they are.
-  constexpr double kGravity = 9.80665;
-  double g0 = knee_ * std::min(limits_.sin_max_roll, limits_.tan_max_pitch);
-  for (int k = 0; k < 200 && g0 > 0.0 &&
-                  kGravity * (traction_ / std::sqrt(1.0 + g0 * g0) - g0) < std::max(max_accel_, max_decel_);
-       ++k) {
-    g0 *= 0.95;
-  }
+  const auto unchanged = [&](double grade) {
+    // Climbing at `grade` leaves the acceleration, descending it the braking, as on the flat.
+    return slopeLimitsOfGrade(grade, robot_).accel >= robot_.max_accel &&
+           slopeLimitsOfGrade(-grade, robot_).decel >= robot_.max_decel;
+  };
+  double g0 = robot_.terrain.speed_knee * std::min(limits_.sin_max_roll, limits_.tan_max_pitch);
+  for (int k = 0; k < 200 && g0 > 0.0 && !unchanged(g0); ++k) g0 *= 0.95;
   // A tile is steep when one of its cells rises to its right or upper neighbour by more than
   // g0 r / sqrt(2) (then |grad z| <= sqrt(dx^2 + dy^2) / r could exceed g0 there).
   const double r = map.resolution();
@@ -174,8 +169,8 @@ bool TerrainView::gentle(const MotionContacts& c, int i, int j) const {
 }
 
 TerrainView::Limits TerrainView::at(const ContactStencil& st, int i, int j, bool inside, bool reverse) const {
-  const Limits unknown{true, static_cast<float>(max_speed_), static_cast<float>(max_accel_),
-                       static_cast<float>(max_decel_)};
+  const Limits unknown{true, static_cast<float>(robot_.max_speed), static_cast<float>(robot_.max_accel),
+                       static_cast<float>(robot_.max_decel)};
   if (!active_) return unknown;
   std::array<double, 4> z{};
   for (std::size_t w = 0; w < 4; ++w) {
@@ -210,18 +205,10 @@ TerrainView::Limits TerrainView::at(const ContactStencil& st, int i, int j, bool
   const double c = ((z[0] + z[2]) - (z[1] + z[3])) * inv_track2_;
   const double use = attitudeUseOfPlane(b, c, limits_);
   if (use > kUseMargin) return {false, 0.0F, 0.0F, 0.0F};
-  const double cap =
-      use <= knee_ ? max_speed_ : max_speed_ + (use - knee_) / (1.0 - knee_) * (min_speed_ - max_speed_);
   // Gravity along the way of travel: the ground rises ahead (b > 0) when driving forwards.
-  const double k = std::sqrt(1.0 + b * b);
-  const double sin_climb = (reverse ? -b : b) / k;
-  const double cos_climb = 1.0 / k;
-  constexpr double kGravity = 9.80665;
-  const double grip = kGravity * traction_ * cos_climb;
-  const double along = kGravity * sin_climb;
-  return {true, static_cast<float>(cap),
-          static_cast<float>(std::max(0.1 * max_accel_, std::min(max_accel_, grip - along))),
-          static_cast<float>(std::max(0.1 * max_decel_, std::min(max_decel_, grip + along)))};
+  const SlopeLimits slope = slopeLimitsOfGrade(reverse ? -b : b, robot_);
+  return {true, static_cast<float>(speedCapForAttitudeUse(use, robot_)), static_cast<float>(slope.accel),
+          static_cast<float>(slope.decel)};
 }
 
 bool TerrainView::allFeasible(const MotionContacts& c, int i, int j) const {

@@ -99,7 +99,7 @@ class TerrainView {
   double inv_wheelbase2_ = 0.0;  ///< 1 / (2 wheelbase)
   double inv_track2_ = 0.0;
   AttitudeLimits limits_;
-  double max_speed_, knee_, min_speed_, traction_, max_accel_, max_decel_;
+  RobotModel robot_;  ///< its limits, through the core's formulas (terrain.hpp)
   int tiles_w_ = 0;
   int tiles_h_ = 0;
   std::vector<std::uint8_t> steep_;  ///< per tile: a rise steep enough to matter somewhere in it

@@ -771,6 +771,11 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
   Status plan(const PlanRequest& request, const StopCondition& stop, PlanResult& result) override {
     return guard(planName().c_str(), [&] { return planImpl(request, stop, result); });
   }
+  void reset() override {
+    terrain_.reset();
+    terrain_map_.reset();
+    LatticeContextBase::reset();
+  }
 
  private:
   /// The lattice points the robot's online start edges leave from: its own cell when that is one;
@@ -806,7 +811,7 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     const CellIndex start_node = frame.cell(lattice_start);
     if (auto st = resetHeuristic(request, result); !st.ok()) return st;
     nodes_.prepare(KeaslGraph::stateCount(frame, lib), frame.numStates());
-    const TerrainView terrain(data().map(), shared_->robot, data().checker().terrainAware());
+    const TerrainView& terrain = terrainOf(data());
     StartEdges::Context sc;
     sc.frame = &frame;
     sc.data = &data();
@@ -920,8 +925,20 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
   }
 
   std::shared_ptr<const SharedKeasl> shared_;
+  /// The ground's view for this map, built once per map object (its tiles are a pass over the
+  /// map); holding the map keeps its address from being reused by the next one.
+  const TerrainView& terrainOf(const LatticeMapData& data) {
+    if (!terrain_ || terrain_map_ != data.checker().mapPtr()) {
+      terrain_map_ = data.checker().mapPtr();
+      terrain_ = std::make_unique<TerrainView>(*terrain_map_, shared_->robot, data.checker().terrainAware());
+    }
+    return *terrain_;
+  }
+
   NodeScratch nodes_;
   StartEdges starts_;
+  std::shared_ptr<const CostMap> terrain_map_;
+  std::unique_ptr<TerrainView> terrain_;
 };
 
 std::vector<ParameterDescription> keaslParameters() {

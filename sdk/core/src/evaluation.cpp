@@ -113,7 +113,9 @@ bool CollisionChecker::shapeInCollision(const Shape& shape, const Pose2& pose) c
                              });
 }
 
-std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& checker) {
+namespace {
+/// The caps of curvature, direction and terrain cost (speedCaps without the attitude).
+std::vector<double> motionCaps(const Trajectory& traj, const CollisionChecker& checker) {
   std::vector<double> caps;
   caps.reserve(traj.size());
   const auto& map = checker.map();
@@ -123,14 +125,23 @@ std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& ch
       caps.push_back(0.0);
       continue;
     }
-    double cap = p.direction == Direction::kReverse ? robot.reverseSpeedCap(p.kappa)
-                                                    : robot.curvatureSpeedCap(p.kappa);
+    const double cap = p.direction == Direction::kReverse ? robot.reverseSpeedCap(p.kappa)
+                                                          : robot.curvatureSpeedCap(p.kappa);
     const CellIndex c = map.worldToCell(p.x, p.y);
-    cap =
-        map.inBounds(c.i, c.j) ? std::min(cap, robot.terrainSpeed(map.at(c.i, c.j), checker.policy())) : 0.0;
-    if (checker.terrainAware())
-      cap = std::min(cap, attitudeSpeedCap(attitudeAt(map, p.pose(), robot), robot));
-    caps.push_back(cap);
+    caps.push_back(
+        map.inBounds(c.i, c.j) ? std::min(cap, robot.terrainSpeed(map.at(c.i, c.j), checker.policy())) : 0.0);
+  }
+  return caps;
+}
+}  // namespace
+
+std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& checker) {
+  std::vector<double> caps = motionCaps(traj, checker);
+  if (checker.terrainAware()) {
+    for (std::size_t k = 0; k < caps.size(); ++k) {
+      const Attitude attitude = attitudeAt(checker.map(), traj.points[k].pose(), checker.robot());
+      caps[k] = std::min(caps[k], attitudeSpeedCap(attitude, checker.robot()));
+    }
   }
   return caps;
 }
@@ -296,6 +307,7 @@ PathEvaluation evaluatePath(const Trajectory& path, double start_speed, const Co
     }
   }
   const CostMap& map = checker.map();
+  std::vector<double> caps = motionCaps(out.trajectory, checker);
   if (map.hasElevation()) {
     out.attitude_limited = checker.terrainAware();
     for (std::size_t k = 0; k < out.trajectory.size(); ++k) {
@@ -305,14 +317,17 @@ PathEvaluation evaluatePath(const Trajectory& path, double start_speed, const Co
       p.pitch = attitude.pitch;
       out.max_abs_roll = std::max(out.max_abs_roll, std::abs(p.roll));
       out.max_abs_pitch = std::max(out.max_abs_pitch, std::abs(p.pitch));
-      if (out.attitude_ok && attitudeUse(attitude, checker.robot()) > 1.0) {
+      const double use = attitudeUse(attitude, checker.robot());
+      if (out.attitude_ok && use > 1.0) {
         out.attitude_ok = false;
         out.first_attitude_violation = static_cast<int>(k);
       }
+      // The attitude, computed once, also caps the speed (speedCaps does the same on its own).
+      if (checker.terrainAware()) caps[k] = std::min(caps[k], speedCapForAttitudeUse(use, checker.robot()));
     }
   }
-  out.duration = timeTrajectory(out.trajectory, speedCaps(out.trajectory, checker), start_speed,
-                                checker.robot(), &out.cost, checker.terrainAware());
+  out.duration =
+      timeTrajectory(out.trajectory, caps, start_speed, checker.robot(), &out.cost, checker.terrainAware());
   return out;
 }
 

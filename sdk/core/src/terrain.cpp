@@ -17,7 +17,6 @@ namespace tseasl {
 
 namespace {
 
-constexpr double kGravity = 9.80665;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// Bilinear between cell centres of a grid (`z` row-major from the lowest row); within half a cell
@@ -91,22 +90,8 @@ double attitudeUse(const Attitude& attitude, const RobotModel& robot) {
                   std::abs(std::tan(attitude.pitch)) / robot.tanMaxPitch());
 }
 
-double speedCapForAttitudeUse(double use, const RobotModel& robot) {
-  if (use > 1.0) return 0.0;
-  if (use <= robot.terrain.speed_knee) return robot.max_speed;
-  const double f = (use - robot.terrain.speed_knee) / (1.0 - robot.terrain.speed_knee);
-  return robot.max_speed + f * (std::min(robot.terrain.min_speed, robot.max_speed) - robot.max_speed);
-}
-
 double attitudeSpeedCap(const Attitude& attitude, const RobotModel& robot) {
   return speedCapForAttitudeUse(attitudeUse(attitude, robot), robot);
-}
-
-SlopeLimits slopeLimits(double climb, const RobotModel& robot) {
-  const double along = kGravity * std::sin(climb);
-  const double grip = kGravity * robot.terrain.traction * std::cos(climb);
-  return {std::max(0.1 * robot.max_accel, std::min(robot.max_accel, grip - along)),
-          std::max(0.1 * robot.max_decel, std::min(robot.max_decel, grip + along))};
 }
 
 std::vector<float> slopeAngles(const CostMap& map, double baseline) {

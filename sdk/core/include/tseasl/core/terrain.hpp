@@ -60,8 +60,14 @@ struct AttitudeLimits {
   return std::max(std::abs(c) / (k * limits.sin_max_roll), std::abs(b) / limits.tan_max_pitch);
 }
 /// The speed (m/s) an attitude use allows: max_speed while it is at most terrain.speed_knee, then
-/// falling linearly to terrain.min_speed at 1 (the limits); 0 beyond.
-[[nodiscard]] double speedCapForAttitudeUse(double use, const RobotModel& robot);
+/// falling linearly to terrain.min_speed at 1 (the limits); 0 beyond. (Inline: KEASL's inner loop
+/// calls it per pose sample.)
+[[nodiscard]] inline double speedCapForAttitudeUse(double use, const RobotModel& robot) {
+  if (use > 1.0) return 0.0;
+  if (use <= robot.terrain.speed_knee) return robot.max_speed;
+  const double f = (use - robot.terrain.speed_knee) / (1.0 - robot.terrain.speed_knee);
+  return robot.max_speed + f * (std::min(robot.terrain.min_speed, robot.max_speed) - robot.max_speed);
+}
 /// speedCapForAttitudeUse(attitudeUse(attitude)).
 [[nodiscard]] double attitudeSpeedCap(const Attitude& attitude, const RobotModel& robot);
 
@@ -74,7 +80,19 @@ struct SlopeLimits {
   double accel;
   double decel;
 };
-[[nodiscard]] SlopeLimits slopeLimits(double climb, const RobotModel& robot);
+/// The same for a climb given by its grade, tan(climb) (negative downhill): what KEASL's inner
+/// loop has from the contact plane, without trigonometry.
+[[nodiscard]] inline SlopeLimits slopeLimitsOfGrade(double grade, const RobotModel& robot) {
+  constexpr double kGravity = 9.80665;
+  const double k = std::sqrt(1.0 + grade * grade);  // sin = grade / k, cos = 1 / k
+  const double along = kGravity * grade / k;
+  const double grip = kGravity * robot.terrain.traction / k;
+  return {std::max(0.1 * robot.max_accel, std::min(robot.max_accel, grip - along)),
+          std::max(0.1 * robot.max_decel, std::min(robot.max_decel, grip + along))};
+}
+[[nodiscard]] inline SlopeLimits slopeLimits(double climb, const RobotModel& robot) {
+  return slopeLimitsOfGrade(std::tan(climb), robot);
+}
 /// The angle the robot climbs along the way it drives at `attitude` (forward: -pitch).
 [[nodiscard]] inline double climbAngle(const Attitude& attitude, bool reverse) {
   return reverse ? attitude.pitch : -attitude.pitch;
