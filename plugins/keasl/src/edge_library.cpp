@@ -119,6 +119,49 @@ TerrainView::TerrainView(const CostMap& map, const RobotModel& robot, bool activ
       limits_(robot),
       robot_(robot) {
   if (!active_) return;
+  knee2_ = robot_.terrain.speed_knee * robot_.terrain.speed_knee;
+  inv_sin_max_roll2_ = 1.0 / (limits_.sin_max_roll * limits_.sin_max_roll);
+  inv_tan_max_pitch2_ = 1.0 / (limits_.tan_max_pitch * limits_.tan_max_pitch);
+  // Within the feasible range (|grade| < 1 / traction) the acceleration only falls as the climb
+  // steepens, and the braking as the descent does: each threshold by bisection.
+  const auto threshold = [&](const auto& unchanged) {
+    if (!unchanged(0.0)) return -1.0;  // changed even on the flat: always the formula
+    double lo = 0.0;
+    double hi = 1.0;
+    if (unchanged(hi)) return hi;  // beyond any feasible pitch
+    for (int k = 0; k < 60; ++k) {
+      const double mid = 0.5 * (lo + hi);
+      (unchanged(mid) ? lo : hi) = mid;
+    }
+    return lo - 1e-9;
+  };
+  accel_free_grade_ =
+      threshold([&](double g) { return slopeLimitsOfGrade(g, robot_).accel >= robot_.max_accel; });
+  decel_free_grade_ =
+      threshold([&](double g) { return slopeLimitsOfGrade(-g, robot_).decel >= robot_.max_decel; });
+  // The patches, elevations from the mean of the known ones.
+  double sum = 0.0;
+  std::size_t known = 0;
+  for (std::size_t c = 0; c < static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_); ++c) {
+    if (std::isfinite(z_[c])) {
+      sum += static_cast<double>(z_[c]);
+      ++known;
+    }
+  }
+  z_ref_ = known > 0 ? sum / static_cast<double>(known) : 0.0;
+  constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
+  patches_.assign(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_),
+                  Float4{kNaNf, 0.0F, 0.0F, 0.0F});
+  for (int j = 0; j + 1 < height_; ++j) {
+    for (int i = 0; i + 1 < width_; ++i) {
+      const float* p = z_ + static_cast<std::ptrdiff_t>(j) * width_ + i;
+      const double z00 = p[0], z10 = p[1], z01 = p[width_], z11 = p[width_ + 1];
+      if (!(std::isfinite(z00) && std::isfinite(z10) && std::isfinite(z01) && std::isfinite(z11))) continue;
+      patches_[static_cast<std::size_t>(j) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(i)] =
+          Float4{static_cast<float>(z00 - z_ref_), static_cast<float>(z10 - z00),
+                 static_cast<float>(z01 - z00), static_cast<float>((z11 - z10) - (z01 - z00))};
+    }
+  }
   // The steepest grade g0 at which nothing changes: every contact plane's slopes b and c are at
   // most the ground's steepest gradient G under the contacts, so with G <= g0 the use is at most
   // speed_knee and gravity leaves the acceleration and braking limits as they are.
@@ -172,43 +215,71 @@ TerrainView::Limits TerrainView::at(const ContactStencil& st, int i, int j, bool
   const Limits unknown{true, static_cast<float>(robot_.max_speed), static_cast<float>(robot_.max_accel),
                        static_cast<float>(robot_.max_decel)};
   if (!active_) return unknown;
-  std::array<double, 4> z{};
-  for (std::size_t w = 0; w < 4; ++w) {
-    const int ci = i + st.di[w];
-    const int cj = j + st.dj[w];
-    double z00, z10, z01, z11;
-    if (inside) {
-      const float* p = z_ + static_cast<std::ptrdiff_t>(cj) * width_ + ci;
-      z00 = p[0];
-      z10 = p[1];
-      z01 = p[width_];
-      z11 = p[width_ + 1];
-    } else {
-      const auto cell = [&](int a, int b) {
-        return a >= 0 && b >= 0 && a < width_ && b < height_
-                   ? static_cast<double>(z_[static_cast<std::ptrdiff_t>(b) * width_ + a])
+  // The least-squares plane through the contacts (terrain.hpp): b along the body's x, c along y,
+  // from the front-left, front-right, rear-left and rear-right elevations.
+  double b;
+  double c;
+  if (inside) {
+    // Each contact's elevation is its patch weighed by (1, fu, fv, fu fv), summed: the sums and
+    // differences the plane needs are taken across the four contacts first, so each of b and c
+    // costs one horizontal sum.
+    // (The weights are made here rather than stored: the stencils stay 32 bytes a pose, and the
+    // search reads many.)
+    const auto patch = [&](std::size_t w) {
+      return patches_[static_cast<std::size_t>(j + st.dj[w]) * static_cast<std::size_t>(width_) +
+                      static_cast<std::size_t>(i + st.di[w])] *
+             Float4{1.0F, st.fu[w], st.fv[w], st.fu[w] * st.fv[w]};
+    };
+    const Float4 fl = patch(0);
+    const Float4 fr = patch(1);
+    const Float4 rl = patch(2);
+    const Float4 rr = patch(3);
+    const Float4 along = (fl + fr) - (rl + rr);
+    const Float4 across = (fl - fr) + (rl - rr);
+    b = (static_cast<double>(along[0]) + static_cast<double>(along[1]) + static_cast<double>(along[2]) +
+         static_cast<double>(along[3])) *
+        inv_wheelbase2_;
+    c = (static_cast<double>(across[0]) + static_cast<double>(across[1]) + static_cast<double>(across[2]) +
+         static_cast<double>(across[3])) *
+        inv_track2_;
+  } else {
+    std::array<double, 4> z{};
+    for (std::size_t w = 0; w < 4; ++w) {
+      const int ci = i + st.di[w];
+      const int cj = j + st.dj[w];
+      const auto cell = [&](int a, int bb) {
+        return a >= 0 && bb >= 0 && a < width_ && bb < height_
+                   ? static_cast<double>(z_[static_cast<std::ptrdiff_t>(bb) * width_ + a])
                    : std::numeric_limits<double>::quiet_NaN();
       };
-      z00 = cell(ci, cj);
-      z10 = cell(ci + 1, cj);
-      z01 = cell(ci, cj + 1);
-      z11 = cell(ci + 1, cj + 1);
+      const double fu = st.fu[w];
+      const double fv = st.fv[w];
+      z[w] = (1.0 - fv) * ((1.0 - fu) * cell(ci, cj) + fu * cell(ci + 1, cj)) +
+             fv * ((1.0 - fu) * cell(ci, cj + 1) + fu * cell(ci + 1, cj + 1));
     }
-    const double fu = st.fu[w];
-    const double fv = st.fv[w];
-    z[w] = (1.0 - fv) * ((1.0 - fu) * z00 + fu * z10) + fv * ((1.0 - fu) * z01 + fu * z11);
+    b = ((z[0] + z[1]) - (z[2] + z[3])) * inv_wheelbase2_;
+    c = ((z[0] + z[2]) - (z[1] + z[3])) * inv_track2_;
   }
-  if (!(std::isfinite(z[0]) && std::isfinite(z[1]) && std::isfinite(z[2]) && std::isfinite(z[3])))
-    return unknown;
-  // The least-squares plane through the contacts (terrain.hpp): b along the body's x, c along y.
-  const double b = ((z[0] + z[1]) - (z[2] + z[3])) * inv_wheelbase2_;
-  const double c = ((z[0] + z[2]) - (z[1] + z[3])) * inv_track2_;
-  const double use = attitudeUseOfPlane(b, c, limits_);
-  if (use > kUseMargin) return {false, 0.0F, 0.0F, 0.0F};
+  // An unknown elevation under a contact makes both NaN.
+  if (!(std::isfinite(b) && std::isfinite(c))) return unknown;
+  // attitudeUseOfPlane, compared squared first: below the knee the cap is max_speed whatever the
+  // use, so most poses need no square root.
+  const double b2 = b * b;
+  const double c2 = c * c;
+  Limits out = unknown;
+  if (c2 * inv_sin_max_roll2_ > knee2_ * (1.0 + b2 + c2) || b2 * inv_tan_max_pitch2_ > knee2_) {
+    const double use = attitudeUseOfPlane(b, c, limits_);
+    if (use > kUseMargin) return {false, 0.0F, 0.0F, 0.0F};
+    out.cap = static_cast<float>(speedCapForAttitudeUse(use, robot_));
+  }
   // Gravity along the way of travel: the ground rises ahead (b > 0) when driving forwards.
-  const SlopeLimits slope = slopeLimitsOfGrade(reverse ? -b : b, robot_);
-  return {true, static_cast<float>(speedCapForAttitudeUse(use, robot_)), static_cast<float>(slope.accel),
-          static_cast<float>(slope.decel)};
+  const double grade = reverse ? -b : b;
+  if (grade > accel_free_grade_ || grade < -decel_free_grade_) {
+    const SlopeLimits slope = slopeLimitsOfGrade(grade, robot_);
+    out.accel = static_cast<float>(slope.accel);
+    out.decel = static_cast<float>(slope.decel);
+  }
+  return out;
 }
 
 bool TerrainView::allFeasible(const MotionContacts& c, int i, int j) const {

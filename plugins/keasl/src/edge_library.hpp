@@ -39,6 +39,10 @@ class AdaptationSet {
 /// left of it, relative to the motion's start cell, and the contact's fractional position from
 /// that centre towards the next ones. Precomputed per pose in the library, so the search reads
 /// 16 elevations and does no trigonometry.
+/// Four floats in one SIMD register (GCC and Clang vector extensions, any target): the search's
+/// attitude reads a contact's bilinear patch with one load and weighs it with one multiply.
+using Float4 = float __attribute__((vector_size(16)));
+
 struct ContactStencil {
   std::array<std::int16_t, 4> di;
   std::array<std::int16_t, 4> dj;
@@ -94,6 +98,20 @@ class TerrainView {
  private:
   bool active_;
   const float* z_ = nullptr;
+  /// Per cell, the bilinear patch up to its right and upper neighbours' centres, elevations taken
+  /// from z_ref_: z00, z10 - z00, z01 - z00, z11 - z10 - z01 + z00 (NaN in the first where one of
+  /// the four is unknown or off the map). In float: relative to z_ref_ the rounding (below 1e-5 m
+  /// for ground within a few hundred metres of it) stays far inside kUseMargin.
+  std::vector<Float4> patches_;
+  double z_ref_ = 0.0;
+  /// Travel grades up to which the slope leaves the acceleration as on the flat, and down to whose
+  /// negative the braking (a hair inside the true thresholds: skipping the formula within them
+  /// changes nothing).
+  double accel_free_grade_ = 0.0;
+  double decel_free_grade_ = 0.0;
+  double knee2_ = 0.0;  ///< speed_knee squared: uses compared squared, most without a square root
+  double inv_sin_max_roll2_ = 0.0;
+  double inv_tan_max_pitch2_ = 0.0;
   int width_ = 0;
   int height_ = 0;
   double inv_wheelbase2_ = 0.0;  ///< 1 / (2 wheelbase)
