@@ -107,20 +107,29 @@ struct Outcome {
   double max_pitch_deg = 0.0;
 };
 
+/// Each plan is timed this many times, each on a fresh copy of the map (planOnce: every one builds the map's
+/// data, as the first plan on a new map does), the median kept: the machine is shared and noisy.
+constexpr int kTimings = 3;
+
 Outcome run(Planner& p, const World& w) {
   const RobotModel robot = RobotModel::warthog();
   Outcome o;
   plugin::PlanResult r;
-  try {
-    r = planOnce(p, w.map, w.query);
-  } catch (const std::exception&) {
-    // The sloped lattice refuses a start or goal on a slope it counts lethal: no plan.
-    return o;
+  std::vector<double> planning_ms, first_ms;
+  for (int t = 0; t < kTimings; ++t) {
+    try {
+      r = planOnce(p, w.map, w.query);
+    } catch (const std::exception&) {
+      // The sloped lattice refuses a start or goal on a slope it counts lethal: no plan.
+      return o;
+    }
+    planning_ms.push_back(r.planning_ms);
+    first_ms.push_back(r.first_solution_ms);
   }
   o.searched = true;
   o.found = r.found;
-  o.planning_ms = r.planning_ms;
-  o.first_ms = r.first_solution_ms;
+  o.planning_ms = median(planning_ms);
+  o.first_ms = median(first_ms);
   if (!r.found) return o;
   const CollisionChecker truth(w.map, robot, UnknownCellPolicy{}, true);
   o.within_limits =
@@ -145,7 +154,7 @@ void BM_TerrainQueries(benchmark::State& state) {
     int keasl_found = 0, keasl_beyond = 0, lattice_found = 0, lattice_beyond = 0, flat_found = 0,
         flat_beyond = 0, compared = 0, faster_ground = 0, faster_planned = 0, planned_pairs = 0;
     std::vector<double> ratio_ground, ratio_planned, keasl_ms, lattice_ms, keasl2d_ms, keasl_first_ms,
-        lattice_first_ms;
+        lattice_first_ms, paired_keasl_ms, paired_lattice_ms, paired_ratio;
     std::fprintf(
         stderr,
         "| world | KEASL s | lattice s (planned) | lattice s (driven) | KEASL ms | lattice ms | KEASL "
@@ -166,6 +175,11 @@ void BM_TerrainQueries(benchmark::State& state) {
       if (k.found) keasl_first_ms.push_back(k.first_ms);
       if (l.searched) lattice_ms.push_back(l.planning_ms);
       if (l.found) lattice_first_ms.push_back(l.first_ms);
+      if (k.searched && l.searched) {
+        paired_keasl_ms.push_back(k.planning_ms);
+        paired_lattice_ms.push_back(l.planning_ms);
+        paired_ratio.push_back(k.planning_ms / std::max(1e-9, l.planning_ms));
+      }
       if (k.found && l.found) {
         ++planned_pairs;
         ratio_planned.push_back(k.planned_s / l.planned_s);
@@ -209,6 +223,14 @@ void BM_TerrainQueries(benchmark::State& state) {
     state.counters["keasl_median_planning_ms"] = median(keasl_ms);
     state.counters["lattice_median_planning_ms"] = median(lattice_ms);
     state.counters["planning_time_ratio"] = median(keasl_ms) / std::max(1e-9, median(lattice_ms));
+    // The same on the queries both searched (the lattice refuses those whose start or goal its
+    // slope cost calls lethal, often the hardest ones), and the median of the per-query ratios.
+    state.counters["paired_queries"] = static_cast<double>(paired_ratio.size());
+    state.counters["paired_keasl_median_planning_ms"] = median(paired_keasl_ms);
+    state.counters["paired_lattice_median_planning_ms"] = median(paired_lattice_ms);
+    state.counters["paired_planning_time_ratio"] =
+        median(paired_keasl_ms) / std::max(1e-9, median(paired_lattice_ms));
+    state.counters["median_per_query_planning_time_ratio"] = median(paired_ratio);
     state.counters["keasl_median_first_ms"] = median(keasl_first_ms);
     state.counters["lattice_median_first_ms"] = median(lattice_first_ms);
     // KEASL's own cost of knowing the ground: the same queries planned in 2D.
