@@ -127,6 +127,37 @@ TEST_F(TerrainPlanning, TheSlopeCostSteersThe2DLatticeRoundAHillItWouldDriveOver
   EXPECT_TRUE(onGround(keasl, map).attitude_ok);
 }
 
+TEST_F(TerrainPlanning, KeaslPlansARobotStandingBeyondItsPlanningMarginOffTheSlope) {
+  // A 19-degree band: along it the roll is 19 degrees, within the robot's limit (20) but beyond the
+  // 17.9 KEASL plans with (attitude_margin 0.9), as where a robot slipped or was driven. The plan
+  // leaves it (the leading poses may, going no deeper), then keeps to the margin; before, its own
+  // evaluation refused the path with an INTERNAL error.
+  const auto map = std::make_shared<const CostMap>(slopeBand(19.0));
+  auto ctx = context("keasl");
+  for (const Pose2& start : {Pose2{10.0, 20.0, 0.0}, Pose2{10.0, 20.0, std::numbers::pi}}) {
+    const Pose2 goal{50.0, 32.0, 0.0};
+    PlanResult r;
+    const auto st = ctx->plan({map, {start, 0.0}, goal, false, {}}, {}, r);
+    ASSERT_TRUE(st.ok()) << st.toString();
+    ASSERT_TRUE(r.found);
+    RobotModel planning = robot_;
+    planning.terrain.max_roll = std::asin(0.9 * std::sin(robot_.terrain.max_roll));
+    planning.terrain.max_pitch = std::atan(0.9 * std::tan(robot_.terrain.max_pitch));
+    const CollisionChecker margin(map, planning, UnknownCellPolicy{}, true);
+    const double start_use = margin.attitudeUseAt(r.trajectory.points.front().pose());
+    ASSERT_GT(start_use, 1.01) << "the robot stands beyond the planning limits";
+    bool left = false;
+    for (const auto& p : r.trajectory.points) {
+      const double use = margin.attitudeUseAt(p.pose());
+      left = left || use <= 1.0;
+      EXPECT_LE(use, left ? 1.0 : start_use + AttitudeExit::kDeeper) << p.x << ", " << p.y;
+    }
+    EXPECT_TRUE(left);
+    // Within the robot's own limits all the way.
+    EXPECT_TRUE(onGround(r, map).attitude_ok);
+  }
+}
+
 TEST_F(TerrainPlanning, KeaslSlowsOnASlopeAndTimesItsEdgesUnderTheAttitudesSpeedLimit) {
   // A uniform 18-degree slope rising towards +x: climbed straight, the attitude uses 0.7 of the
   // pitch limit, so the speed limit there is below max_speed; on the same map without elevation

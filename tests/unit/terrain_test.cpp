@@ -272,6 +272,60 @@ TEST(Terrain, TheEvaluationReportsTheAttitudeAndATerrainAwareCheckerHoldsThePath
   EXPECT_GT(down.duration, down_full.duration + 0.5) << "the stop at the end starts further back";
 }
 
+TEST(Terrain, APathFromBeyondTheAttitudeLimitsMayLeaveThemButNotGoDeeperOrComeBack) {
+  const RobotModel robot = RobotModel::warthog();
+  // The slope across x grows with y, 4 degrees per metre from y = 10 m: driving along x, the roll
+  // reaches the 20-degree limit near y = 15 m, 22 degrees at 15.5 m.
+  CostMap m = test::emptyMap(200, 200, 0.2);
+  std::vector<float> z(m.cells().size());
+  // The elevation is the integral of the slope along y (the slope grows linearly with y).
+  for (int j = 0; j < m.height(); ++j) {
+    const double y = m.cellCenter(0, j).y();
+    const double t = std::max(0.0, y - 10.0);
+    // d z / d y = tan(k t) ~ k t + (k t)^3 / 3 with k = 4 deg / m: integrated.
+    const double k = 4.0 * kDeg;
+    const double rise = k * t * t / 2.0 + k * k * k * t * t * t * t / 12.0;
+    for (int i = 0; i < m.width(); ++i) z[m.index(i, j)] = static_cast<float>(10.0 + rise);
+  }
+  m.setElevation(std::move(z));
+  const auto map = std::make_shared<const CostMap>(std::move(m));
+  const CollisionChecker checker(map, robot, UnknownCellPolicy{}, true);
+  // Driving along x, sliding the path downhill (towards lower y) as it goes: it starts beyond the
+  // roll limit and gets back within it.
+  std::vector<Pose2> out_of_it;
+  for (int k = 0; k <= 60; ++k) out_of_it.push_back({20.0 + 0.1 * k, 15.5 - 0.05 * k, 0.0});
+  ASSERT_GT(checker.attitudeUseAt(out_of_it.front()), 1.02);
+  const PathEvaluation leaves = evaluatePath(Trajectory::fromPoses(out_of_it), 0.0, checker);
+  EXPECT_TRUE(leaves.attitude_ok);
+  EXPECT_TRUE(leaves.feasible());
+  EXPECT_TRUE(std::isfinite(leaves.duration)) << "the leading points drive at the limits' speed";
+  // Deeper first: blocked where it goes beyond the start's use.
+  std::vector<Pose2> deeper;
+  for (int k = 0; k <= 60; ++k) deeper.push_back({20.0 + 0.1 * k, 15.5 + 0.05 * k, 0.0});
+  const PathEvaluation worse = evaluatePath(Trajectory::fromPoses(deeper), 0.0, checker);
+  EXPECT_FALSE(worse.attitude_ok);
+  EXPECT_GT(worse.first_attitude_violation, 0);
+  // Out and back in: the limits hold once it was within them.
+  std::vector<Pose2> back;
+  for (int k = 0; k <= 60; ++k) back.push_back({20.0 + 0.1 * k, 15.5 - 0.05 * k, 0.0});
+  for (int k = 1; k <= 60; ++k) back.push_back({26.0 + 0.1 * k, 12.5 + 0.05 * k, 0.0});
+  const PathEvaluation returns = evaluatePath(Trajectory::fromPoses(back), 0.0, checker);
+  EXPECT_FALSE(returns.attitude_ok);
+  EXPECT_GT(returns.first_attitude_violation, 60);
+  // Never back within them: not a way out.
+  std::vector<Pose2> along;
+  for (int k = 0; k <= 60; ++k) along.push_back({20.0 + 0.1 * k, 15.5, 0.0});
+  const PathEvaluation level = evaluatePath(Trajectory::fromPoses(along), 0.0, checker);
+  EXPECT_FALSE(level.attitude_ok);
+  EXPECT_EQ(level.first_attitude_violation, 0);
+  // From within the limits nothing changes: a point beyond them is a violation.
+  std::vector<Pose2> into;
+  for (int k = 0; k <= 60; ++k) into.push_back({20.0 + 0.1 * k, 12.5 + 0.05 * k, 0.0});
+  const PathEvaluation enters = evaluatePath(Trajectory::fromPoses(into), 0.0, checker);
+  EXPECT_FALSE(enters.attitude_ok);
+  EXPECT_GT(enters.first_attitude_violation, 0);
+}
+
 TEST(Terrain, GeneratedGroundIsSeededWithMostSlopesDrivable) {
   GridInfo grid;
   grid.resolution = 0.2;

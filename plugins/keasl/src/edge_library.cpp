@@ -211,7 +211,8 @@ bool TerrainView::gentle(const MotionContacts& c, int i, int j) const {
   return true;
 }
 
-TerrainView::Limits TerrainView::at(const ContactStencil& st, int i, int j, bool inside, bool reverse) const {
+TerrainView::Limits TerrainView::at(const ContactStencil& st, int i, int j, bool inside, bool reverse,
+                                    double limit) const {
   const Limits unknown{true, static_cast<float>(robot_.max_speed), static_cast<float>(robot_.max_accel),
                        static_cast<float>(robot_.max_decel)};
   if (!active_) return unknown;
@@ -269,8 +270,9 @@ TerrainView::Limits TerrainView::at(const ContactStencil& st, int i, int j, bool
   Limits out = unknown;
   if (c2 * inv_sin_max_roll2_ > knee2_ * (1.0 + b2 + c2) || b2 * inv_tan_max_pitch2_ > knee2_) {
     const double use = attitudeUseOfPlane(b, c, limits_);
-    if (use > kUseMargin) return {false, 0.0F, 0.0F, 0.0F};
-    out.cap = static_cast<float>(speedCapForAttitudeUse(use, robot_));
+    if (use > limit) return {false, 0.0F, 0.0F, 0.0F};
+    out.cap = static_cast<float>(speedCapForAttitudeUse(std::min(use, 1.0), robot_));
+    out.beyond = use > 1.0 + kLeaveSlack;
   }
   // Gravity along the way of travel: the ground rises ahead (b > 0) when driving forwards.
   const double grade = reverse ? -b : b;
@@ -426,11 +428,15 @@ Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t wid
   const bool inside = on_ground && ground->view->inside(*ground->contacts, ground->i, ground->j);
   const bool reverse = m.direction == Direction::kReverse;
   if (on_ground) scratch.decel.resize(steps);
+  // An edge from beyond the limits holds its leading poses to the exit's allowance.
+  bool leaving = on_ground && ground->leaving_allowance > 0.0;
   // The ground at sample s (its pose is s + 1): lowers the cap and the step's acceleration and
   // braking; false when the pose is beyond the attitude limits.
   const auto groundAt = [&](std::size_t s, float& cap, float& step_accel, float& step_decel) {
-    const TerrainView::Limits g =
-        ground->view->at(ground->contacts->poses[s], ground->i, ground->j, inside, reverse);
+    const TerrainView::Limits g = ground->view->at(
+        ground->contacts->poses[s], ground->i, ground->j, inside, reverse,
+        leaving ? ground->leaving_allowance - TerrainView::kLeaveSlack : TerrainView::kUseMargin);
+    leaving = leaving && g.beyond;
     cap = std::min(cap, g.cap);
     step_accel = std::min(step_accel, g.accel);
     step_decel = std::min(step_decel, g.decel);
@@ -473,8 +479,9 @@ Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t wid
     t = 0.0F;
     for (std::size_t k = 0; k < steps; ++k) t += 2.0F * ds[k] / (v[k] + v[k + 1]);
   }
-  // A zero cap (lethal terrain) makes a sum of speeds zero and t infinite.
-  if (!std::isfinite(t)) return {std::numeric_limits<double>::infinity(), 0.0F};
+  // A zero cap (lethal terrain) makes a sum of speeds zero and t infinite; an edge from beyond the
+  // limits that does not get back within them leads nowhere.
+  if (!std::isfinite(t) || leaving) return {std::numeric_limits<double>::infinity(), 0.0F};
   return {static_cast<double>(t), v[steps]};
 }
 

@@ -70,14 +70,16 @@ class TerrainView {
 
   /// What the ground allows at one pose.
   struct Limits {
-    bool feasible;  ///< within the attitude limits (with kUseMargin)
-    float cap;      ///< speed cap (m/s) from the attitude
+    bool feasible;  ///< the use is at most the limit asked for (kUseMargin: within the limits)
+    float cap;      ///< speed cap (m/s) from the attitude (a pose beyond the limits: theirs)
     float accel;    ///< acceleration and braking the slope leaves, the way the robot drives
     float decel;
+    bool beyond = false;  ///< the use is above 1 + kLeaveSlack: a path leaving them is still leaving
   };
   /// The limits at the pose of `stencil` for a motion from cell (i, j), driven backwards when
-  /// `reverse`. Unknown elevation under a contact: no limit.
-  [[nodiscard]] Limits at(const ContactStencil& stencil, int i, int j, bool inside, bool reverse) const;
+  /// `reverse`; a use above `limit` is infeasible. Unknown elevation under a contact: no limit.
+  [[nodiscard]] Limits at(const ContactStencil& stencil, int i, int j, bool inside, bool reverse,
+                          double limit = kUseMargin) const;
   /// True when every cell the contacts of a motion from (i, j) read is on the map (the fast path).
   [[nodiscard]] bool inside(const MotionContacts& c, int i, int j) const {
     return i + c.min_di >= 0 && j + c.min_dj >= 0 && i + c.max_di < width_ && j + c.max_dj < height_;
@@ -94,6 +96,10 @@ class TerrainView {
   /// The search refuses poses using more than this of the limits, so that the evaluation of the
   /// path it finds (in double precision, pose by pose) never finds one beyond them.
   static constexpr double kUseMargin = 1.0 - 1e-3;
+  /// The same margin for an edge from beyond the limits (AttitudeExit): it is still leaving while
+  /// its poses are beyond 1 + kLeaveSlack and held to the exit's allowance less kLeaveSlack, so
+  /// that the evaluation, which leaves at 1 and allows the allowance, agrees.
+  static constexpr double kLeaveSlack = 1e-3;
 
  private:
   bool active_;
@@ -210,6 +216,10 @@ struct EdgeGround {
   const MotionContacts* contacts;
   int i;
   int j;
+  /// For an online edge from a pose beyond the attitude limits: the AttitudeExit allowance of
+  /// that pose (0: the edge starts within them). Its leading poses are held to it; the edge must
+  /// end within the limits.
+  double leaving_allowance = 0.0;
 };
 /// Duration of a motion from speed v_in (>= 0, along the way it drives): a forward pass under
 /// max_accel and the speed caps (max speed, reverse.max_speed backwards, lateral acceleration,

@@ -312,12 +312,15 @@ class StartEdges {
     edge.target = turned(k);
     edge.direction = Direction::kTurnInPlace;
     MarginExit margin(c_.data->checker());
+    AttitudeExit attitude(attitudeUse(at));
     for (int i = 0; i <= count; ++i) {
       const Pose2 p{at.x, at.y, normalizeAngle(at.yaw + total * i / count)};
       if (i == 0 ? margin.blocked(p) : margin.blockedTurning(p)) return;
-      if (i > 0 && c_.data->checker().attitudeBlocked(p)) return;
+      if (i > 0 && attitude.blocked(attitudeUse(p))) return;
       edge.poses.push_back({p, 0.0, 0.0});
     }
+    // What follows a turn is held to the limits: it must end within them.
+    if (attitude.leaving()) return;
     edge.cost = c_.robot->turnInPlaceDuration(total);
     edge.ends_in_margin = c_.data->checker().inCollision(edge.poses.back().pose);
     edges_.push_back(std::move(edge));
@@ -335,17 +338,24 @@ class StartEdges {
     edge.target = stopped();
     edge.direction = v > 0.0 ? Direction::kForward : Direction::kReverse;
     MarginExit margin(c_.data->checker());
+    AttitudeExit attitude(attitudeUse(p));
     for (int i = 0; i <= count; ++i) {
       const double d = sense * length * i / count;
       const Pose2 q{p.x + d * std::cos(p.yaw), p.y + d * std::sin(p.yaw), p.yaw};
-      if (margin.blocked(q) || (i > 0 && c_.data->checker().attitudeBlocked(q))) return;
+      if (margin.blocked(q) || (i > 0 && attitude.blocked(attitudeUse(q)))) return;
       edge.poses.push_back({q, 0.0, length * i / count});
     }
+    if (attitude.leaving()) return;
     edge.poses.back().pose = c_.stop_pose;
     edge.cost = std::abs(v) / c_.robot->max_decel * (v < 0.0 ? c_.robot->reverse.cost_factor : 1.0);
     edge.v_end = 0.0F;
     edge.ends_in_margin = c_.data->checker().inCollision(c_.stop_pose);
     edges_.push_back(std::move(edge));
+  }
+
+  /// The use of the attitude limits at a pose (0 off a terrain-aware search or without elevation).
+  [[nodiscard]] double attitudeUse(const Pose2& pose) const {
+    return c_.data->checker().terrainAware() ? c_.data->checker().attitudeUseAt(pose) : 0.0;
   }
 
   /// A lower bound of the time to drive `distance` metres from `v_in` under max_accel and at most
@@ -391,7 +401,11 @@ class StartEdges {
     }
     const std::uint8_t* cells =
         map.cells().data() + static_cast<std::ptrdiff_t>(map.index(source.i, source.j));
-    const EdgeGround ground{c_.terrain, &contacts, source.i, source.j};
+    // From beyond the attitude limits (the robot slipped there, or stands inside the planning
+    // margin's band): the leading poses may leave (AttitudeExit, as the evaluation allows).
+    const AttitudeExit attitude(c_.terrain->active() ? attitudeUse(poses.front().pose) : 0.0);
+    const EdgeGround ground{c_.terrain, &contacts, source.i, source.j,
+                            attitude.leaving() ? attitude.allowance() : 0.0};
     const Timing timing =
         timeMotion(m, cells, map.width(), *c_.data, entry.v_in, static_cast<float>(robot.max_accel),
                    static_cast<float>(robot.max_decel), scratch_, c_.terrain->active() ? &ground : nullptr);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 namespace tseasl {
 
@@ -137,10 +138,12 @@ std::vector<double> motionCaps(const Trajectory& traj, const CollisionChecker& c
 
 std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& checker) {
   std::vector<double> caps = motionCaps(traj, checker);
-  if (checker.terrainAware()) {
+  if (checker.terrainAware() && checker.map().hasElevation() && !caps.empty()) {
+    AttitudeExit exit(checker.attitudeUseAt(traj.points.front().pose()));
     for (std::size_t k = 0; k < caps.size(); ++k) {
-      const Attitude attitude = attitudeAt(checker.map(), traj.points[k].pose(), checker.robot());
-      caps[k] = std::min(caps[k], attitudeSpeedCap(attitude, checker.robot()));
+      const double use = checker.attitudeUseAt(traj.points[k].pose());
+      (void)exit.blocked(use);  // advances the exit; only the cap matters here
+      caps[k] = std::min(caps[k], speedCapForAttitudeUse(exit.capUse(use), checker.robot()));
     }
   }
   return caps;
@@ -310,6 +313,7 @@ PathEvaluation evaluatePath(const Trajectory& path, double start_speed, const Co
   std::vector<double> caps = motionCaps(out.trajectory, checker);
   if (map.hasElevation()) {
     out.attitude_limited = checker.terrainAware();
+    std::optional<AttitudeExit> exit;
     for (std::size_t k = 0; k < out.trajectory.size(); ++k) {
       TrajectoryPoint& p = out.trajectory.points[k];
       const Attitude attitude = attitudeAt(map, p.pose(), checker.robot());
@@ -318,12 +322,19 @@ PathEvaluation evaluatePath(const Trajectory& path, double start_speed, const Co
       out.max_abs_roll = std::max(out.max_abs_roll, std::abs(p.roll));
       out.max_abs_pitch = std::max(out.max_abs_pitch, std::abs(p.pitch));
       const double use = attitudeUse(attitude, checker.robot());
-      if (out.attitude_ok && use > 1.0) {
+      if (!exit) exit.emplace(use);
+      if (exit->blocked(use) && out.attitude_ok) {
         out.attitude_ok = false;
         out.first_attitude_violation = static_cast<int>(k);
       }
-      // The attitude, computed once, also caps the speed (speedCaps does the same on its own).
-      if (checker.terrainAware()) caps[k] = std::min(caps[k], speedCapForAttitudeUse(use, checker.robot()));
+      // The attitude, computed once, also caps the speed.
+      if (checker.terrainAware())
+        caps[k] = std::min(caps[k], speedCapForAttitudeUse(exit->capUse(use), checker.robot()));
+    }
+    // A path that never gets back within the limits does not leave them.
+    if (exit && exit->leaving() && out.attitude_ok) {
+      out.attitude_ok = false;
+      out.first_attitude_violation = 0;
     }
   }
   out.duration =

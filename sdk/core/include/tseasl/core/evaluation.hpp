@@ -8,6 +8,7 @@
 #include "tseasl/core/robot_model.hpp"
 #include "tseasl/core/trajectory.hpp"
 
+#include <algorithm>
 #include <memory>
 #include <vector>
 
@@ -127,6 +128,33 @@ class MarginExit {
 double applyVelocityProfile(Trajectory& traj, const std::vector<double>& caps, double v_start, double v_end,
                             double accel, double decel);
 
+/// The same for the attitude: a robot that stands beyond its attitude limits (it slipped, or a
+/// planner keeps a margin inside the robot's own limits, attitude_margin) may leave. The leading
+/// points still beyond the limits are held only to go no deeper than where the robot stands
+/// (allowance(): the first point's use, plus kDeeper); once a point is within the limits, every
+/// later one must be, and a path must get back within them. Uses as attitudeUse gives them (1 = at
+/// the limits).
+class AttitudeExit {
+ public:
+  /// Room to go deeper while leaving (some ways out first tilt a little more).
+  static constexpr double kDeeper = 5e-3;
+  explicit AttitudeExit(double start_use)
+      : leaving_(start_use > 1.0), allowance_(std::max(start_use, 1.0) + kDeeper) {}
+  [[nodiscard]] bool blocked(double use) {
+    if (leaving_ && use <= 1.0) leaving_ = false;
+    return use > (leaving_ ? allowance_ : 1.0);
+  }
+  [[nodiscard]] bool leaving() const { return leaving_; }
+  [[nodiscard]] double allowance() const { return allowance_; }
+  /// The use a point's speed cap is taken at: a point still leaving drives at the cap of the
+  /// limits (speedCapForAttitudeUse is 0 beyond them).
+  [[nodiscard]] double capUse(double use) const { return leaving_ ? std::min(use, 1.0) : use; }
+
+ private:
+  bool leaving_;
+  double allowance_;
+};
+
 struct PathEvaluation {
   Trajectory trajectory;  ///< the input geometry with speeds, yaw rates and times
   double duration = 0.0;  ///< seconds; +inf if impassable
@@ -135,8 +163,9 @@ struct PathEvaluation {
   double cost = 0.0;
   bool collision_free = true;
   int first_collision = -1;  ///< index of the first colliding sample, -1 if none
-  /// On a map with elevation: whether every point is within the robot's attitude limits, the
-  /// first that is not (-1 if none), and the largest |roll| and |pitch| (rad) along the way.
+  /// On a map with elevation: whether every point is within the robot's attitude limits (the
+  /// leading ones of a path from beyond them as AttitudeExit allows), the first that is not (-1
+  /// if none), and the largest |roll| and |pitch| (rad) along the way.
   bool attitude_ok = true;
   int first_attitude_violation = -1;
   double max_abs_roll = 0.0;
@@ -149,7 +178,8 @@ struct PathEvaluation {
 
 /// Speed cap per point: curvature (max speed, lateral acceleration, reverse.max_speed for points
 /// reached in reverse), terrain under the point and, for a terrain-aware checker, the attitude
-/// there (attitudeSpeedCap); 0 in a turn in place.
+/// there (attitudeSpeedCap; the leading points of a path from beyond the limits at the cap of the
+/// limits, AttitudeExit); 0 in a turn in place.
 [[nodiscard]] std::vector<double> speedCaps(const Trajectory& traj, const CollisionChecker& checker);
 
 /// Times a trajectory with its speed caps: each motion segment from rest to rest (the first from
