@@ -6,8 +6,12 @@
 #include "tseasl/plugin/lattice_parameters.hpp"
 #include "tseasl/plugin/search_space.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <functional>
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -16,23 +20,90 @@
 
 namespace tseasl::plugin {
 
-/// Read-only tables built once per map resolution (motion tables, edge libraries) and shared by
-/// every context of a search space: built on first use under a lock, never changed afterwards.
+/// Read-only tables built per map resolution (motion tables, edge libraries) and shared by every
+/// context of a search space. A client chooses its map's resolution, so the cache is bounded:
+///  - resolutions are keyed to the micrometre (kKeysPerMetre): nearer ones share one table, built for
+///    the rounded value (a client cannot make a new one out of 0.2 + 1e-9);
+///  - at most `capacity` tables are kept, the least recently used dropped first (a context that
+///    plans with one keeps it alive until it moves on);
+///  - a table is built outside the lock, once per key: callers asking for the one being built
+///    wait for it, callers asking for any other do not.
+/// A build that throws is not kept: the callers waiting for it get its exception, later ones
+/// build again.
 template <class T>
 class PerResolution {
  public:
-  explicit PerResolution(std::function<std::shared_ptr<const T>(double)> build) : build_(std::move(build)) {}
+  static constexpr double kKeysPerMetre = 1e6;
+  static constexpr std::size_t kDefaultCapacity = 4;
+
+  explicit PerResolution(std::function<std::shared_ptr<const T>(double)> build,
+                         std::size_t capacity = kDefaultCapacity)
+      : build_(std::move(build)), capacity_(std::max<std::size_t>(1, capacity)) {}
+
   [[nodiscard]] std::shared_ptr<const T> get(double resolution) const {
-    std::lock_guard lock(mutex_);
-    auto& slot = tables_[resolution];
-    if (!slot) slot = build_(resolution);
-    return slot;
+    const long long key = std::llround(resolution * kKeysPerMetre);
+    std::optional<std::promise<std::shared_ptr<const T>>> promise;
+    std::shared_future<std::shared_ptr<const T>> table;
+    std::uint64_t built_at = 0;  // identifies this call's entry
+    {
+      std::lock_guard lock(mutex_);
+      ++clock_;
+      auto it = entries_.find(key);
+      if (it == entries_.end()) {
+        promise.emplace();
+        table = promise->get_future().share();
+        built_at = clock_;
+        entries_.emplace(key, Entry{table, clock_, built_at});
+        evictBeyondCapacity(key);
+      } else {
+        it->second.used = clock_;
+        table = it->second.table;
+      }
+    }
+    if (promise) {
+      try {
+        // Divided, not multiplied by 1e-6: 0.2 comes back as 0.2 exactly.
+        promise->set_value(build_(static_cast<double>(key) / kKeysPerMetre));
+      } catch (...) {
+        promise->set_exception(std::current_exception());
+        std::lock_guard lock(mutex_);
+        if (auto it = entries_.find(key); it != entries_.end() && it->second.created == built_at)
+          entries_.erase(it);
+      }
+    }
+    return table.get();
   }
+  /// Tables kept (built or being built).
+  [[nodiscard]] std::size_t size() const {
+    std::lock_guard lock(mutex_);
+    return entries_.size();
+  }
+  [[nodiscard]] std::size_t capacity() const { return capacity_; }
 
  private:
+  struct Entry {
+    std::shared_future<std::shared_ptr<const T>> table;
+    std::uint64_t used;     ///< clock_ at the last get
+    std::uint64_t created;  ///< clock_ when it was added
+  };
+  /// Drops the least recently used entries (never `keep`, the one just added) down to capacity_.
+  void evictBeyondCapacity(long long keep) const {
+    while (entries_.size() > capacity_) {
+      auto oldest = entries_.end();
+      for (auto it = entries_.begin(); it != entries_.end(); ++it) {
+        if (it->first != keep && (oldest == entries_.end() || it->second.used < oldest->second.used))
+          oldest = it;
+      }
+      if (oldest == entries_.end()) return;
+      entries_.erase(oldest);
+    }
+  }
+
   std::function<std::shared_ptr<const T>(double)> build_;
+  std::size_t capacity_;
   mutable std::mutex mutex_;
-  mutable std::map<double, std::shared_ptr<const T>> tables_;
+  mutable std::map<long long, Entry> entries_;
+  mutable std::uint64_t clock_ = 0;
 };
 
 /// The first steps of every search space's configure(): the robot model is usable and the
