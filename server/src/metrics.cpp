@@ -13,6 +13,12 @@ Metrics::Metrics(const std::string& listen) : registry_(std::make_shared<prometh
                  .Help("Planning cycles answered")
                  .Register(*registry_)
                  .Add({});
+  task_failures_ =
+      &prometheus::BuildCounter()
+           .Name("tseasl_task_failures_total")
+           .Help("Exceptions that escaped a task on the worker pool (caught; the server goes on)")
+           .Register(*registry_)
+           .Add({});
   latency_ =
       &prometheus::BuildHistogram()
            .Name("tseasl_cycle_latency_ms")

@@ -1,6 +1,6 @@
 #pragma once
 // The server's Prometheus metrics (prometheus-cpp): sessions, cycles, cycle latency, decisions by
-// route, errors by code. Served on `server.metrics_listen` when set.
+// route, errors by code, failed tasks. Served on `server.metrics_listen` when set.
 
 #include <prometheus/counter.h>
 #include <prometheus/exposer.h>
@@ -25,7 +25,8 @@ class Metrics {
   void sessionClosed() { sessions_->Decrement(); }
   void cycleDone(double latency_ms, const std::string& route);
   void error(const std::string& code);
-  [[nodiscard]] double sessions() const { return sessions_->Value(); }
+  /// An exception escaped a task on the worker pool (caught there).
+  void taskFailed() { task_failures_->Increment(); }
   /// The address actually bound ("" when not served).
   [[nodiscard]] std::string boundAddress() const;
 
@@ -34,6 +35,7 @@ class Metrics {
   std::unique_ptr<prometheus::Exposer> exposer_;
   prometheus::Gauge* sessions_ = nullptr;
   prometheus::Counter* cycles_ = nullptr;
+  prometheus::Counter* task_failures_ = nullptr;
   prometheus::Histogram* latency_ = nullptr;
   prometheus::Family<prometheus::Counter>* routes_ = nullptr;
   prometheus::Family<prometheus::Counter>* errors_ = nullptr;

@@ -106,7 +106,8 @@ void NavigateStream::handleHello(const v1::ClientMessage& message) {
   try {
     api::MapLimits limits;
     limits.max_cells = service_.options().max_map_cells;
-    session = std::make_unique<Session>(robot_id, *profile, limits, api::fromMessage(message.hello().motions()));
+    session =
+        std::make_unique<Session>(robot_id, *profile, limits, api::fromMessage(message.hello().motions()));
   } catch (const std::exception& e) {
     refuse(grpc::StatusCode::INTERNAL,
            std::string("hello: cannot create the session's plugin contexts: ") + e.what());

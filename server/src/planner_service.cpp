@@ -8,6 +8,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <atomic>
 #include <cmath>
 #include <sstream>
 
@@ -104,80 +105,128 @@ void PlannerService::beginDrain() {
   for (const auto& s : open) s->drain();
 }
 
-std::size_t PlannerService::openStreams() const {
-  std::lock_guard lock(mutex_);
-  return by_robot_.size();
-}
+namespace {
+/// A Plan call. Its reactor hears when the call is cancelled (by the client, its deadline, or the
+/// server's shutdown at the end of a drain), so the plan running for it stops too. gRPC keeps the
+/// call (request, response, this reactor) until Finish; OnDone deletes the reactor after it.
+class PlanCall final : public grpc::ServerUnaryReactor {
+ public:
+  std::atomic<bool> cancelled{false};
+  void OnCancel() override { cancelled = true; }
+  void OnDone() override { delete this; }
+};
+}  // namespace
 
 grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* context,
                                                const v1::PlanRequest* request, v1::PlanResponse* response) {
-  auto* reactor = context->DefaultReactor();
+  auto* call = new PlanCall;
+  const auto refuse = [&](grpc::StatusCode code, const std::string& message) {
+    metrics_.error(codeName(code));
+    call->Finish(grpc::Status(code, message));
+    return call;
+  };
+  {
+    std::lock_guard lock(mutex_);
+    if (draining_) return refuse(grpc::StatusCode::UNAVAILABLE, "plan: the server is shutting down");
+  }
   const auto rpc_deadline = context->deadline();
-  pool_.post([this, reactor, request, response, rpc_deadline] {
-    const auto fail = [&](grpc::StatusCode code, const std::string& message) {
-      metrics_.error(codeName(code));
-      reactor->Finish(grpc::Status(code, message));
-    };
-    const std::string name = request->profile().empty() ? "default" : request->profile();
-    const host::ResolvedProfile* profile = registry_->profile(name);
-    if (profile == nullptr)
-      return fail(grpc::StatusCode::NOT_FOUND, "profile: unknown profile '" + name + "'");
-    if (!request->has_map()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "map: is missing");
-    if (!request->has_start()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "start: is missing");
-    if (!request->has_goal()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "goal: is missing");
-    if (!std::isfinite(request->deadline_ms()) || request->deadline_ms() < 0.0) {
-      return fail(grpc::StatusCode::INVALID_ARGUMENT, "deadline_ms: must be a finite number >= 0");
-    }
-    plugin::PlanRequest req;
-    try {
-      api::MapLimits limits;
-      limits.max_cells = options_.max_map_cells;
-      req.map = std::make_shared<const CostMap>(api::fromMessage(request->map(), "map", limits));
-      req.start = api::fromMessage(request->start(), "start");
-      req.goal = api::fromMessage(request->goal(), "goal");
-      api::requireOnMap(req.start.pose, *req.map, "start.pose");
-      api::requireOnMap(req.goal, *req.map, "goal");
-    } catch (const api::LimitError& e) {
-      return fail(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
-    } catch (const api::WireError& e) {
-      return fail(grpc::StatusCode::INVALID_ARGUMENT, e.what());
-    }
-    req.record_search_sets = request->record_search_sets();
-    req.motions = api::fromMessage(request->motions());
-    StopCondition stop;
-    if (rpc_deadline != std::chrono::system_clock::time_point::max()) {
-      stop.deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
-                                               rpc_deadline - std::chrono::system_clock::now());
-    }
-    if (request->deadline_ms() > 0.0) {
-      stop = stop.tightenedBy(std::chrono::duration_cast<std::chrono::nanoseconds>(
-          std::chrono::duration<double, std::milli>(request->deadline_ms())));
-    }
-    if (request->max_expansions() > 0) stop.max_expansions = request->max_expansions();
-    plugin::PlanResult res;
-    try {
-      auto ctx = host::makeContext(profile->search_space);
-      if (auto st = ctx->plan(req, stop, res); !st.ok()) return fail(toGrpcCode(st.code), st.message);
-      bool collision_free = false;
-      if (res.found) {
-        PathEvaluation check;
-        if (auto st = ctx->evaluate({req.map, res.trajectory, req.start.speed}, check); !st.ok()) {
-          return fail(toGrpcCode(st.code), st.message);
-        }
-        collision_free = check.collision_free;
-      }
-      api::toMessage(res.trajectory, *response->mutable_trajectory());
-      response->set_cost(res.found ? res.cost : 0.0);
-      response->set_collision_free(collision_free);
-      toMessage(res, *response->mutable_search());
-      response->set_search_space(profile->search_space_id);
-      response->set_plugin(profile->search_space_type);
-    } catch (const std::exception& e) {
-      return fail(grpc::StatusCode::INTERNAL, std::string("plan: ") + e.what());
-    }
-    reactor->Finish(grpc::Status::OK);
+  const auto queued_at = SteadyClock::now();
+  // Plan calls have their own bounded lane on the worker pool: a burst of them is refused, not
+  // queued in front of the robots' cycles.
+  const bool queued = pool_.tryPostPlan([this, call, request, response, rpc_deadline, queued_at] {
+    runPlan(*call, call->cancelled, *request, *response, rpc_deadline, queued_at);
   });
-  return reactor;
+  if (!queued) {
+    return refuse(
+        grpc::StatusCode::RESOURCE_EXHAUSTED,
+        "plan: " + std::to_string(pool_.maxQueuedPlans()) +
+            " Plan calls are already waiting for a worker (server.max_queued_plans); try again later");
+  }
+  return call;
+}
+
+void PlannerService::runPlan(grpc::ServerUnaryReactor& call, const std::atomic<bool>& cancelled,
+                             const v1::PlanRequest& request, v1::PlanResponse& response,
+                             std::chrono::system_clock::time_point rpc_deadline,
+                             SteadyClock::time_point queued_at) {
+  const auto fail = [&](grpc::StatusCode code, const std::string& message) {
+    metrics_.error(codeName(code));
+    call.Finish(grpc::Status(code, message));
+  };
+  // What waited too long is not run: its caller has given up, or will before it is done.
+  const double waited_ms = std::chrono::duration<double, std::milli>(SteadyClock::now() - queued_at).count();
+  if (cancelled) return fail(grpc::StatusCode::CANCELLED, "plan: cancelled while it waited for a worker");
+  if (rpc_deadline != std::chrono::system_clock::time_point::max() &&
+      std::chrono::system_clock::now() >= rpc_deadline) {
+    return fail(grpc::StatusCode::DEADLINE_EXCEEDED, "plan: its deadline passed while it waited " +
+                                                         std::to_string(std::lround(waited_ms)) +
+                                                         " ms for a worker");
+  }
+  if (waited_ms > options_.plan_queue_timeout_ms) {
+    return fail(grpc::StatusCode::DEADLINE_EXCEEDED,
+                "plan: waited " + std::to_string(std::lround(waited_ms)) +
+                    " ms for a worker, more than server.plan_queue_timeout_ms = " +
+                    std::to_string(std::lround(options_.plan_queue_timeout_ms)));
+  }
+  const std::string name = request.profile().empty() ? "default" : request.profile();
+  const host::ResolvedProfile* profile = registry_->profile(name);
+  if (profile == nullptr) return fail(grpc::StatusCode::NOT_FOUND, "profile: unknown profile '" + name + "'");
+  if (!request.has_map()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "map: is missing");
+  if (!request.has_start()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "start: is missing");
+  if (!request.has_goal()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "goal: is missing");
+  if (!std::isfinite(request.deadline_ms()) || request.deadline_ms() < 0.0) {
+    return fail(grpc::StatusCode::INVALID_ARGUMENT, "deadline_ms: must be a finite number >= 0");
+  }
+  plugin::PlanRequest req;
+  try {
+    api::MapLimits limits;
+    limits.max_cells = options_.max_map_cells;
+    req.map = std::make_shared<const CostMap>(api::fromMessage(request.map(), "map", limits));
+    req.start = api::fromMessage(request.start(), "start");
+    req.goal = api::fromMessage(request.goal(), "goal");
+    api::requireOnMap(req.start.pose, *req.map, "start.pose");
+    api::requireOnMap(req.goal, *req.map, "goal");
+  } catch (const api::LimitError& e) {
+    return fail(grpc::StatusCode::RESOURCE_EXHAUSTED, e.what());
+  } catch (const api::WireError& e) {
+    return fail(grpc::StatusCode::INVALID_ARGUMENT, e.what());
+  }
+  req.record_search_sets = request.record_search_sets();
+  req.motions = api::fromMessage(request.motions());
+  StopCondition stop;
+  stop.cancel = &cancelled;
+  if (rpc_deadline != std::chrono::system_clock::time_point::max()) {
+    stop.deadline = SteadyClock::now() + std::chrono::duration_cast<SteadyClock::duration>(
+                                             rpc_deadline - std::chrono::system_clock::now());
+  }
+  if (request.deadline_ms() > 0.0) {
+    stop = stop.tightenedBy(std::chrono::duration_cast<std::chrono::nanoseconds>(
+        std::chrono::duration<double, std::milli>(request.deadline_ms())));
+  }
+  if (request.max_expansions() > 0) stop.max_expansions = request.max_expansions();
+  plugin::PlanResult res;
+  try {
+    auto ctx = host::makeContext(profile->search_space);
+    if (auto st = ctx->plan(req, stop, res); !st.ok()) return fail(toGrpcCode(st.code), st.message);
+    if (cancelled) return fail(grpc::StatusCode::CANCELLED, "plan: cancelled");
+    bool collision_free = false;
+    if (res.found) {
+      PathEvaluation check;
+      if (auto st = ctx->evaluate({req.map, res.trajectory, req.start.speed}, check); !st.ok()) {
+        return fail(toGrpcCode(st.code), st.message);
+      }
+      collision_free = check.collision_free;
+    }
+    api::toMessage(res.trajectory, *response.mutable_trajectory());
+    response.set_cost(res.found ? res.cost : 0.0);
+    response.set_collision_free(collision_free);
+    toMessage(res, *response.mutable_search());
+    response.set_search_space(profile->search_space_id);
+    response.set_plugin(profile->search_space_type);
+  } catch (const std::exception& e) {
+    return fail(grpc::StatusCode::INTERNAL, std::string("plan: ") + e.what());
+  }
+  call.Finish(grpc::Status::OK);
 }
 
 grpc::ServerUnaryReactor* PlannerService::ListProfiles(grpc::CallbackServerContext* context,

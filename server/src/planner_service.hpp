@@ -6,9 +6,12 @@
 #include "server_options.hpp"
 #include "worker_pool.hpp"
 
+#include "tseasl/core/stop_condition.hpp"
 #include "tseasl/host/registry.hpp"
 #include "tseasl/v1/planning.grpc.pb.h"
 
+#include <atomic>
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -33,9 +36,9 @@ class PlannerService final : public v1::Planner::CallbackService {
                                          const v1::ListProfilesRequest* request,
                                          v1::ListProfilesResponse* response) override;
 
-  /// New sessions are refused with UNAVAILABLE; open streams end after their running cycle.
+  /// New sessions and Plan calls are refused with UNAVAILABLE; open streams end after their
+  /// running cycle; running Plan calls finish (or stop when the shutdown cancels them).
   void beginDrain();
-  [[nodiscard]] std::size_t openStreams() const;
 
   // For NavigateStream.
   struct Claim {
@@ -51,6 +54,12 @@ class PlannerService final : public v1::Planner::CallbackService {
   [[nodiscard]] std::uint64_t nextSessionId();
 
  private:
+  /// A Plan call on a worker: refused if it waited too long or was cancelled meanwhile; planned
+  /// under its deadline, stopping when it is cancelled; answered through `call`.
+  void runPlan(grpc::ServerUnaryReactor& call, const std::atomic<bool>& cancelled,
+               const v1::PlanRequest& request, v1::PlanResponse& response,
+               std::chrono::system_clock::time_point rpc_deadline, SteadyClock::time_point queued_at);
+
   std::shared_ptr<const host::Registry> registry_;
   ServerOptions options_;
   Metrics& metrics_;

@@ -19,7 +19,12 @@ Server::Server(std::shared_ptr<const host::Registry> registry, const ServerOptio
     throw Error("server.metrics_listen: cannot serve metrics on '" + options.metrics_listen +
                 "': " + e.what());
   }
-  pool_ = std::make_unique<WorkerPool>(options.planning_threads);
+  pool_ = std::make_unique<WorkerPool>(options.planning_threads,
+                                       static_cast<std::size_t>(options.max_queued_plans),
+                                       [metrics = metrics_.get()](const std::string& what) {
+                                         metrics->taskFailed();
+                                         spdlog::error("a task on the worker pool failed: {}", what);
+                                       });
   service_ = std::make_unique<PlannerService>(std::move(registry), options, *metrics_, *pool_);
 
   grpc::EnableDefaultHealthCheckService(true);

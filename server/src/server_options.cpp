@@ -45,10 +45,10 @@ ServerOptions parseServerOptions(const YAML::Node& node, std::vector<std::string
     errors.push_back("server: must be a mapping");
     return o;
   }
-  static const std::set<std::string> known = {"listen",          "metrics_listen",    "planning_threads",
-                                              "max_sessions",    "max_map_cells",     "max_message_bytes",
-                                              "drain_timeout_s", "deadline_grace_ms", "log_level",
-                                              "plugin_dirs"};
+  static const std::set<std::string> known = {
+      "listen",        "metrics_listen",    "planning_threads", "max_sessions",
+      "max_map_cells", "max_message_bytes", "drain_timeout_s",  "deadline_grace_ms",
+      "log_level",     "plugin_dirs",       "max_queued_plans", "plan_queue_timeout_ms"};
   for (const auto& kv : node) {
     const auto key = kv.first.as<std::string>();
     if (!known.contains(key)) {
@@ -65,6 +65,8 @@ ServerOptions parseServerOptions(const YAML::Node& node, std::vector<std::string
   read(node, "max_message_bytes", o.max_message_bytes, errors, 1024, 1 << 30);
   read(node, "drain_timeout_s", o.drain_timeout_s, errors, 0, 3600);
   read(node, "deadline_grace_ms", o.deadline_grace_ms, errors, 0, 60000);
+  read(node, "max_queued_plans", o.max_queued_plans, errors, 1, 10000);
+  read(node, "plan_queue_timeout_ms", o.plan_queue_timeout_ms, errors, 1, 3.6e6);
   readString(node, "log_level", o.log_level, errors);
   static const std::set<std::string> levels = {"trace", "debug", "info", "warn", "error", "off"};
   if (!levels.contains(o.log_level)) {

@@ -18,6 +18,8 @@ struct ServerOptions {
   int max_message_bytes = 64 * 1024 * 1024;  ///< gRPC receive limit
   double drain_timeout_s = 5.0;              ///< SIGTERM: how long running cycles may finish
   double deadline_grace_ms = 250.0;          ///< a cycle this much over its deadline fails
+  int max_queued_plans = 8;                  ///< Plan calls waiting for a worker; more: RESOURCE_EXHAUSTED
+  double plan_queue_timeout_ms = 2000.0;     ///< a Plan call that waited this long is not run
   std::string log_level = "info";
 };
 
