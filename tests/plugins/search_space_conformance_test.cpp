@@ -204,6 +204,12 @@ TEST_P(SearchSpaceConformance, BadInputIsAnInvalidArgumentNamingTheProblem) {
                 "in collision");
   PathEvaluation eval;
   EXPECT_EQ(ctx->evaluate({map, Trajectory{}, 0.0}, eval).code, StatusCode::kInvalidArgument);
+  // A resolution whose tables would be too large to build (1 m spacing at 1 cm: 100 cells a
+  // step), and one the spacing is not a whole number of cells of.
+  const auto fine = std::make_shared<const CostMap>(test::emptyMap(400, 400, 0.01));
+  expectInvalid({fine, {{0.5, 2, 0}, 0}, {3.5, 2, 0}, false, {}}, "too fine");
+  const auto odd = std::make_shared<const CostMap>(test::emptyMap(100, 100, 0.3));
+  expectInvalid({odd, {{2, 15, 0}, 0}, {25, 15, 0}, false, {}}, "not a whole number");
 }
 
 TEST_P(SearchSpaceConformance, ReportsNoPathWhenTheGoalIsWalledOff) {

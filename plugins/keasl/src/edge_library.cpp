@@ -319,10 +319,8 @@ EdgeLibrary::EdgeLibrary(const ControlSet& controls, const AdaptationSet& adapta
       adaptations_(adaptations),
       resolution_(resolution),
       cells_per_step_(tseasl::cellsPerLatticeStep(controls.options().lattice_spacing, resolution)) {
-  if (cells_per_step_ < 1) {
-    throw Error("lattice_spacing " + std::to_string(controls.options().lattice_spacing) +
-                " m is not a whole number of map cells at resolution " + std::to_string(resolution) + " m");
-  }
+  if (auto problem = latticeStepProblem(controls.options().lattice_spacing, resolution); !problem.empty())
+    throw Error(problem);
   const double spacing = controls.options().lattice_spacing;
   const int n = adaptations_.size();
   for (int k = 0; k < kNumHeadings; ++k) {

@@ -293,15 +293,25 @@ int cellsPerLatticeStep(double lattice_spacing, double resolution) {
   return static_cast<int>(rounded);
 }
 
+std::string latticeStepProblem(double lattice_spacing, double resolution) {
+  const int cells = cellsPerLatticeStep(lattice_spacing, resolution);
+  std::ostringstream out;
+  if (cells < 1) {
+    out << "lattice_spacing " << lattice_spacing << " m is not a whole number of map cells at resolution "
+        << resolution << " m";
+  } else if (cells > kMaxCellsPerLatticeStep) {
+    out << "resolution " << resolution << " m is too fine for lattice_spacing " << lattice_spacing
+        << " m: " << cells << " cells per lattice step, at most " << kMaxCellsPerLatticeStep
+        << " (a coarser map, or a smaller lattice_spacing)";
+  }
+  return out.str();
+}
+
 MotionTable::MotionTable(const ControlSet& controls, const RobotModel& robot, double resolution)
     : resolution_(resolution),
       cells_per_step_(tseasl::cellsPerLatticeStep(controls.options().lattice_spacing, resolution)) {
-  if (cells_per_step_ < 1) {
-    std::ostringstream out;
-    out << "lattice_spacing " << controls.options().lattice_spacing
-        << " m is not a whole number of map cells at resolution " << resolution << " m";
-    throw Error(out.str());
-  }
+  if (auto problem = latticeStepProblem(controls.options().lattice_spacing, resolution); !problem.empty())
+    throw Error(problem);
   const double spacing = controls.options().lattice_spacing;
   for (int k = 0; k < kNumHeadings; ++k) {
     start_footprint_[static_cast<std::size_t>(k)] =

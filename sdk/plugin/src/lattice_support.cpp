@@ -59,12 +59,9 @@ Status checkEvaluateRequest(const EvaluateRequest& request, const std::string& o
 
 Status checkPrecomputeResolution(const LatticeSettings& settings) {
   const double r = settings.precompute_resolution;
-  if (r > 0.0 && cellsPerLatticeStep(settings.controls.lattice_spacing, r) < 1) {
-    std::ostringstream out;
-    out << "lattice_spacing " << settings.controls.lattice_spacing
-        << " m is not a whole number of cells at precompute_resolution " << r << " m";
-    return invalidArgument(out.str());
-  }
+  if (r <= 0.0) return Status::success();
+  if (auto problem = latticeStepProblem(settings.controls.lattice_spacing, r); !problem.empty())
+    return invalidArgument("precompute_resolution: " + problem);
   return Status::success();
 }
 

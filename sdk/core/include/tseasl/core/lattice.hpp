@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace tseasl {
@@ -179,5 +180,12 @@ class MotionTable {
 
 /// The number of cells per lattice step, or -1 when spacing is not a whole number of cells.
 [[nodiscard]] int cellsPerLatticeStep(double lattice_spacing, double resolution);
+/// The most cells per lattice step a table is built for: a table's swaths grow with the square
+/// of it (at 0.2 m and 1 m spacing, 5 cells, KEASL's library is about 3 MB and 170 ms; at 32 about
+/// 40 x that), and a client chooses its map's resolution.
+inline constexpr int kMaxCellsPerLatticeStep = 32;
+/// Why tables cannot be built for `resolution` ("" when they can): the spacing is not a whole
+/// number of its cells, or more than kMaxCellsPerLatticeStep of them.
+[[nodiscard]] std::string latticeStepProblem(double lattice_spacing, double resolution);
 
 }  // namespace tseasl
