@@ -72,7 +72,20 @@ void NavigateStream::OnReadDone(bool ok) {
     }
   }
   std::lock_guard lock(mutex_);
-  if (!finish_) StartRead(&incoming_);
+  readNextLocked();
+}
+
+void NavigateStream::readNextLocked() {
+  if (finish_) return;
+  // A client that writes but does not read would pile its answers up here: stop reading until
+  // it has read enough of them (OnWriteDone reads on). Its further messages wait in gRPC's flow
+  // control, within the transport's window.
+  if (outgoing_.size() >= kMaxOutgoing) {
+    read_paused_ = true;
+    return;
+  }
+  read_paused_ = false;
+  StartRead(&incoming_);
 }
 
 void NavigateStream::handleHello(const v1::ClientMessage& message) {
@@ -227,6 +240,7 @@ void NavigateStream::OnWriteDone(bool ok) {
   std::lock_guard lock(mutex_);
   outgoing_.pop_front();
   if (!ok) outgoing_.clear();  // the stream is broken; OnDone follows
+  if (ok && read_paused_ && outgoing_.size() < kMaxOutgoing) readNextLocked();
   if (!outgoing_.empty()) {
     StartWrite(&outgoing_.front());
     return;

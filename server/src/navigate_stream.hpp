@@ -41,6 +41,8 @@ class NavigateStream final : public grpc::ServerBidiReactor<v1::ClientMessage, v
   void runCycle(const CycleJob& job, std::uint32_t coalesced);
   void sendErrorLocked(std::uint64_t sequence, const MessageError& error);
   void enqueueLocked(v1::ServerMessage message);
+  /// Starts the next read, unless kMaxOutgoing answers wait for the client to read them.
+  void readNextLocked();
   void finishLocked(const grpc::Status& status);
   [[nodiscard]] std::string tag() const;  ///< "[robot]" for the logs
 
@@ -51,6 +53,9 @@ class NavigateStream final : public grpc::ServerBidiReactor<v1::ClientMessage, v
   std::mutex mutex_;
   v1::ClientMessage incoming_;
   std::deque<v1::ServerMessage> outgoing_;
+  /// The most answers queued for a client before the stream stops reading its messages.
+  static constexpr std::size_t kMaxOutgoing = 8;
+  bool read_paused_ = false;  ///< no read outstanding: outgoing_ is full
   bool writing_ = false;
   bool read_closed_ = false;
   std::optional<grpc::Status> finish_;  ///< set once; sent when the writes have drained

@@ -62,26 +62,6 @@ TEST(CliServer, PlanThroughTheServerGivesTheOfflinePlan) {
   std::filesystem::remove_all(dir);
 }
 
-/// GET /metrics over a plain socket.
-std::string fetchMetrics(int port) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<std::uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
-    ::close(fd);
-    return {};
-  }
-  const std::string request = "GET /metrics HTTP/1.0\r\nHost: localhost\r\n\r\n";
-  (void)::send(fd, request.data(), request.size(), 0);
-  std::string body;
-  char buf[4096];
-  for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) body.append(buf, static_cast<std::size_t>(n));
-  ::close(fd);
-  return body;
-}
-
 TEST(CliServer, PrometheusMetricsCountSessionsCyclesRoutesAndErrors) {
   const int port = freePort();
   ServerProcess server(defaultConfig(), {"--metrics-listen", "127.0.0.1:" + std::to_string(port)});
