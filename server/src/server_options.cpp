@@ -38,7 +38,8 @@ void readString(const YAML::Node& node, const char* key, std::string& value,
 
 }  // namespace
 
-ServerOptions parseServerOptions(const YAML::Node& node, std::vector<std::string>& errors) {
+namespace {
+ServerOptions parseServerOptionsUnguarded(const YAML::Node& node, std::vector<std::string>& errors) {
   ServerOptions o;
   if (!node || node.IsNull()) return o;
   if (!node.IsMap()) {
@@ -79,6 +80,17 @@ ServerOptions parseServerOptions(const YAML::Node& node, std::vector<std::string
     errors.push_back("server.metrics_listen: '" + o.metrics_listen + "' is not host:port");
   }
   return o;
+}
+}  // namespace
+
+ServerOptions parseServerOptions(const YAML::Node& node, std::vector<std::string>& errors) {
+  // A mapping where a key or a string is read makes yaml-cpp throw: an error like the others.
+  try {
+    return parseServerOptionsUnguarded(node, errors);
+  } catch (const YAML::Exception& e) {
+    errors.push_back(std::string("server: ") + e.what());
+    return {};
+  }
 }
 
 }  // namespace tseasl::server

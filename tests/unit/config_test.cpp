@@ -179,3 +179,22 @@ TEST(Config, MissingAndMalformedFiles) {
 
 }  // namespace
 }  // namespace tseasl::host
+
+namespace tseasl::host {
+namespace {
+
+TEST(Config, NodesOfTheWrongKindWhereNamesAreReadAreErrorsWithTheirPlace) {
+  // Found by the config fuzzer: a mapping as a profile's key ("? {...}: ...") made yaml-cpp throw
+  // out of the parser, and the server died on such a file instead of naming it.
+  for (const char* text : {"profiles:\n  ? {a: 1}\n  : {search_space: k, arbiter: a, robot: w}\n",
+                           "robots:\n  ? [1, 2]\n  : {}\n", "plugin_dirs: [[a, b]]\n",
+                           "search_spaces:\n  k: {? {x: 1} : 2, plugin: state_lattice}\n"}) {
+    std::vector<std::string> errors;
+    EXPECT_NO_THROW((void)parseConfig(YAML::Load(text), "/", errors)) << text;
+    ASSERT_FALSE(errors.empty()) << text;
+    EXPECT_NE(errors.front().find("line"), std::string::npos) << errors.front();
+  }
+}
+
+}  // namespace
+}  // namespace tseasl::host

@@ -212,7 +212,9 @@ RobotModel parseRobot(const YAML::Node& node, const std::string& path, std::vect
   return robot;
 }
 
-Config parseConfig(const YAML::Node& root, const fs::path& base_dir, std::vector<std::string>& errors) {
+namespace {
+/// parseConfig without its guard against yaml-cpp's exceptions.
+Config parseConfigUnguarded(const YAML::Node& root, const fs::path& base_dir, std::vector<std::string>& errors) {
   Config cfg;
   if (!root || root.IsNull()) {
     errors.push_back("configuration is empty");
@@ -287,6 +289,19 @@ Config parseConfig(const YAML::Node& root, const fs::path& base_dir, std::vector
     }
   }
   return cfg;
+}
+
+}  // namespace
+
+Config parseConfig(const YAML::Node& root, const fs::path& base_dir, std::vector<std::string>& errors) {
+  // A node of the wrong kind where a name or value is read (a mapping as a key, a list as a
+  // directory) makes yaml-cpp throw; it is an error in the file like the others, with its place.
+  try {
+    return parseConfigUnguarded(root, base_dir, errors);
+  } catch (const YAML::Exception& e) {
+    errors.push_back(std::string("configuration: ") + e.what());
+    return {};
+  }
 }
 
 Config loadConfigFile(const fs::path& file, std::vector<std::string>& errors) {
