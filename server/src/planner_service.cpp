@@ -174,11 +174,9 @@ void PlannerService::runPlan(grpc::ServerUnaryReactor& call, const std::atomic<b
   if (!request.has_map()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "map: is missing");
   if (!request.has_start()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "start: is missing");
   if (!request.has_goal()) return fail(grpc::StatusCode::INVALID_ARGUMENT, "goal: is missing");
-  if (!std::isfinite(request.deadline_ms()) || request.deadline_ms() < 0.0) {
-    return fail(grpc::StatusCode::INVALID_ARGUMENT, "deadline_ms: must be a finite number >= 0");
-  }
   plugin::PlanRequest req;
   try {
+    (void)api::checkedDeadlineMs(request.deadline_ms(), "deadline_ms");
     api::MapLimits limits;
     limits.max_cells = options_.max_map_cells;
     req.map = std::make_shared<const CostMap>(api::fromMessage(request.map(), "map", limits));

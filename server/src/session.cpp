@@ -127,9 +127,10 @@ std::variant<CycleJob, MessageError> Session::prepareCycle(const v1::CycleReques
   } catch (const api::WireError& e) {
     return MessageError{grpc::StatusCode::INVALID_ARGUMENT, e.field(), e.what()};
   }
-  if (!std::isfinite(request.deadline_ms()) || request.deadline_ms() < 0.0) {
-    return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "cycle.deadline_ms",
-                        "must be a finite number >= 0"};
+  try {
+    (void)api::checkedDeadlineMs(request.deadline_ms(), "cycle.deadline_ms");
+  } catch (const api::WireError& e) {
+    return MessageError{grpc::StatusCode::INVALID_ARGUMENT, e.field(), e.what()};
   }
   CycleJob job;
   job.requested = SteadyClock::now();

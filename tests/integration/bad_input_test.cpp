@@ -212,6 +212,13 @@ TEST(BadInput, CyclesBeforeMapStateAndGoalOrWithPosesOffTheMap) {
   auto out = s->cycle(bad_deadline);
   EXPECT_EQ(out.status.code, grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(out.status.field, "cycle.deadline_ms");
+  // Found by the client_message fuzzer: a huge budget overflowed the clock it was added to.
+  bad_deadline.deadline_ms = 1.9e59;
+  out = s->cycle(bad_deadline);
+  EXPECT_EQ(out.status.code, grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(out.status.field, "cycle.deadline_ms");
+  EXPECT_NE(out.status.message.find("at most"), std::string::npos) << out.status.message;
+  EXPECT_TRUE(s->cycle().ok()) << "the session goes on";
 }
 
 TEST(BadInput, SessionsThatCannotStartEndWithAStatus) {
@@ -282,6 +289,11 @@ TEST(BadInput, UnaryPlanNamesTheFieldAtFault) {
   st = c.plan(req, res);
   EXPECT_EQ(st.code, grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(st.message.find("start.pose"), std::string::npos) << st.message;
+  api::toMessage(smallForestStart(), *req.mutable_start());
+  req.set_deadline_ms(1e300);
+  st = c.plan(req, res);
+  EXPECT_EQ(st.code, grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(st.message.find("deadline_ms: must be at most"), std::string::npos) << st.message;
   req.set_profile("nope");
   st = c.plan(req, res);
   EXPECT_EQ(st.code, grpc::StatusCode::NOT_FOUND);

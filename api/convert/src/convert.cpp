@@ -236,6 +236,15 @@ const char* routeName(v1::Route r) {
   }
 }
 
+double checkedDeadlineMs(double value, const std::string& field) {
+  if (!std::isfinite(value) || value < 0.0) throw WireError(field, "must be a finite number >= 0");
+  if (value > kMaxDeadlineMs) {
+    throw WireError(field, "must be at most " + std::to_string(static_cast<long>(kMaxDeadlineMs)) +
+                               " ms (an hour), got " + std::to_string(value));
+  }
+  return value;
+}
+
 void requireOnMap(const Pose2& pose, const CostMap& map, const std::string& field) {
   if (!map.containsWorld(pose.x, pose.y)) {
     const auto& g = map.info();

@@ -69,4 +69,11 @@ void toMessage(const MotionFilter& motions, v1::MotionCapabilities& out);
 /// Throws WireError(field) unless the pose lies inside the map.
 void requireOnMap(const Pose2& pose, const CostMap& map, const std::string& field);
 
+/// The longest planning budget a request may ask for (deadline_ms): an hour. A longer one is as
+/// good as none, and much larger values would overflow the clocks they are added to.
+inline constexpr double kMaxDeadlineMs = 3.6e6;
+/// A request's deadline_ms: finite, >= 0 (0: none) and at most kMaxDeadlineMs; WireError naming
+/// `field` otherwise.
+[[nodiscard]] double checkedDeadlineMs(double value, const std::string& field);
+
 }  // namespace tseasl::api
