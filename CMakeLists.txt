@@ -8,6 +8,7 @@ option(TSEASL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(TSEASL_TSAN "Build with ThreadSanitizer (exclusive with TSEASL_SANITIZE)" OFF)
 option(TSEASL_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(TSEASL_BUILD_ROS_ADAPTER "Build the Warthog adapter (ROS 1) when roscpp is found" ON)
+option(TSEASL_FUZZ "Build the libFuzzer harnesses in fuzz/ (Clang; everything with ASan and UBSan)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -77,6 +78,9 @@ if(TSEASL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 add_subdirectory(bench/stability)
+if(TSEASL_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # Installed SDK: headers, libraries and a package config for plugins built out of tree.
 include(CMakePackageConfigHelpers)

@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc prometheus-cpp-dev
   python3-minimal python3-matplotlib
+  clang libclang-rt-14-dev
   ros-core libroscpp-dev libnav-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev libmap-msgs-dev libstd-msgs-dev libsensor-msgs-dev
 )
 missing=()

@@ -1,0 +1,26 @@
+// libFuzzer harness: the configuration parser on untrusted YAML (robots, plugins, profiles and
+// the server section). Malformed YAML is YAML::Exception from yaml-cpp, everything else must come
+// back as errors in the list; nothing may crash.
+#include "server_options.hpp"
+
+#include "tseasl/host/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception&) {
+    return 0;  // loadConfigFile reports it as "cannot parse"
+  }
+  std::vector<std::string> errors;
+  const tseasl::host::Config config = tseasl::host::parseConfig(root, "/nonexistent", errors);
+  (void)tseasl::server::parseServerOptions(config.server, errors);
+  return 0;
+}
