@@ -214,7 +214,8 @@ RobotModel parseRobot(const YAML::Node& node, const std::string& path, std::vect
 
 namespace {
 /// parseConfig without its guard against yaml-cpp's exceptions.
-Config parseConfigUnguarded(const YAML::Node& root, const fs::path& base_dir, std::vector<std::string>& errors) {
+Config parseConfigUnguarded(const YAML::Node& root, const fs::path& base_dir,
+                            std::vector<std::string>& errors) {
   Config cfg;
   if (!root || root.IsNull()) {
     errors.push_back("configuration is empty");
