@@ -88,6 +88,9 @@ std::vector<BadMessage> badMessages() {
       {"NaN state", stateMessage(nan, 1, 0, 0), grpc::StatusCode::INVALID_ARGUMENT, "state.pose.x"});
   cases.push_back({"infinite speed", stateMessage(1, 1, 0, -std::numeric_limits<double>::infinity()),
                    grpc::StatusCode::INVALID_ARGUMENT, "state.speed"});
+  // Found by the client_message fuzzer: a speed of 1e48 m/s made KEASL's braking edge overflow.
+  cases.push_back(
+      {"absurd speed", stateMessage(1, 1, 0, 1e48), grpc::StatusCode::INVALID_ARGUMENT, "state.speed"});
   {
     v1::ClientMessage m;
     m.mutable_state()->set_speed(1.0);

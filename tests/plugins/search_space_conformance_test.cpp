@@ -194,6 +194,8 @@ TEST_P(SearchSpaceConformance, BadInputIsAnInvalidArgumentNamingTheProblem) {
   expectInvalid({map, {{-5, 5, 0}, 0}, {50, 50, 0}, false, {}}, "off the map");
   expectInvalid({map, {{5, 5, 0}, 0}, {50, 500, 0}, false, {}}, "off the map");
   expectInvalid({map, {{std::nan(""), 5, 0}, 0}, {50, 50, 0}, false, {}}, "not finite");
+  expectInvalid({map, {{5, 5, 0}, 1e48}, {50, 50, 0}, false, {}}, "start speed");
+  expectInvalid({map, {{5, 5, 0}, -101.0}, {50, 50, 0}, false, {}}, "start speed");
   CostMap walled = *map;
   for (int j = 0; j < walled.height(); ++j) {
     for (int i = 0; i < 20; ++i) walled.set(i, j, cost::kLethal);

@@ -91,6 +91,10 @@ RobotState fromMessage(const v1::RobotState& msg, const std::string& field) {
   RobotState s;
   s.pose = fromMessage(msg.pose(), field + ".pose");
   s.speed = finite(msg.speed(), field + ".speed");
+  if (!(std::abs(s.speed) <= kMaxStateSpeed)) {
+    throw WireError(field + ".speed", "is " + std::to_string(s.speed) + " m/s: must be within +-" +
+                                          std::to_string(static_cast<int>(kMaxStateSpeed)) + " m/s");
+  }
   return s;
 }
 

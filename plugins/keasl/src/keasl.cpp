@@ -331,8 +331,12 @@ class StartEdges {
     const double v = c_.start.speed;
     const Pose2& p = c_.start.pose;
     const double length = v * v / (2.0 * c_.robot->max_decel);
+    // A robot that cannot stop within the map's diagonal cannot stop on it (and the sample count
+    // below stays an int).
+    const CostMap& map = c_.data->map();
+    if (!(length <= std::hypot(map.width(), map.height()) * map.resolution())) return;
     const double sense = v > 0.0 ? 1.0 : -1.0;
-    const int count = std::max(1, static_cast<int>(std::ceil(length / (0.5 * c_.data->map().resolution()))));
+    const int count = std::max(1, static_cast<int>(std::ceil(length / (0.5 * map.resolution()))));
     StartEdge edge;
     edge.from = virtualStart();
     edge.target = stopped();

@@ -1,6 +1,7 @@
 #include "tseasl/plugin/lattice_support.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 namespace tseasl::plugin {
@@ -15,6 +16,10 @@ Status checkPlanRequest(const PlanRequest& request, const std::string& operation
   if (!request.map) return invalidArgument(operation + ": no map");
   if (!isFinite(request.start.pose) || !std::isfinite(request.start.speed)) {
     return invalidArgument(operation + ": start is not finite");
+  }
+  if (!(std::abs(request.start.speed) <= kMaxStateSpeed)) {
+    return invalidArgument(operation + ": start speed " + std::to_string(request.start.speed) +
+                           " m/s is beyond +-" + std::to_string(static_cast<int>(kMaxStateSpeed)) + " m/s");
   }
   if (!isFinite(request.goal)) return invalidArgument(operation + ": goal is not finite");
   if (!request.map->containsWorld(request.start.pose.x, request.start.pose.y)) {

@@ -26,6 +26,10 @@ struct RobotState {
   double speed = 0.0;
 };
 
+/// The largest |speed| (m/s) a robot state may report. Far above any ground robot; it keeps
+/// distances derived from a speed (braking, lookahead) finite and small enough to sample.
+inline constexpr double kMaxStateSpeed = 100.0;
+
 /// Wraps an angle to (-pi, pi].
 [[nodiscard]] inline double normalizeAngle(double a) {
   a = std::remainder(a, 2.0 * std::numbers::pi);
