@@ -61,6 +61,11 @@ std::vector<BadMessage> badMessages() {
   }
   {
     auto m = mapMessage(10, 10, 0.2, 100);
+    m.mutable_map()->mutable_info()->set_origin_y(1e300);
+    cases.push_back({"origin beyond any cell index", m, grpc::StatusCode::INVALID_ARGUMENT, "map.info"});
+  }
+  {
+    auto m = mapMessage(10, 10, 0.2, 100);
     for (int k = 0; k < 99; ++k) m.mutable_map()->add_elevation(1.0F);
     cases.push_back({"elevation of the wrong size", m, grpc::StatusCode::INVALID_ARGUMENT, "map.elevation"});
   }

@@ -24,6 +24,15 @@ TEST(GridInfo, RejectsBadGeometryNamingTheField) {
   EXPECT_NE(info.validate().find("width"), std::string::npos);
   info.width = 5;
   EXPECT_EQ(info.validate(), "");
+  // UTM-sized origins are fine; one whose cell index from the frame's origin overflows is not.
+  info.origin_x = 6.0e5;
+  info.origin_y = 5.3e6;
+  EXPECT_EQ(info.validate(), "");
+  info.origin_y = -2.0e8;
+  EXPECT_NE(info.validate().find("origin"), std::string::npos) << info.validate();
+  info.origin_y = 0.0;
+  info.resolution = 5000.0;
+  EXPECT_NE(info.validate().find("resolution"), std::string::npos) << info.validate();
 }
 
 TEST(CostMap, WrongCellCountIsAnError) {

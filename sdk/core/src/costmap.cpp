@@ -16,6 +16,13 @@ std::string GridInfo::validate() const {
     out << "width and height must be positive, got " << width << " x " << height;
   } else if (!std::isfinite(origin_x) || !std::isfinite(origin_y)) {
     out << "origin must be finite, got (" << origin_x << ", " << origin_y << ")";
+  } else if (resolution > kMaxResolution) {
+    out << "resolution must be at most " << kMaxResolution << " m per cell, got " << resolution;
+  } else if (std::abs(origin_x) / resolution + width > kMaxCellIndex ||
+             std::abs(origin_y) / resolution + height > kMaxCellIndex) {
+    // Lattices anchored to the world count cells from the frame's origin, in an int.
+    out << "origin (" << origin_x << ", " << origin_y << ") is over " << kMaxCellIndex
+        << " cells from the frame's origin at " << resolution << " m per cell";
   }
   return out.str();
 }

@@ -36,6 +36,11 @@ struct GridInfo {
   }
   [[nodiscard]] double widthMetres() const { return width * resolution; }
   [[nodiscard]] double heightMetres() const { return height * resolution; }
+  /// The coarsest resolution (m per cell) a grid may have.
+  static constexpr double kMaxResolution = 1000.0;
+  /// How many cells from the frame's origin a grid may reach (its cells' indices in the frame
+  /// fit in an int with room to spare).
+  static constexpr double kMaxCellIndex = 1 << 30;
   /// Empty string when the geometry is usable, otherwise what is wrong with it.
   [[nodiscard]] std::string validate() const;
   friend bool operator==(const GridInfo&, const GridInfo&) = default;
