@@ -9,7 +9,7 @@ packages=(
   libeigen3-dev libboost-dev libyaml-cpp-dev libspdlog-dev libcli11-dev nlohmann-json3-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc prometheus-cpp-dev
+  libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc prometheus-cpp-dev libssl-dev openssl
   python3-minimal python3-matplotlib
   clang libclang-rt-14-dev
   ros-core libroscpp-dev libnav-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev libmap-msgs-dev libstd-msgs-dev libsensor-msgs-dev

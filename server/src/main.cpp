@@ -3,6 +3,7 @@
 //   tseasl-server --config deploy/config/default.yaml
 //   tseasl-server --check-config my.yaml      (validate, name every error, do not serve)
 
+#include "auth.hpp"
 #include "server.hpp"
 #include "server_options.hpp"
 
@@ -37,6 +38,19 @@ std::shared_ptr<tseasl::host::Registry> load(const std::string& file, const Opti
   std::vector<std::string> errors;
   const tseasl::host::Config config = tseasl::host::loadConfigFile(file, errors);
   server = tseasl::server::parseServerOptions(config.server, errors);
+  // Files named in the server section are relative to the configuration's folder.
+  const auto base = std::filesystem::absolute(file).parent_path();
+  for (std::string* path :
+       {&server.tls.cert_file, &server.tls.key_file, &server.tls.client_ca_file, &server.tokens_file}) {
+    if (!path->empty() && std::filesystem::path(*path).is_relative()) *path = (base / *path).string();
+  }
+  if (!server.tokens_file.empty()) {
+    try {
+      (void)tseasl::server::IdentityTable::load(server.tokens_file);
+    } catch (const std::exception& e) {
+      errors.push_back(std::string("server.auth.tokens_file: ") + e.what());
+    }
+  }
   std::vector<std::filesystem::path> extra(o.plugin_dirs.begin(), o.plugin_dirs.end());
   for (const auto& d : tseasl::host::defaultPluginDirs()) extra.push_back(d);
   auto registry = tseasl::host::Registry::build(config, extra, errors);
@@ -92,6 +106,7 @@ int main(int argc, char** argv) {
   sigemptyset(&signals);
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
   tseasl::server::ServerOptions server_options;
@@ -118,10 +133,18 @@ int main(int argc, char** argv) {
     std::filesystem::rename(tmp, o.port_file);
   }
   std::thread waiter([&server, &signals] {
-    int sig = 0;
-    sigwait(&signals, &sig);
-    spdlog::info("received {}", sig == SIGINT ? "SIGINT" : "SIGTERM");
-    server->drain();
+    for (;;) {
+      int sig = 0;
+      sigwait(&signals, &sig);
+      if (sig == SIGHUP) {
+        spdlog::info("received SIGHUP: reloading");
+        server->reload();
+        continue;
+      }
+      spdlog::info("received {}", sig == SIGINT ? "SIGINT" : "SIGTERM");
+      server->drain();
+      return;
+    }
   });
   server->wait();
   waiter.join();

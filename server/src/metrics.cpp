@@ -33,6 +33,16 @@ Metrics::Metrics(const std::string& listen) : registry_(std::make_shared<prometh
                  .Name("tseasl_errors_total")
                  .Help("Errors answered, by gRPC status code")
                  .Register(*registry_);
+  auth_refusals_ = &prometheus::BuildCounter()
+                        .Name("tseasl_auth_refusals_total")
+                        .Help(
+                            "Calls refused by authentication (UNAUTHENTICATED) or authorization "
+                            "(PERMISSION_DENIED), by code and method")
+                        .Register(*registry_);
+  limit_refusals_ = &prometheus::BuildCounter()
+                         .Name("tseasl_limit_refusals_total")
+                         .Help("Messages, calls or streams refused by a per-identity limit (server.limits)")
+                         .Register(*registry_);
   if (!listen.empty()) {
     exposer_ = std::make_unique<prometheus::Exposer>(listen);
     exposer_->RegisterCollectable(registry_);
@@ -53,6 +63,22 @@ void Metrics::error(const std::string& code) {
   auto& c = error_counters_[code];
   if (c == nullptr) c = &errors_->Add({{"code", code}});
   c->Increment();
+}
+
+void Metrics::incrementLabelled(prometheus::Family<prometheus::Counter>& family,
+                                const prometheus::Labels& labels) {
+  std::lock_guard lock(mutex_);
+  auto& c = labelled_[{&family, labels}];
+  if (c == nullptr) c = &family.Add(labels);
+  c->Increment();
+}
+
+void Metrics::authRefused(const std::string& code, const std::string& method) {
+  incrementLabelled(*auth_refusals_, {{"code", code}, {"method", method}});
+}
+
+void Metrics::limitRefused(const std::string& limit) {
+  incrementLabelled(*limit_refusals_, {{"limit", limit}});
 }
 
 std::string Metrics::boundAddress() const {

@@ -25,6 +25,10 @@ class Metrics {
   void sessionClosed() { sessions_->Decrement(); }
   void cycleDone(double latency_ms, const std::string& route);
   void error(const std::string& code);
+  /// A call refused by authentication or authorization: code UNAUTHENTICATED or PERMISSION_DENIED.
+  void authRefused(const std::string& code, const std::string& method);
+  /// A message, call or stream refused by a per-identity limit: messages_per_s, bytes_per_s, streams.
+  void limitRefused(const std::string& limit);
   /// An exception escaped a task on the worker pool (caught there).
   void taskFailed() { task_failures_->Increment(); }
   /// The address actually bound ("" when not served).
@@ -42,6 +46,12 @@ class Metrics {
   std::mutex mutex_;  // Family::Add is thread-safe; the caches below are not
   std::map<std::string, prometheus::Counter*> route_counters_;
   std::map<std::string, prometheus::Counter*> error_counters_;
+  prometheus::Family<prometheus::Counter>* auth_refusals_ = nullptr;
+  prometheus::Family<prometheus::Counter>* limit_refusals_ = nullptr;
+  /// Counters by label set; the labels come from fixed sets (codes, methods, limit names).
+  std::map<std::pair<prometheus::Family<prometheus::Counter>*, prometheus::Labels>, prometheus::Counter*>
+      labelled_;
+  void incrementLabelled(prometheus::Family<prometheus::Counter>& family, const prometheus::Labels& labels);
 };
 
 }  // namespace tseasl::server

@@ -32,6 +32,11 @@ SteadyClock::time_point rpcDeadline(const grpc::CallbackServerContext* context) 
 NavigateStream* NavigateStream::start(PlannerService& service, grpc::CallbackServerContext* context) {
   auto stream = std::shared_ptr<NavigateStream>(new NavigateStream(service, context));
   stream->self_ = stream;
+  if (auto st = service.authenticateCall(*context, Method::kNavigate, stream->caller_); !st.ok()) {
+    std::lock_guard lock(stream->mutex_);
+    stream->finishLocked(st);
+    return stream.get();
+  }
   stream->StartRead(&stream->incoming_);
   return stream.get();
 }
@@ -60,6 +65,10 @@ void NavigateStream::OnReadDone(bool ok) {
   } else {
     std::lock_guard lock(mutex_);
     if (finish_) return;
+    if (auto r = service_.limiter().admit(limit_key_, incoming_.ByteSizeLong()); r.refused()) {
+      finishLocked(service_.limitRefused(r));
+      return;
+    }
     const std::uint64_t seq = incoming_.sequence();
     if (incoming_.has_cycle()) {
       if (auto err = session_->applyCycleInputs(incoming_.cycle())) {
@@ -106,6 +115,11 @@ void NavigateStream::handleHello(const v1::ClientMessage& message) {
            "hello.robot_id: '" + robot_id.substr(0, 64) + "' must be 1-128 characters of A-Z a-z 0-9 _ . -");
     return;
   }
+  if (auto st = service_.authorizeCall(caller_, Method::kNavigate, robot_id); !st.ok()) {
+    std::lock_guard lock(mutex_);
+    finishLocked(st);
+    return;
+  }
   const std::string profile_name = message.hello().profile().empty() ? "default" : message.hello().profile();
   const host::ResolvedProfile* profile = service_.registry().profile(profile_name);
   if (profile == nullptr) {
@@ -126,9 +140,17 @@ void NavigateStream::handleHello(const v1::ClientMessage& message) {
            std::string("hello: cannot create the session's plugin contexts: ") + e.what());
     return;
   }
+  const std::string limit_key = caller_.identity.empty() ? "robot " + robot_id : caller_.identity;
+  if (auto r = service_.limiter().openStream(limit_key); r.refused()) {
+    const grpc::Status st = service_.limitRefused(r);
+    std::lock_guard lock(mutex_);
+    finishLocked(st);
+    return;
+  }
   {
     std::lock_guard lock(mutex_);
     robot_id_ = robot_id;
+    limit_key_ = limit_key;
   }
   PlannerService::Claim claim = service_.claimRobot(robot_id, shared_from_this());
   if (!claim.status.ok()) {
@@ -288,6 +310,7 @@ void NavigateStream::OnDone() {
   std::uint64_t cycles = 0;
   {
     std::lock_guard lock(mutex_);
+    if (!limit_key_.empty()) service_.limiter().closeStream(limit_key_);
     robot = robot_id_;
     had_session = session_ != nullptr;
     if (session_) cycles = session_->cycles();

@@ -31,6 +31,9 @@ class NavigateStream final : public grpc::ServerBidiReactor<v1::ClientMessage, v
   void endReplaced();
   /// The server drains: end after the running cycle with UNAVAILABLE.
   void drain();
+  /// The authenticated identity that opened the stream ("" with authentication off); set before
+  /// the stream reads anything and never changed.
+  [[nodiscard]] const std::string& identity() const { return caller_.identity; }
 
  private:
   NavigateStream(PlannerService& service, grpc::CallbackServerContext* context);
@@ -48,6 +51,8 @@ class NavigateStream final : public grpc::ServerBidiReactor<v1::ClientMessage, v
 
   PlannerService& service_;
   grpc::CallbackServerContext* context_;
+  Caller caller_;
+  std::string limit_key_;                 ///< the limits' key once the hello opened a stream slot; "" before
   std::shared_ptr<NavigateStream> self_;  ///< keeps the stream alive until OnDone
 
   std::mutex mutex_;

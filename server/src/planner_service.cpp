@@ -14,6 +14,13 @@
 
 namespace tseasl::server {
 
+std::string peerHost(const std::string& peer) {
+  // "ipv4:10.0.0.7:40312", "ipv6:[::1]:40312", "unix:/run/x": the address without its port.
+  const auto colon = peer.rfind(':');
+  if (peer.rfind("unix:", 0) == 0 || colon == std::string::npos || colon <= peer.find(':')) return peer;
+  return peer.substr(0, colon);
+}
+
 namespace {
 
 void describe(const host::LoadedPlugin& p, const char* kind, v1::PluginInstance& out) {
@@ -44,7 +51,56 @@ void describe(const host::LoadedPlugin& p, const char* kind, v1::PluginInstance&
 
 PlannerService::PlannerService(std::shared_ptr<const host::Registry> registry, ServerOptions options,
                                Metrics& metrics, WorkerPool& pool)
-    : registry_(std::move(registry)), options_(std::move(options)), metrics_(metrics), pool_(pool) {}
+    : registry_(std::move(registry)),
+      options_(std::move(options)),
+      metrics_(metrics),
+      pool_(pool),
+      auth_(options_.tokens_file),
+      limiter_(options_.limits, static_cast<std::size_t>(options_.max_message_bytes)) {}
+
+namespace {
+void audit(const Caller& caller, Method method, const std::string& robot_id, const grpc::Status& outcome) {
+  const std::string who = caller.identity.empty() ? std::string("-") : caller.identity;
+  const std::string robot = robot_id.empty() ? std::string("-") : robot_id;
+  if (outcome.ok()) {
+    spdlog::info("audit identity={} via={} peer={} method={} robot_id={} outcome=OK", who, caller.via,
+                 caller.peer, methodName(method), robot);
+  } else {
+    spdlog::warn("audit identity={} via={} peer={} method={} robot_id={} outcome={} ({})", who, caller.via,
+                 caller.peer, methodName(method), robot, api::codeName(outcome.error_code()),
+                 outcome.error_message());
+  }
+}
+}  // namespace
+
+grpc::Status PlannerService::authenticateCall(const grpc::ServerContextBase& context, Method method,
+                                              Caller& caller) {
+  grpc::Status st = auth_.authenticate(context, caller);
+  if (!st.ok()) {
+    metrics_.authRefused("UNAUTHENTICATED", methodName(method));
+    metrics_.error("UNAUTHENTICATED");
+    audit(caller, method, {}, st);
+  }
+  return st;
+}
+
+grpc::Status PlannerService::authorizeCall(const Caller& caller, Method method, const std::string& robot_id) {
+  grpc::Status st = authorize(caller, method, robot_id);
+  if (!st.ok()) {
+    metrics_.authRefused("PERMISSION_DENIED", methodName(method));
+    metrics_.error("PERMISSION_DENIED");
+  }
+  // With authentication off every call would be audited as the anonymous admin: only refusals are.
+  if (auth_.enabled() || !st.ok()) audit(caller, method, robot_id, st);
+  return st;
+}
+
+grpc::Status PlannerService::limitRefused(const LimitRefusal& refusal) {
+  metrics_.limitRefused(refusal.limit);
+  metrics_.error("RESOURCE_EXHAUSTED");
+  spdlog::warn("limit: {}", refusal.message);
+  return {grpc::StatusCode::RESOURCE_EXHAUSTED, refusal.message};
+}
 
 PlannerService::~PlannerService() = default;
 
@@ -63,6 +119,14 @@ PlannerService::Claim PlannerService::claimRobot(const std::string& robot_id,
   }
   auto it = by_robot_.find(robot_id);
   std::shared_ptr<NavigateStream> older = it == by_robot_.end() ? nullptr : it->second.lock();
+  if (older && older->identity() != stream->identity()) {
+    metrics_.authRefused("PERMISSION_DENIED", methodName(Method::kNavigate));
+    claim.status = grpc::Status(grpc::StatusCode::PERMISSION_DENIED,
+                                "hello: robot '" + robot_id +
+                                    "' has a session opened by another identity; only the same identity "
+                                    "may replace it");
+    return claim;
+  }
   if (!older &&
       by_robot_.size() - (it == by_robot_.end() ? 0 : 1) >= static_cast<std::size_t>(options_.max_sessions)) {
     claim.status =
@@ -125,6 +189,16 @@ grpc::ServerUnaryReactor* PlannerService::Plan(grpc::CallbackServerContext* cont
     call->Finish(grpc::Status(code, message));
     return call;
   };
+  const auto refused = [&](const grpc::Status& status) {
+    call->Finish(status);
+    return call;
+  };
+  Caller caller;
+  if (auto st = authenticateCall(*context, Method::kPlan, caller); !st.ok()) return refused(st);
+  if (auto st = authorizeCall(caller, Method::kPlan); !st.ok()) return refused(st);
+  const std::string limit_key = caller.identity.empty() ? peerHost(caller.peer) : caller.identity;
+  if (auto r = limiter_.admit(limit_key, request->ByteSizeLong()); r.refused())
+    return refused(limitRefused(r));
   {
     std::lock_guard lock(mutex_);
     if (draining_) return refuse(grpc::StatusCode::UNAVAILABLE, "plan: the server is shutting down");
@@ -230,6 +304,14 @@ void PlannerService::runPlan(grpc::ServerUnaryReactor& call, const std::atomic<b
 grpc::ServerUnaryReactor* PlannerService::ListProfiles(grpc::CallbackServerContext* context,
                                                        const v1::ListProfilesRequest* /*request*/,
                                                        v1::ListProfilesResponse* response) {
+  auto* reactor = context->DefaultReactor();
+  Caller caller;
+  grpc::Status st = authenticateCall(*context, Method::kListProfiles, caller);
+  if (st.ok()) st = authorizeCall(caller, Method::kListProfiles);
+  if (!st.ok()) {
+    reactor->Finish(st);
+    return reactor;
+  }
   for (const auto& [name, p] : registry_->profiles()) {
     auto* m = response->add_profiles();
     m->set_name(name);
@@ -241,7 +323,6 @@ grpc::ServerUnaryReactor* PlannerService::ListProfiles(grpc::CallbackServerConte
   for (const auto& p : registry_->arbiters()) describe(p, "arbiter", *response->add_plugins());
   response->set_abi_version(plugin::kAbiVersion);
   response->set_server_version(TSEASL_VERSION);
-  auto* reactor = context->DefaultReactor();
   reactor->Finish(grpc::Status::OK);
   return reactor;
 }

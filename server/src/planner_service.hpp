@@ -2,6 +2,8 @@
 // The tseasl.v1.Planner service on gRPC's callback API: one NavigateStream per robot stream,
 // the one-shot Plan and ListProfiles. Planning runs on the worker pool, never on gRPC's threads.
 
+#include "auth.hpp"
+#include "limits.hpp"
 #include "metrics.hpp"
 #include "server_options.hpp"
 #include "worker_pool.hpp"
@@ -21,6 +23,9 @@
 namespace tseasl::server {
 
 class NavigateStream;
+
+/// A peer ("ipv4:10.0.0.7:40312") without its port: the limits' key when authentication is off.
+[[nodiscard]] std::string peerHost(const std::string& peer);
 
 class PlannerService final : public v1::Planner::CallbackService {
  public:
@@ -45,6 +50,8 @@ class PlannerService final : public v1::Planner::CallbackService {
     grpc::Status status;                       ///< not OK: refuse the hello with it
     std::shared_ptr<NavigateStream> replaced;  ///< the older stream of the same robot id
   };
+  /// Registers `stream` as robot_id's. An older stream of the same id is replaced only when it has
+  /// the same identity (PERMISSION_DENIED otherwise).
   Claim claimRobot(const std::string& robot_id, const std::shared_ptr<NavigateStream>& stream);
   void streamDone(NavigateStream* stream, const std::string& robot_id);
   [[nodiscard]] const host::Registry& registry() const { return *registry_; }
@@ -52,6 +59,14 @@ class PlannerService final : public v1::Planner::CallbackService {
   [[nodiscard]] Metrics& metrics() { return metrics_; }
   [[nodiscard]] WorkerPool& pool() { return pool_; }
   [[nodiscard]] std::uint64_t nextSessionId();
+  [[nodiscard]] Authenticator& authenticator() { return auth_; }
+  [[nodiscard]] IdentityLimiter& limiter() { return limiter_; }
+  /// Authenticates the caller of `context` for `method`; a refusal is counted and audited.
+  grpc::Status authenticateCall(const grpc::ServerContextBase& context, Method method, Caller& caller);
+  /// Authorizes `caller` for `method` (Navigate: under robot_id); audited either way.
+  grpc::Status authorizeCall(const Caller& caller, Method method, const std::string& robot_id = {});
+  /// A limit's refusal: counted, logged, and the RESOURCE_EXHAUSTED status to answer.
+  grpc::Status limitRefused(const LimitRefusal& refusal);
 
  private:
   /// A Plan call on a worker: refused if it waited too long or was cancelled meanwhile; planned
@@ -69,6 +84,8 @@ class PlannerService final : public v1::Planner::CallbackService {
   std::uint64_t session_counter_ = 0;
   std::map<NavigateStream*, std::weak_ptr<NavigateStream>> streams_;
   std::map<std::string, std::weak_ptr<NavigateStream>> by_robot_;
+  Authenticator auth_;
+  IdentityLimiter limiter_;
 };
 
 }  // namespace tseasl::server

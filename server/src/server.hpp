@@ -26,6 +26,8 @@ class Server {
   /// Health NOT_SERVING, refuse new sessions, end open streams after their running cycle, then
   /// shut down, cancelling whatever is still running at `options.drain_timeout_s`.
   void drain();
+  /// SIGHUP: re-reads the tokens file (keeping the old identities when it is broken).
+  void reload();
   /// Blocks until the server has shut down.
   void wait();
 

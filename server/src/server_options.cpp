@@ -8,10 +8,10 @@ namespace {
 
 template <class T>
 void read(const YAML::Node& node, const char* key, T& value, std::vector<std::string>& errors, double min,
-          double max) {
+          double max, const std::string& section = "server") {
   const YAML::Node v = node[key];
   if (!v) return;
-  const std::string path = std::string("server.") + key;
+  const std::string path = section + "." + key;
   try {
     const T parsed = v.as<T>();
     if (static_cast<double>(parsed) < min || static_cast<double>(parsed) > max) {
@@ -25,15 +25,71 @@ void read(const YAML::Node& node, const char* key, T& value, std::vector<std::st
   }
 }
 
-void readString(const YAML::Node& node, const char* key, std::string& value,
-                std::vector<std::string>& errors) {
+void readString(const YAML::Node& node, const char* key, std::string& value, std::vector<std::string>& errors,
+                const std::string& section = "server") {
   const YAML::Node v = node[key];
   if (!v) return;
   if (!v.IsScalar()) {
-    errors.push_back(std::string("server.") + key + ": must be a string");
+    errors.push_back(section + "." + key + ": must be a string");
     return;
   }
   value = v.as<std::string>();
+}
+
+void readBool(const YAML::Node& node, const char* key, bool& value, std::vector<std::string>& errors) {
+  const YAML::Node v = node[key];
+  if (!v) return;
+  try {
+    value = v.as<bool>();
+  } catch (const YAML::Exception&) {
+    errors.push_back(std::string("server.") + key + ": must be true or false");
+  }
+}
+
+/// Unknown keys of a section are errors naming the known ones.
+void checkKeys(const YAML::Node& node, const std::string& section, const std::set<std::string>& known,
+               std::vector<std::string>& errors) {
+  for (const auto& kv : node) {
+    const auto key = kv.first.as<std::string>();
+    if (known.contains(key)) continue;
+    std::string list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    errors.push_back(section + "." + key + ": unknown key (known: " + list + ")");
+  }
+}
+
+/// A nested section: null or absent is empty; anything but a mapping is an error.
+bool section(const YAML::Node& node, const std::string& name, std::vector<std::string>& errors) {
+  if (!node || node.IsNull()) return false;
+  if (!node.IsMap()) {
+    errors.push_back(name + ": must be a mapping");
+    return false;
+  }
+  return true;
+}
+
+void parseTls(const YAML::Node& node, TlsOptions& tls, std::vector<std::string>& errors) {
+  const std::string at = "server.tls";
+  if (!section(node, at, errors)) return;
+  checkKeys(node, at, {"cert_file", "key_file", "client_ca_file", "client_auth", "reload_interval_s"},
+            errors);
+  readString(node, "cert_file", tls.cert_file, errors, at);
+  readString(node, "key_file", tls.key_file, errors, at);
+  readString(node, "client_ca_file", tls.client_ca_file, errors, at);
+  readString(node, "client_auth", tls.client_auth, errors, at);
+  read(node, "reload_interval_s", tls.reload_interval_s, errors, 1, 86400, at);
+  if (tls.cert_file.empty() != tls.key_file.empty()) {
+    errors.push_back(at + ": cert_file and key_file go together");
+  }
+  if (tls.client_auth != "none" && tls.client_auth != "request" && tls.client_auth != "require") {
+    errors.push_back(at + ".client_auth: '" + tls.client_auth + "' is not one of none, request, require");
+  } else if (tls.client_auth != "none" && tls.client_ca_file.empty()) {
+    errors.push_back(at + ".client_auth: " + tls.client_auth +
+                     " needs client_ca_file to verify certificates");
+  }
+  if (!tls.enabled() && !tls.client_ca_file.empty()) {
+    errors.push_back(at + ": client_ca_file without cert_file and key_file");
+  }
 }
 
 }  // namespace
@@ -46,17 +102,23 @@ ServerOptions parseServerOptionsUnguarded(const YAML::Node& node, std::vector<st
     errors.push_back("server: must be a mapping");
     return o;
   }
-  static const std::set<std::string> known = {
-      "listen",        "metrics_listen",    "planning_threads", "max_sessions",
-      "max_map_cells", "max_message_bytes", "drain_timeout_s",  "deadline_grace_ms",
-      "log_level",     "plugin_dirs",       "max_queued_plans", "plan_queue_timeout_ms"};
-  for (const auto& kv : node) {
-    const auto key = kv.first.as<std::string>();
-    if (!known.contains(key)) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      errors.push_back("server." + key + ": unknown key (known: " + list + ")");
-    }
+  checkKeys(node, "server",
+            {"listen", "metrics_listen", "planning_threads", "max_sessions", "max_map_cells",
+             "max_message_bytes", "drain_timeout_s", "deadline_grace_ms", "log_level", "plugin_dirs",
+             "max_queued_plans", "plan_queue_timeout_ms", "tls", "allow_insecure", "auth", "limits"},
+            errors);
+  parseTls(node["tls"], o.tls, errors);
+  readBool(node, "allow_insecure", o.allow_insecure, errors);
+  if (section(node["auth"], "server.auth", errors)) {
+    checkKeys(node["auth"], "server.auth", {"tokens_file"}, errors);
+    readString(node["auth"], "tokens_file", o.tokens_file, errors, "server.auth");
+  }
+  if (section(node["limits"], "server.limits", errors)) {
+    const YAML::Node limits = node["limits"];
+    checkKeys(limits, "server.limits", {"messages_per_s", "bytes_per_s", "streams"}, errors);
+    read(limits, "messages_per_s", o.limits.messages_per_s, errors, 0, 1e7, "server.limits");
+    read(limits, "bytes_per_s", o.limits.bytes_per_s, errors, 0, 1e12, "server.limits");
+    read(limits, "streams", o.limits.streams, errors, 0, 100000, "server.limits");
   }
   readString(node, "listen", o.listen, errors);
   readString(node, "metrics_listen", o.metrics_listen, errors);
@@ -82,6 +144,14 @@ ServerOptions parseServerOptionsUnguarded(const YAML::Node& node, std::vector<st
   return o;
 }
 }  // namespace
+
+bool isLoopbackAddress(const std::string& listen) {
+  if (listen.rfind("unix:", 0) == 0) return true;
+  const auto colon = listen.rfind(':');
+  std::string host = colon == std::string::npos ? listen : listen.substr(0, colon);
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
 
 ServerOptions parseServerOptions(const YAML::Node& node, std::vector<std::string>& errors) {
   // A mapping where a key or a string is read makes yaml-cpp throw: an error like the others.

@@ -1,6 +1,8 @@
 #pragma once
 // The `server:` section of the configuration.
 
+#include "limits.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cstddef>
@@ -8,6 +10,18 @@
 #include <vector>
 
 namespace tseasl::server {
+
+/// `server.tls`: TLS on the listening port. The files are watched and reloaded when they change
+/// (gRPC's file-watcher provider, every `reload_interval_s`), so certificates rotate without a
+/// restart.
+struct TlsOptions {
+  std::string cert_file;             ///< PEM certificate chain of the server
+  std::string key_file;              ///< PEM private key
+  std::string client_ca_file;        ///< PEM CA bundle that client certificates must chain to
+  std::string client_auth = "none";  ///< none | request (verify if sent) | require
+  int reload_interval_s = 10;
+  [[nodiscard]] bool enabled() const { return !cert_file.empty(); }
+};
 
 struct ServerOptions {
   std::string listen = "127.0.0.1:50051";  ///< host:port; port 0 picks a free one
@@ -21,7 +35,14 @@ struct ServerOptions {
   int max_queued_plans = 8;                  ///< Plan calls waiting for a worker; more: RESOURCE_EXHAUSTED
   double plan_queue_timeout_ms = 2000.0;     ///< a Plan call that waited this long is not run
   std::string log_level = "info";
+  TlsOptions tls;
+  bool allow_insecure = false;  ///< plaintext on a non-loopback address (warned about)
+  std::string tokens_file;      ///< server.auth.tokens_file; "" = authentication off
+  LimitOptions limits;          ///< server.limits
 };
+
+/// True when `listen` (host:port) binds only the loopback interface.
+[[nodiscard]] bool isLoopbackAddress(const std::string& listen);
 
 /// Parses the section; problems are appended to `errors` as "server.key: what is wrong".
 [[nodiscard]] ServerOptions parseServerOptions(const YAML::Node& node, std::vector<std::string>& errors);

@@ -6,3 +6,4 @@ tseasl_add_test(tseasl_movingai_tests SOURCES movingai_test.cpp LIBS tseasl_core
 tseasl_add_test(tseasl_config_tests SOURCES config_test.cpp LIBS tseasl_plugin_host)
 tseasl_add_test(tseasl_table_cache_tests SOURCES table_cache_test.cpp LIBS tseasl_plugin)
 tseasl_add_test(tseasl_worker_pool_tests SOURCES worker_pool_test.cpp LIBS tseasl_server_lib)
+tseasl_add_test(tseasl_auth_limits_tests SOURCES auth_limits_test.cpp LIBS tseasl_server_lib)
