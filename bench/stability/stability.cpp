@@ -9,6 +9,7 @@
 
 #include "server_process.hpp"
 
+#include "tseasl/client/channel_flags.hpp"
 #include "tseasl/sim/records.hpp"
 
 #include <CLI/CLI.hpp>
@@ -30,6 +31,7 @@ using tseasl::sim::RunSummary;
 
 struct Options {
   std::string server;
+  tseasl::client::ChannelOptions channel;
   std::string config = std::string(TSEASL_SOURCE_DIR) + "/bench/stability/experiment.yaml";
   std::vector<std::string> profiles = {
       "keasl_baseline", "tseasl_0.95", "tseasl_0.96",  "tseasl_0.97",
@@ -184,6 +186,7 @@ int main(int argc, char** argv) {
   CLI::App app{"tseasl_stability: the paper's stability experiment through a tseasl-server"};
   Options o;
   app.add_option("--server", o.server, "Use this running server (default: start one with --config)");
+  tseasl::client::addChannelFlags(app, o.channel);
   app.add_option("--config", o.config, "Configuration of the server it starts")->capture_default_str();
   app.add_option("--profiles", o.profiles, "Profiles, in table order")->delimiter(',');
   app.add_option("--worlds", o.worlds, "Seeded forests (start west, goal east) per profile")
@@ -221,7 +224,7 @@ int main(int argc, char** argv) {
     }
     address = own->address();
   }
-  tseasl::client::Client client(address);
+  tseasl::client::Client client(address, o.channel);
   std::filesystem::create_directories(o.out);
   const auto robot = tseasl::RobotModel::warthog();
   const auto started = std::chrono::steady_clock::now();

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "setup.hpp"
 
+#include "tseasl/client/channel_flags.hpp"
 #include "tseasl/client/client.hpp"
 #include "tseasl/core/error.hpp"
 #include "tseasl/core/map_io.hpp"
@@ -35,6 +36,7 @@ struct PlanOptions {
   bool json = false;
   bool json_trajectory = false;
   std::string server;  ///< plan through a server instead of offline
+  client::ChannelOptions channel;
   std::string profile = "default";
 };
 
@@ -130,6 +132,7 @@ Runner addPlanCommand(CLI::App& app) {
   cmd->add_option("--server", opt->server, "Plan through a tseasl-server at host:port instead of offline");
   cmd->add_option("--profile", opt->profile, "With --server: the server's profile whose search space plans")
       ->capture_default_str();
+  client::addChannelFlags(*cmd, opt->channel);
   return [opt] {
     const PoseArg start = parsePoseArg(opt->start, "--start");
     const PoseArg goal = parsePoseArg(opt->goal, "--goal");
@@ -149,7 +152,7 @@ Runner addPlanCommand(CLI::App& app) {
     SearchSpaceSetup setup;
     if (!opt->server.empty()) {
       // The same plan through the server's profile; the output is the offline one.
-      client::Client client(opt->server);
+      client::Client client(opt->server, opt->channel);
       v1::PlanRequest request;
       request.set_profile(opt->profile);
       api::toMessage(*map, *request.mutable_map());

@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "setup.hpp"
 
+#include "tseasl/client/channel_flags.hpp"
 #include "tseasl/client/client.hpp"
 #include "tseasl/core/error.hpp"
 
@@ -41,11 +42,13 @@ Runner addPluginsCommand(CLI::App& app) {
 
 Runner addProfilesCommand(CLI::App& app) {
   auto server = std::make_shared<std::string>();
+  auto channel = std::make_shared<client::ChannelOptions>();
   auto* cmd =
       app.add_subcommand("profiles", "List a server's profiles and loaded plugins with their parameters");
   cmd->add_option("--server", *server, "tseasl-server address, host:port")->required();
-  return [server] {
-    client::Client client(*server);
+  client::addChannelFlags(*cmd, *channel);
+  return [server, channel] {
+    client::Client client(*server, *channel);
     v1::ListProfilesResponse list;
     if (auto st = client.listProfiles(list); !st.ok()) throw Error(*server + ": " + st.toString());
     std::cout << "server " << *server << " (tseasl " << list.server_version() << ", plugin ABI "

@@ -4,6 +4,7 @@
 
 #include "tseasl/sim/records.hpp"
 
+#include "tseasl/client/channel_flags.hpp"
 #include "tseasl/core/map_io.hpp"
 #include "tseasl/core/terrain.hpp"
 
@@ -34,6 +35,7 @@ struct Options {
   tseasl::sim::RunOptions run;
   std::string csv;
   bool quiet = false;
+  tseasl::client::ChannelOptions channel;
 };
 
 bool parsePose(const std::string& text, tseasl::Pose2& pose) {
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
       "tseasl-sim: simulated robots in partially observed forests, planning through a tseasl-server"};
   Options o;
   app.add_option("--server", o.server, "tseasl-server address")->capture_default_str();
+  tseasl::client::addChannelFlags(app, o.channel);
   app.add_option("--profile", o.profile, "Profile every robot uses")->capture_default_str();
   app.add_option("--robots", o.robots, "Robots at once, each in its own world (seed + k)")
       ->check(CLI::Range(1, 256));
@@ -122,7 +125,14 @@ int main(int argc, char** argv) {
   }
   if (!o.run.render_dir.empty()) std::filesystem::create_directories(o.run.render_dir);
 
-  tseasl::client::Client client(o.server);
+  std::unique_ptr<tseasl::client::Client> client_ptr;
+  try {
+    client_ptr = std::make_unique<tseasl::client::Client>(o.server, o.channel);
+  } catch (const tseasl::client::ClientError& e) {
+    std::cerr << "tseasl-sim: error: " << e.what() << "\n";
+    return 2;
+  }
+  tseasl::client::Client& client = *client_ptr;
   if (!client.waitForConnected(std::chrono::seconds(10))) {
     std::cerr << "tseasl-sim: error: cannot reach the server at " << o.server << "\n";
     return 2;

@@ -33,6 +33,11 @@ AdapterConfig loadAdapterConfig(const std::filesystem::path& file) {
                                                        {"cmd_vel_topic", &c.cmd_vel_topic},
                                                        {"elevation_topic", &c.elevation_topic},
                                                        {"odom_frame", &c.odom_frame},
+                                                       {"tls_ca", &c.channel.ca_file},
+                                                       {"tls_cert", &c.channel.cert_file},
+                                                       {"tls_key", &c.channel.key_file},
+                                                       {"tls_server_name", &c.channel.server_name},
+                                                       {"token_file", &c.channel.token_file},
                                                        {"base_frame", &c.base_frame}};
   const std::map<std::string, std::pair<double*, std::pair<double, double>>> numbers = {
       {"state_rate_hz", {&c.state_rate_hz, {0.1, 100.0}}},
@@ -64,6 +69,8 @@ AdapterConfig loadAdapterConfig(const std::filesystem::path& file) {
                       std::to_string(hi) + "]");
         }
         *n->second.first = v;
+      } else if (key == "tls") {
+        c.channel.tls = kv.second.as<bool>();
       } else if (key == "track") {
         c.track = kv.second.as<bool>();
       } else if (key == "reverse") {
@@ -82,7 +89,7 @@ AdapterConfig loadAdapterConfig(const std::filesystem::path& file) {
 
 Adapter::Adapter(AdapterConfig config)
     : config_(std::move(config)),
-      client_(config_.server),
+      client_(config_.server, config_.channel),
       tracker_(config_.robot),
       backoff_s_(config_.reconnect_initial_s) {
   RosTopics t{config_.odometry_topic,   config_.costmap_topic, config_.costmap_updates_topic,

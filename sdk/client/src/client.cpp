@@ -2,6 +2,9 @@
 
 #include "grpc/health/v1/health.grpc.pb.h"
 
+#include <fstream>
+#include <sstream>
+
 namespace tseasl::client {
 
 namespace {
@@ -25,8 +28,9 @@ std::string CallStatus::toString() const {
 // ---- Session ----------------------------------------------------------------------------------
 
 Session::Session(std::shared_ptr<v1::Planner::Stub> stub, std::string robot_id, std::string profile,
-                 SessionOptions options)
+                 SessionOptions options, std::string authorization)
     : stub_(std::move(stub)),
+      authorization_(std::move(authorization)),
       robot_id_(std::move(robot_id)),
       profile_(std::move(profile)),
       options_(std::move(options)) {}
@@ -53,6 +57,7 @@ CallStatus Session::open(std::chrono::milliseconds timeout) {
   {
     std::lock_guard lock(write_mutex_);
     context_ = std::make_unique<grpc::ClientContext>();
+    if (!authorization_.empty()) context_->AddMetadata("authorization", authorization_);
     stream_ = stub_->Navigate(context_.get());
     writes_done_ = false;
   }
@@ -290,23 +295,76 @@ CallStatus Session::close() {
 
 // ---- Client -----------------------------------------------------------------------------------
 
-Client::Client(const std::string& address)
-    : Client([&address] {
-        grpc::ChannelArguments args;
-        args.SetMaxReceiveMessageSize(64 * 1024 * 1024);
-        // Reconnect quickly after a server restart.
-        args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
-        args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
-        return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
-      }()) {}
+namespace {
 
-Client::Client(std::shared_ptr<grpc::Channel> channel)
-    : channel_(std::move(channel)), stub_(v1::Planner::NewStub(channel_)) {}
+std::string readClientFile(const std::string& file, const std::string& what) {
+  std::ifstream in(file);
+  if (!in)
+    throw ClientError({grpc::StatusCode::INVALID_ARGUMENT, what, "cannot read " + what + " '" + file + "'"});
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+/// The token in a token file: its content without surrounding whitespace (a trailing newline).
+std::string readToken(const std::string& file) {
+  if (file.empty()) return {};
+  std::string token = readClientFile(file, "token file");
+  const auto first = token.find_first_not_of(" \t\r\n");
+  const auto last = token.find_last_not_of(" \t\r\n");
+  token = first == std::string::npos ? std::string() : token.substr(first, last - first + 1);
+  if (token.empty()) {
+    throw ClientError(
+        {grpc::StatusCode::INVALID_ARGUMENT, "token file", "token file '" + file + "' is empty"});
+  }
+  return token;
+}
+
+}  // namespace
+
+std::shared_ptr<grpc::Channel> makeChannel(const std::string& address, const ChannelOptions& options) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(64 * 1024 * 1024);
+  // Reconnect quickly after a server restart.
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 2000);
+  if (!options.secure()) {
+    if (!options.server_name.empty()) {
+      throw ClientError({grpc::StatusCode::INVALID_ARGUMENT, "server name",
+                         "a server name override needs TLS (a CA file, a client certificate or --tls)"});
+    }
+    return grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args);
+  }
+  if (options.cert_file.empty() != options.key_file.empty()) {
+    throw ClientError({grpc::StatusCode::INVALID_ARGUMENT, "client certificate",
+                       "a client certificate and its key go together"});
+  }
+  grpc::SslCredentialsOptions ssl;
+  if (!options.ca_file.empty()) ssl.pem_root_certs = readClientFile(options.ca_file, "CA file");
+  if (!options.cert_file.empty()) {
+    ssl.pem_cert_chain = readClientFile(options.cert_file, "client certificate");
+    ssl.pem_private_key = readClientFile(options.key_file, "client key");
+  }
+  if (!options.server_name.empty()) args.SetSslTargetNameOverride(options.server_name);
+  return grpc::CreateCustomChannel(address, grpc::SslCredentials(ssl), args);
+}
+
+Client::Client(const std::string& address, const ChannelOptions& options)
+    : Client(makeChannel(address, options), readToken(options.token_file)) {}
+
+Client::Client(std::shared_ptr<grpc::Channel> channel, std::string token)
+    : channel_(std::move(channel)),
+      stub_(v1::Planner::NewStub(channel_)),
+      authorization_(token.empty() ? std::string() : "Bearer " + token) {}
+
+void Client::authorize(grpc::ClientContext& context) const {
+  if (!authorization_.empty()) context.AddMetadata("authorization", authorization_);
+}
 
 CallStatus Client::tryNavigate(const std::string& robot_id, const std::string& profile,
                                std::unique_ptr<Session>& session, const SessionOptions& options,
                                std::chrono::milliseconds timeout) {
-  session.reset(new Session(stub_, robot_id, profile, options));
+  session.reset(new Session(stub_, robot_id, profile, options, authorization_));
   auto st = session->open(timeout);
   if (!st.ok()) session.reset();
   return st;
@@ -323,12 +381,14 @@ CallStatus Client::plan(const v1::PlanRequest& request, v1::PlanResponse& respon
                         std::chrono::milliseconds timeout) {
   grpc::ClientContext ctx;
   ctx.set_deadline(after(timeout));
+  authorize(ctx);
   return fromGrpc(stub_->Plan(&ctx, request, &response));
 }
 
 CallStatus Client::listProfiles(v1::ListProfilesResponse& response, std::chrono::milliseconds timeout) {
   grpc::ClientContext ctx;
   ctx.set_deadline(after(timeout));
+  authorize(ctx);
   return fromGrpc(stub_->ListProfiles(&ctx, v1::ListProfilesRequest{}, &response));
 }
 

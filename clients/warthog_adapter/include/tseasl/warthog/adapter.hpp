@@ -17,6 +17,8 @@ namespace tseasl::warthog {
 
 struct AdapterConfig {
   std::string server = "127.0.0.1:50051";
+  /// TLS and authentication: keys tls, tls_ca, tls_cert, tls_key, tls_server_name, token_file.
+  client::ChannelOptions channel;
   std::string robot_id = "warthog";
   std::string profile = "default";
   // Topics.

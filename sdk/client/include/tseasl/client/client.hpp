@@ -41,6 +41,23 @@ struct CycleOptions {
   bool record_search_sets = false;
 };
 
+/// How the client reaches the server: plaintext (the default, for loopback and trusted
+/// networks), TLS, mutual TLS, and a bearer token.
+struct ChannelOptions {
+  bool tls = false;         ///< TLS, trusting the system's CA roots unless ca_file is set
+  std::string ca_file;      ///< PEM CA bundle the server's certificate must chain to (implies TLS)
+  std::string cert_file;    ///< PEM client certificate for mutual TLS (with key_file; implies TLS)
+  std::string key_file;     ///< PEM private key of cert_file
+  std::string token_file;   ///< a file holding the bearer token sent as "authorization: Bearer ..."
+  std::string server_name;  ///< the name to check the server's certificate against, if not the host's
+  [[nodiscard]] bool secure() const { return tls || !ca_file.empty() || !cert_file.empty(); }
+};
+
+/// A channel for `address` with these options; throws ClientError (INVALID_ARGUMENT) naming an
+/// unreadable file or an inconsistent choice.
+[[nodiscard]] std::shared_ptr<grpc::Channel> makeChannel(const std::string& address,
+                                                         const ChannelOptions& options = {});
+
 /// What a session tells the server about the robot in its hello.
 struct SessionOptions {
   /// The skid-steer motions the robot's local planner can follow: with both false (the default,
@@ -101,7 +118,7 @@ class Session {
  private:
   friend class Client;
   Session(std::shared_ptr<v1::Planner::Stub> stub, std::string robot_id, std::string profile,
-          SessionOptions options);
+          SessionOptions options, std::string authorization);
   CallStatus open(std::chrono::milliseconds timeout);
   void readLoop();
   CallStatus write(v1::ClientMessage& message, bool more_follow = false);
@@ -112,6 +129,7 @@ class Session {
   CycleOutcome endedOutcome();
 
   std::shared_ptr<v1::Planner::Stub> stub_;
+  std::string authorization_;  ///< "Bearer <token>" or ""
   std::string robot_id_;
   std::string profile_;
   SessionOptions options_;
@@ -138,8 +156,9 @@ class Session {
 
 class Client {
  public:
-  explicit Client(const std::string& address);
-  explicit Client(std::shared_ptr<grpc::Channel> channel);
+  explicit Client(const std::string& address, const ChannelOptions& options = {});
+  /// `token`: the bearer token to send with every call ("" for none).
+  explicit Client(std::shared_ptr<grpc::Channel> channel, std::string token = {});
 
   /// Opens a Navigate session; throws ClientError with the server's status when refused.
   [[nodiscard]] std::unique_ptr<Session> navigate(
@@ -162,8 +181,11 @@ class Client {
   [[nodiscard]] const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
 
  private:
+  void authorize(grpc::ClientContext& context) const;
+
   std::shared_ptr<grpc::Channel> channel_;
   std::shared_ptr<v1::Planner::Stub> stub_;
+  std::string authorization_;  ///< "Bearer <token>" or ""
 };
 
 class ClientError : public std::runtime_error {
