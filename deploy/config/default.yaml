@@ -14,6 +14,11 @@ server:
   max_queued_plans: 8               # Plan calls waiting for a worker; more: RESOURCE_EXHAUSTED
   plan_queue_timeout_ms: 2000.0     # a Plan call that waited this long is answered unplanned
   log_level: info
+  # Loopback plaintext, authentication off: fine on one host. Off it, see the README's
+  # "TLS, identities and limits":
+  # tls: {cert_file: pki/server.pem, key_file: pki/server.key, client_ca_file: pki/ca.pem, client_auth: require}
+  # auth: {tokens_file: identities.yaml}
+  limits: {messages_per_s: 200, bytes_per_s: 67108864, streams: 8}   # per identity; 0: unlimited
 
 robots:
   warthog:
