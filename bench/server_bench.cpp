@@ -2,7 +2,9 @@
 // (a 50 x 50 patch of a 500 x 500 map, the state, the cycle request, the result) against the same
 // cycle in-process (patch applied copy-on-write, the same profile's contexts). (2) Load: 1, 4, 16
 // and 64 robots, each on its own 500 x 500 forest, each asking for one cycle per second:
-// cycles served per second, p50 / p99 latency, server memory.
+// cycles served per second, p50 / p99 latency, server memory. (3) TLS: the same cycle through a
+// plaintext server and through a mutual-TLS server with authentication, interleaved, so that the
+// difference of their transport overheads is TLS's cost per cycle.
 //
 //   tseasl_server_bench --benchmark_out=server.json --benchmark_out_format=json
 //   tseasl_server_bench --benchmark_filter=Load --load_seconds=30
@@ -17,6 +19,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cstdlib>
+#include <fstream>
 #include <mutex>
 #include <thread>
 
@@ -127,6 +131,78 @@ void BM_CycleOverhead(benchmark::State& state) {
   state.counters["cycles"] = static_cast<double>(overhead.size());
 }
 BENCHMARK(BM_CycleOverhead)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// A copy of the default configuration with lines added to its server section.
+std::filesystem::path configWithServerLines(const std::filesystem::path& dir, const std::string& lines) {
+  std::ifstream in(defaultConfig());
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = text.find("server:\n");
+  text.insert(at + 8, lines);
+  const auto file = dir / "config.yaml";
+  std::ofstream(file) << text;
+  return file;
+}
+
+void BM_TlsOverhead(benchmark::State& state) {
+  constexpr int kCycles = 100;
+  const auto dir = test::scratchDir("bench-tls");
+  const std::string pki = (dir / "pki").string();
+  const std::string make = std::string(TSEASL_SOURCE_DIR) + "/scripts/make-pki.sh " + pki +
+                           " --client bench=spiffe://bench/robot/bench >/dev/null";
+  if (std::system(make.c_str()) != 0) {
+    state.SkipWithError("scripts/make-pki.sh failed (openssl installed?)");
+    return;
+  }
+  std::ofstream(dir / "ids.yaml") << "identities:\n  spiffe://bench/robot/bench: {role: robot, robot_id: bench}\n";
+  const auto tls_config = configWithServerLines(
+      dir, "  tls: {cert_file: " + pki + "/server.pem, key_file: " + pki + "/server.key, client_ca_file: " + pki +
+               "/ca.pem, client_auth: require}\n  auth: {tokens_file: " + (dir / "ids.yaml").string() + "}\n");
+  test::ServerProcess plain(defaultConfig());
+  test::ServerProcess secure(tls_config);
+  if (!plain.running() || !secure.running()) {
+    state.SkipWithError((plain.startError() + secure.startError()).c_str());
+    return;
+  }
+  client::ChannelOptions mtls;
+  mtls.ca_file = pki + "/ca.pem";
+  mtls.cert_file = pki + "/bench.pem";
+  mtls.key_file = pki + "/bench.key";
+  client::Client plain_client(plain.address());
+  client::Client secure_client(secure.address(), mtls);
+  const CostMap base = forest500(42);
+  std::vector<std::unique_ptr<client::Session>> sessions;
+  for (auto* c : {&plain_client, &secure_client}) {
+    sessions.push_back(c->navigate("bench", "default"));
+    sessions.back()->sendMap(base);
+    sessions.back()->sendState(kStart);
+    sessions.back()->sendGoal(kGoal, 1);
+  }
+  std::vector<double> overhead[2];
+  for (auto _ : state) {
+    for (int k = 0; k < kCycles; ++k) {
+      const MapPatch patch = patchFor(base, k);
+      for (int s = 0; s < 2; ++s) {
+        const auto t0 = Clock::now();
+        auto r = sessions[s]->cycleWith(&patch, kStart);
+        const double wall = ms(Clock::now() - t0);
+        if (!r.ok()) {
+          state.SkipWithError(r.status.toString().c_str());
+          return;
+        }
+        overhead[s].push_back(wall - r.result.cycle_ms());
+      }
+    }
+  }
+  sessions.clear();
+  std::filesystem::remove_all(dir);
+  state.counters["plaintext_overhead_ms_p50"] = percentile(overhead[0], 0.5);
+  state.counters["tls_overhead_ms_p50"] = percentile(overhead[1], 0.5);
+  state.counters["tls_cost_ms_p50"] = percentile(overhead[1], 0.5) - percentile(overhead[0], 0.5);
+  state.counters["plaintext_overhead_ms_p99"] = percentile(overhead[0], 0.99);
+  state.counters["tls_overhead_ms_p99"] = percentile(overhead[1], 0.99);
+  state.counters["cycles"] = static_cast<double>(overhead[1].size());
+}
+BENCHMARK(BM_TlsOverhead)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Load(benchmark::State& state) {
   const int robots = static_cast<int>(state.range(0));
