@@ -1,5 +1,6 @@
 // Clients that misbehave against a real server, each on loopback and bounded in time, while a
 // well-behaved robot keeps planning.
+#include "attacks.hpp"
 #include "integration_support.hpp"
 #include "net.hpp"
 
@@ -78,6 +79,92 @@ TEST(Abuse, AClientThatWritesButNeverReadsStopsBeingServedAndOthersPlanOn) {
   ctx.TryCancel();
   writer.get();
   EXPECT_TRUE(server.running());
+}
+
+/// A server with TLS and identities, a good robot ("steady") planning cycle after cycle, and an
+/// attack running beside it until the robot has planned `cycles` times. Every one of the robot's
+/// cycles must succeed, and the server must be up at the end.
+class UnderAttack : public ::testing::Test {
+ protected:
+  UnderAttack()
+      : files_("abuse", {"steady", "greedy", "churner", "flooder", "opener", "thief"}),
+        server_(files_.config, {"--metrics-listen", "127.0.0.1:" + std::to_string(metrics_port_)}) {}
+
+  template <class Attack>
+  void run(Attack attack, int cycles = 8) {
+    ASSERT_TRUE(server_.running()) << server_.startError();
+    std::atomic<bool> stop{false};
+    std::thread attacker([&] { attack(server_.address(), stop); });
+    client::Client c(server_.address(), files_.as("steady"));
+    std::unique_ptr<client::Session> robot;
+    const auto st = c.tryNavigate("steady", "default", robot, {}, 10s);
+    ASSERT_TRUE(st.ok()) << st.toString();
+    sendWorld(*robot, smallForest(5), smallForestStart(), smallForestGoal());
+    int planned = 0;
+    for (int k = 0; k < cycles; ++k) {
+      const auto r = robot->cycle({}, 30s);
+      EXPECT_TRUE(r.ok()) << "cycle " << k << ": " << r.status.toString();
+      planned += r.ok() ? 1 : 0;
+    }
+    stop = true;
+    attacker.join();
+    EXPECT_EQ(planned, cycles);
+    EXPECT_FALSE(robot->ended().has_value()) << "the good robot's stream was not disturbed";
+    bool serving = false;
+    EXPECT_TRUE(c.health(serving).ok());
+    EXPECT_TRUE(serving);
+  }
+  SecureFiles files_;
+  int metrics_port_ = freePort();
+  ServerProcess server_;
+  Outcomes out_;
+};
+
+TEST_F(UnderAttack, TwoThousandStreamsOpenedAndClosed) {
+  run([&](const std::string& a, const std::atomic<bool>& stop) {
+    openAndCloseStreams(a, files_.as("opener"), "opener", 2000, stop, out_);
+  }, 4);
+  // The robot's few cycles may end before all 2,000: the attack runs on to the count alone.
+  std::atomic<bool> never{false};
+  const int before = out_.total();
+  openAndCloseStreams(server_.address(), files_.as("opener"), "opener", 2000 - before, never, out_);
+  EXPECT_EQ(out_.count("OK"), out_.total()) << out_.summary();
+  EXPECT_GE(out_.total(), 2000);
+  double sessions = -1.0;
+  for (int k = 0; k < 50 && (sessions = metric(fetchMetrics(metrics_port_), "tseasl_sessions")) != 0.0; ++k)
+    std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(sessions, 0.0) << "every stream was released";
+}
+
+TEST_F(UnderAttack, AClientThatNeverReads) {
+  run([&](const std::string& a, const std::atomic<bool>& stop) { neverRead(a, files_.as("greedy"), "greedy", stop, out_); });
+}
+
+TEST_F(UnderAttack, AClientChurningResolutions) {
+  run([&](const std::string& a, const std::atomic<bool>& stop) {
+    churnResolutions(a, files_.as("churner"), "churner", stop, out_);
+  });
+  EXPECT_GT(out_.total(), 0);
+  EXPECT_EQ(out_.count("INTERNAL"), 0) << out_.summary();
+}
+
+TEST_F(UnderAttack, OversizedAndMalformedMessages) {
+  run([&](const std::string& a, const std::atomic<bool>& stop) { malformed(a, files_.as("flooder"), "flooder", stop, out_); });
+  EXPECT_GT(out_.count("RESOURCE_EXHAUSTED"), 0) << out_.summary();
+  EXPECT_GT(out_.count("INVALID_ARGUMENT"), 0) << out_.summary();
+  EXPECT_EQ(out_.count("INTERNAL"), 0) << out_.summary();
+}
+
+TEST_F(UnderAttack, ClientsWithoutCredentials) {
+  run([&](const std::string& a, const std::atomic<bool>& stop) { noCredentials(a, files_.as(""), stop, out_); });
+  EXPECT_GT(out_.total(), 0);
+  EXPECT_EQ(out_.count("UNAUTHENTICATED"), out_.total()) << out_.summary();
+}
+
+TEST_F(UnderAttack, ARobotTakingAnotherRobotsId) {
+  run([&](const std::string& a, const std::atomic<bool>& stop) { takeOver(a, files_.as("thief"), "steady", stop, out_); });
+  EXPECT_GT(out_.total(), 0);
+  EXPECT_EQ(out_.count("PERMISSION_DENIED"), out_.total()) << out_.summary();
 }
 
 }  // namespace
