@@ -29,6 +29,12 @@ target_compile_definitions(tseasl_server_bench PRIVATE TSEASL_SOURCE_DIR="${CMAK
 add_dependencies(tseasl_server_bench tseasl-server tseasl_keasl tseasl_tseasl_alpha tseasl_passthrough
   tseasl_state_lattice tseasl_distance_threshold tseasl_adaptive_alpha)
 
+tseasl_add_benchmark(tseasl_abuse_bench SOURCES abuse_bench.cpp LIBS tseasl_plugin_host tseasl_client)
+target_include_directories(tseasl_abuse_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(tseasl_abuse_bench PRIVATE TSEASL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  TSEASL_BIN_DIR="${CMAKE_BINARY_DIR}/bin" TSEASL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
+add_dependencies(tseasl_abuse_bench tseasl-server tseasl_keasl tseasl_tseasl_alpha tseasl_passthrough
+  tseasl_state_lattice tseasl_distance_threshold tseasl_adaptive_alpha)
 
 tseasl_add_benchmark(tseasl_skid_steer_bench SOURCES skid_steer_bench.cpp LIBS tseasl_plugin_host)
 target_include_directories(tseasl_skid_steer_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
