@@ -41,7 +41,8 @@ double percentile(std::vector<double> v, double q) {
   return v[static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)))];
 }
 
-using Attack = std::function<void(const std::string& address, const std::atomic<bool>& stop, test::Outcomes& out)>;
+using Attack =
+    std::function<void(const std::string& address, const std::atomic<bool>& stop, test::Outcomes& out)>;
 
 void BM_GoodRobotUnderAttack(benchmark::State& state) {
   test::SecureFiles files("bench-abuse", {"steady", "greedy", "churner", "flooder", "opener", "thief"});
@@ -52,24 +53,26 @@ void BM_GoodRobotUnderAttack(benchmark::State& state) {
   }
   const std::vector<std::pair<std::string, Attack>> phases = {
       {"quiet", nullptr},
-      {"streams", [&](const std::string& a, const std::atomic<bool>& stop, test::Outcomes& out) {
+      {"streams",
+       [&](const std::string& a, const std::atomic<bool>& stop, test::Outcomes& out) {
          while (!stop) test::openAndCloseStreams(a, files.as("opener"), "opener", 2000, stop, out);
        }},
-      {"never_reads", [&](const std::string& a, const std::atomic<bool>& stop, test::Outcomes& out) {
+      {"never_reads",
+       [&](const std::string& a, const std::atomic<bool>& stop, test::Outcomes& out) {
          test::neverRead(a, files.as("greedy"), "greedy", stop, out);
        }},
-      {"resolution_churn", [&](const std::string& a, const std::atomic<bool>& stop, test::Outcomes& out) {
+      {"resolution_churn",
+       [&](const std::string& a, const std::atomic<bool>& stop, test::Outcomes& out) {
          test::churnResolutions(a, files.as("churner"), "churner", stop, out);
        }},
-      {"malformed", [&](const std::string& a, const std::atomic<bool>& stop, test::Outcomes& out) {
+      {"malformed",
+       [&](const std::string& a, const std::atomic<bool>& stop, test::Outcomes& out) {
          test::malformed(a, files.as("flooder"), "flooder", stop, out);
        }},
-      {"no_credentials", [&](const std::string& a, const std::atomic<bool>& stop, test::Outcomes& out) {
-         test::noCredentials(a, files.as(""), stop, out);
-       }},
-      {"takeover", [&](const std::string& a, const std::atomic<bool>& stop, test::Outcomes& out) {
-         test::takeOver(a, files.as("thief"), "steady", stop, out);
-       }},
+      {"no_credentials", [&](const std::string& a, const std::atomic<bool>& stop,
+                             test::Outcomes& out) { test::noCredentials(a, files.as(""), stop, out); }},
+      {"takeover", [&](const std::string& a, const std::atomic<bool>& stop,
+                       test::Outcomes& out) { test::takeOver(a, files.as("thief"), "steady", stop, out); }},
   };
   client::Client c(server.address(), files.as("steady"));
   auto robot = c.navigate("steady", "default");
@@ -133,7 +136,8 @@ BENCHMARK(BM_GoodRobotUnderAttack)->Iterations(1)->Unit(benchmark::kSecond)->Use
 
 int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
-    if (std::strncmp(argv[i], "--cycles=", 9) == 0) tseasl::bench::g_cycles = std::max(2, std::atoi(argv[i] + 9));
+    if (std::strncmp(argv[i], "--cycles=", 9) == 0)
+      tseasl::bench::g_cycles = std::max(2, std::atoi(argv[i] + 9));
   }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();

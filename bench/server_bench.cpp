@@ -65,6 +65,13 @@ double percentile(std::vector<double> v, double q) {
   return v[i];
 }
 
+/// Map, start and goal to a new session.
+client::CallStatus sendWorld(client::Session& s, const CostMap& map) {
+  if (auto st = s.sendMap(map); !st.ok()) return st;
+  if (auto st = s.sendState(kStart); !st.ok()) return st;
+  return s.sendGoal(kGoal, 1);
+}
+
 double ms(Clock::duration d) {
   return std::chrono::duration<double, std::milli>(d).count();
 }
@@ -92,9 +99,10 @@ void BM_CycleOverhead(benchmark::State& state) {
   }
   client::Client c(server.address());
   auto session = c.navigate("bench", "default");
-  session->sendMap(base);
-  session->sendState(kStart);
-  session->sendGoal(kGoal, 1);
+  if (auto st = sendWorld(*session, base); !st.ok()) {
+    state.SkipWithError(st.toString().c_str());
+    return;
+  }
 
   std::vector<double> inprocess, through_server, overhead;
   for (auto _ : state) {
@@ -153,10 +161,12 @@ void BM_TlsOverhead(benchmark::State& state) {
     state.SkipWithError("scripts/make-pki.sh failed (openssl installed?)");
     return;
   }
-  std::ofstream(dir / "ids.yaml") << "identities:\n  spiffe://bench/robot/bench: {role: robot, robot_id: bench}\n";
+  std::ofstream(dir / "ids.yaml")
+      << "identities:\n  spiffe://bench/robot/bench: {role: robot, robot_id: bench}\n";
   const auto tls_config = configWithServerLines(
-      dir, "  tls: {cert_file: " + pki + "/server.pem, key_file: " + pki + "/server.key, client_ca_file: " + pki +
-               "/ca.pem, client_auth: require}\n  auth: {tokens_file: " + (dir / "ids.yaml").string() + "}\n");
+      dir,
+      "  tls: {cert_file: " + pki + "/server.pem, key_file: " + pki + "/server.key, client_ca_file: " + pki +
+          "/ca.pem, client_auth: require}\n  auth: {tokens_file: " + (dir / "ids.yaml").string() + "}\n");
   test::ServerProcess plain(defaultConfig());
   test::ServerProcess secure(tls_config);
   if (!plain.running() || !secure.running()) {
@@ -173,9 +183,10 @@ void BM_TlsOverhead(benchmark::State& state) {
   std::vector<std::unique_ptr<client::Session>> sessions;
   for (auto* c : {&plain_client, &secure_client}) {
     sessions.push_back(c->navigate("bench", "default"));
-    sessions.back()->sendMap(base);
-    sessions.back()->sendState(kStart);
-    sessions.back()->sendGoal(kGoal, 1);
+    if (auto st = sendWorld(*sessions.back(), base); !st.ok()) {
+      state.SkipWithError(st.toString().c_str());
+      return;
+    }
   }
   std::vector<double> overhead[2];
   for (auto _ : state) {
@@ -233,17 +244,21 @@ void BM_Load(benchmark::State& state) {
     for (int r = 0; r < robots; ++r) {
       threads.emplace_back([&, r] {
         auto s = c.navigate("load-" + std::to_string(r), "default");
-        s->sendMap(maps[static_cast<std::size_t>(r)]);
-        s->sendState(kStart);
-        s->sendGoal(kGoal, 1);
+        if (!sendWorld(*s, maps[static_cast<std::size_t>(r)]).ok()) {
+          ++failures;
+          return;
+        }
         RobotState robot = kStart;
         // Robots start spread over the first second, then ask once per second.
         auto next = start + std::chrono::milliseconds(1000 * r / robots);
         for (int k = 0; next < end; ++k) {
           std::this_thread::sleep_until(next);
           next += 1s;
-          s->sendPatch(patchFor(maps[static_cast<std::size_t>(r)], k));
-          s->sendState(robot);
+          if (!s->sendPatch(patchFor(maps[static_cast<std::size_t>(r)], k)).ok() ||
+              !s->sendState(robot).ok()) {
+            ++failures;
+            continue;
+          }
           const auto t0 = Clock::now();
           client::CycleOptions co;
           co.deadline_ms = deadline_ms;
@@ -272,7 +287,7 @@ void BM_Load(benchmark::State& state) {
           }
         }
         rss_peak = std::max(rss_peak.load(), static_cast<double>(server.residentBytes()));
-        s->close();
+        if (!s->close().ok()) ++failures;
       });
     }
     for (auto& t : threads) t.join();

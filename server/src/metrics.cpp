@@ -43,6 +43,12 @@ Metrics::Metrics(const std::string& listen) : registry_(std::make_shared<prometh
                          .Name("tseasl_limit_refusals_total")
                          .Help("Messages, calls or streams refused by a per-identity limit (server.limits)")
                          .Register(*registry_);
+  repair_failures_ = &prometheus::BuildCounter()
+                          .Name("tseasl_repair_failures_total")
+                          .Help(
+                              "Repairs of t_prev' that failed with an error (not for want of a way round), "
+                              "by status code")
+                          .Register(*registry_);
   if (!listen.empty()) {
     exposer_ = std::make_unique<prometheus::Exposer>(listen);
     exposer_->RegisterCollectable(registry_);
@@ -75,6 +81,10 @@ void Metrics::incrementLabelled(prometheus::Family<prometheus::Counter>& family,
 
 void Metrics::authRefused(const std::string& code, const std::string& method) {
   incrementLabelled(*auth_refusals_, {{"code", code}, {"method", method}});
+}
+
+void Metrics::repairFailed(const std::string& code) {
+  incrementLabelled(*repair_failures_, {{"reason", code}});
 }
 
 void Metrics::limitRefused(const std::string& limit) {

@@ -29,6 +29,8 @@ class Metrics {
   void authRefused(const std::string& code, const std::string& method);
   /// A message, call or stream refused by a per-identity limit: messages_per_s, bytes_per_s, streams.
   void limitRefused(const std::string& limit);
+  /// A repair failed with an error (its status code's name), not for want of a way round.
+  void repairFailed(const std::string& code);
   /// An exception escaped a task on the worker pool (caught there).
   void taskFailed() { task_failures_->Increment(); }
   /// The address actually bound ("" when not served).
@@ -48,6 +50,7 @@ class Metrics {
   std::map<std::string, prometheus::Counter*> error_counters_;
   prometheus::Family<prometheus::Counter>* auth_refusals_ = nullptr;
   prometheus::Family<prometheus::Counter>* limit_refusals_ = nullptr;
+  prometheus::Family<prometheus::Counter>* repair_failures_ = nullptr;
   /// Counters by label set; the labels come from fixed sets (codes, methods, limit names).
   std::map<std::pair<prometheus::Family<prometheus::Counter>*, prometheus::Labels>, prometheus::Counter*>
       labelled_;

@@ -223,6 +223,16 @@ void NavigateStream::runCycle(const CycleJob& job, std::uint32_t coalesced) {
                   route, c.decision().cost_now(), c.decision().cost_prev_updated(), c.decision().mhd(),
                   c.decision().plan_ms());
     service_.metrics().cycleDone(latency_ms, route);
+    if (const auto& code = c.decision().repair_error_code(); !code.empty()) {
+      service_.metrics().repairFailed(code);
+      // A search space without a repair says so every cycle: worth a count, not a warning each time.
+      if (code == "UNIMPLEMENTED") {
+        spdlog::debug("[{} #{}] no repair: {}", robot_id_, c.cycle(), c.decision().repair_error());
+      } else {
+        spdlog::warn("[{} #{}] repair failed: {} {}", robot_id_, c.cycle(), code,
+                     c.decision().repair_error());
+      }
+    }
     message.mutable_cycle()->set_coalesced(coalesced);
     enqueueLocked(std::move(message));
   }

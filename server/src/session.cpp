@@ -9,7 +9,8 @@ namespace tseasl::server {
 static_assert(static_cast<int>(plugin::Route::kNoPath) == v1::ROUTE_NO_PATH &&
                   static_cast<int>(plugin::Route::kNewBeyondDistance) == v1::ROUTE_NEW_BEYOND_DISTANCE &&
                   static_cast<int>(plugin::Route::kFirstCycle) == v1::ROUTE_FIRST_CYCLE &&
-                  static_cast<int>(plugin::Route::kPreviousRejoined) == v1::ROUTE_PREVIOUS_REJOINED,
+                  static_cast<int>(plugin::Route::kPreviousRejoined) == v1::ROUTE_PREVIOUS_REJOINED &&
+                  static_cast<int>(plugin::Route::kNewUncompared) == v1::ROUTE_NEW_UNCOMPARED,
               "plugin::Route and tseasl.v1.Route must number the routes alike");
 
 grpc::StatusCode toGrpcCode(plugin::StatusCode code) {
@@ -245,6 +246,9 @@ void toMessage(const plugin::Decision& d, v1::Decision& out) {
   out.set_update_ms(d.update_ms);
   out.set_repair_ms(d.repair_ms);
   out.set_repair_note(d.repair_note);
+  out.set_prev_evaluated(d.prev_evaluated);
+  out.set_repair_error_code(d.repair_error_code);
+  out.set_repair_error(d.repair_error);
 }
 
 }  // namespace tseasl::server

@@ -190,6 +190,34 @@ TEST(BadInput, EachMalformedMessageGetsItsStatusAndTheSessionGoesOn) {
   EXPECT_FALSE(bystander->ended().has_value());
 }
 
+TEST(BadInput, TheSdkReportsErrorsAboutEarlierMessagesWithTheCycleThatFollows) {
+  ServerProcess server(defaultConfig());
+  ASSERT_TRUE(server.running()) << server.startError();
+  client::Client c(server.address());
+  auto s = c.navigate("forgetful", "default");
+  sendWorld(*s, smallForest(4), smallForestStart(), smallForestGoal());
+  // A patch that does not fit the map, then a cycle: the cycle runs on the old map, and its
+  // outcome says that the patch was refused.
+  v1::ClientMessage bad;
+  bad.mutable_patch()->set_x(190);
+  bad.mutable_patch()->set_width(20);
+  bad.mutable_patch()->set_height(2);
+  bad.mutable_patch()->set_cells(std::string(40, '\0'));
+  const auto seq = s->sendRaw(bad);
+  ASSERT_NE(seq, 0U);
+  const auto outcome = s->cycle();
+  ASSERT_TRUE(outcome.ok()) << outcome.status.toString();
+  ASSERT_EQ(outcome.message_errors.size(), 1U);
+  EXPECT_EQ(outcome.message_errors[0].sequence, seq);
+  EXPECT_EQ(outcome.message_errors[0].status.code, grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(outcome.message_errors[0].status.field.rfind("patch", 0), 0U)
+      << outcome.message_errors[0].status.field;
+  // Reported once: the next cycle has none.
+  const auto next = s->cycle();
+  ASSERT_TRUE(next.ok());
+  EXPECT_TRUE(next.message_errors.empty());
+}
+
 TEST(BadInput, CyclesBeforeMapStateAndGoalOrWithPosesOffTheMap) {
   ServerProcess server(defaultConfig());
   ASSERT_TRUE(server.running()) << server.startError();
@@ -255,7 +283,8 @@ TEST(BadInput, SessionsThatCannotStartEndWithAStatus) {
   CostMap big(GridInfo{0.2, 290, 290, 0.0, 0.0, "map"});  // 84 kB, fits max_map_cells
   ASSERT_TRUE(open[0]->sendMap(big).ok());
   CostMap huge(GridInfo{0.2, 600, 600, 0.0, 0.0, "map"});  // 360 kB > 200 kB
-  open[2]->sendMap(huge);
+  // The write itself may succeed (the server refuses it after reading); the stream's end says.
+  (void)open[2]->sendMap(huge);
   const auto end = open[2]->waitEnded(10s);
   ASSERT_TRUE(end.has_value());
   EXPECT_EQ(end->code, grpc::StatusCode::RESOURCE_EXHAUSTED) << end->toString();

@@ -208,9 +208,9 @@ std::vector<v1::Trajectory> driveThreeCycles(client::Client& c, int robot) {
     EXPECT_EQ(r.result.search().stop_reason(), "none") << "robot " << robot;
     out.push_back(r.result.selected());
     state = stateAfter(r.result.selected(), 1.0);
-    s->sendState(state);
+    EXPECT_TRUE(s->sendState(state).ok());
   }
-  s->close();
+  EXPECT_TRUE(s->close().ok());
   return out;
 }
 

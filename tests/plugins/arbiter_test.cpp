@@ -54,6 +54,7 @@ class ScriptedSearch final : public plugin::SearchContext {
     r = {};
     last_detour = req.detour;
     last_detour_threshold = req.detour_when_slower_than;
+    if (repair_fails) return plugin::internalError("repair: the lateral lattice broke");
     if (!repairable) return {};
     r.found = true;
     r.trajectory = req.reference;
@@ -63,6 +64,7 @@ class ScriptedSearch final : public plugin::SearchContext {
     return {};
   }
   bool repairable = false;
+  bool repair_fails = false;
   bool joins_detour = false;
   double repaired_cost = 0.0;
   Trajectory last_detour;
@@ -113,6 +115,7 @@ TEST(ArbitrationRule, ThePapersThreeRoutes) {
   search.repaired_cost = 42.0;
   search.plan_cost = 40.8236;
   ASSERT_TRUE(cycle.run(inputAt(map, 3.0), search, {}, o, r).ok());
+  EXPECT_TRUE(r.decision.prev_evaluated);
   EXPECT_TRUE(r.decision.prev_collided);
   EXPECT_EQ(r.decision.route, Route::kPreviousRepaired);
   EXPECT_DOUBLE_EQ(r.decision.cost_prev_repaired, 42.0);
@@ -121,6 +124,48 @@ TEST(ArbitrationRule, ThePapersThreeRoutes) {
   ASSERT_TRUE(cycle.run(inputAt(map, 4.0), search, {}, o, r).ok());
   EXPECT_EQ(r.decision.route, Route::kNewAfterFailedRepair);
   EXPECT_NEAR(r.selected.front().y, 4.0, 1e-9);
+}
+
+TEST(ArbitrationRule, ARepairThatFailsWithAnErrorIsReportedNotHidden) {
+  auto map = std::make_shared<const CostMap>(test::emptyMap(250, 50, 0.2));
+  plugin::ArbitrationOptions o;
+  plugin::ArbitrationCycle cycle;
+  ScriptedSearch search;
+  CycleResult r;
+  search.plan_cost = 60.0;
+  ASSERT_TRUE(cycle.run(inputAt(map, 0.0), search, {}, o, r).ok());
+  EXPECT_FALSE(r.decision.prev_evaluated) << "no t_prev on a first cycle: nothing evaluated";
+  EXPECT_FALSE(r.decision.prev_collided);
+  search.prev_collides = true;
+  search.repair_fails = true;
+  ASSERT_TRUE(cycle.run(inputAt(map, 1.0), search, {}, o, r).ok());
+  EXPECT_EQ(r.decision.route, Route::kNewAfterFailedRepair);
+  EXPECT_EQ(r.decision.repair_error_code, "INTERNAL");
+  EXPECT_EQ(r.decision.repair_error, "repair: the lateral lattice broke");
+  EXPECT_TRUE(r.decision.repair_note.empty());
+  // A repair that simply finds no way round is not an error.
+  search.repair_fails = false;
+  ASSERT_TRUE(cycle.run(inputAt(map, 2.0), search, {}, o, r).ok());
+  EXPECT_EQ(r.decision.route, Route::kNewAfterFailedRepair);
+  EXPECT_TRUE(r.decision.repair_error_code.empty());
+}
+
+TEST(ArbitrationRule, TheBaselinePublishesTNowUncomparedAndEvaluatesNothing) {
+  auto map = std::make_shared<const CostMap>(test::emptyMap(250, 50, 0.2));
+  plugin::ArbitrationOptions pass;
+  pass.always_publish_new = true;
+  plugin::ArbitrationCycle cycle;
+  ScriptedSearch search;
+  CycleResult r;
+  search.plan_cost = 50.0;
+  ASSERT_TRUE(cycle.run(inputAt(map, 0.0), search, {}, pass, r).ok());
+  EXPECT_EQ(r.decision.route, Route::kFirstCycle);
+  search.prev_collides = true;
+  ASSERT_TRUE(cycle.run(inputAt(map, 1.0), search, {}, pass, r).ok());
+  EXPECT_EQ(r.decision.route, Route::kNewUncompared);
+  EXPECT_STREQ(plugin::toString(r.decision.route), "new_uncompared");
+  EXPECT_FALSE(r.decision.prev_evaluated);
+  EXPECT_FALSE(r.decision.prev_collided) << "not evaluated, so not said to collide";
 }
 
 TEST(ArbitrationRule, OffersTNowAsTheDetourToJoinBackAndNamesThatRoute) {
@@ -330,7 +375,8 @@ TEST_P(ArbiterConformance, KeepingThePreviousTrajectoryScoresZeroMhd) {
     EXPECT_LT(r.decision.cost_now, 1e9);
     EXPECT_FALSE(r.decision.cost_now < r.decision.alpha * r.decision.cost_prev_updated);
   } else {
-    EXPECT_TRUE(r.decision.route == Route::kNewCheaper || r.decision.route == Route::kFirstCycle)
+    EXPECT_TRUE(r.decision.route == Route::kNewCheaper || r.decision.route == Route::kFirstCycle ||
+                r.decision.route == Route::kNewUncompared)
         << plugin::toString(r.decision.route);
   }
 }

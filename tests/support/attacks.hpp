@@ -32,7 +32,8 @@ struct SecureFiles {
   std::filesystem::path config;  ///< the default configuration with TLS and authentication on
 
   /// `robots`: identities of role robot (robot id = identity); each gets dir/<name>.token.
-  SecureFiles(const std::string& name, const std::vector<std::string>& robots, const std::string& extra_server = "")
+  SecureFiles(const std::string& name, const std::vector<std::string>& robots,
+              const std::string& extra_server = "")
       : dir(scratchDir(name)) {
     const std::string make =
         std::string(TSEASL_SOURCE_DIR) + "/scripts/make-pki.sh " + (dir / "pki").string() + " >/dev/null";
@@ -44,16 +45,16 @@ struct SecureFiles {
     for (const auto& r : all) {
       const std::string token = r + "-secret-" + std::to_string(::getpid());
       std::ofstream(dir / (r + ".token")) << token;
-      ids << "  " << r << ": {role: " << (r == "tool" ? "tool" : "robot") << ", token_sha256: " << sha256(token)
-          << "}\n";
+      ids << "  " << r << ": {role: " << (r == "tool" ? "tool" : "robot")
+          << ", token_sha256: " << sha256(token) << "}\n";
     }
     ids.close();
     std::ifstream in(std::filesystem::path(TSEASL_SOURCE_DIR) / "deploy/config/default.yaml");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const std::string p = (dir / "pki").string();
     text.insert(text.find("server:\n") + 8, "  tls: {cert_file: " + p + "/server.pem, key_file: " + p +
-                                                "/server.key}\n  auth: {tokens_file: " + (dir / "ids.yaml").string() +
-                                                "}\n" + extra_server);
+                                                "/server.key}\n  auth: {tokens_file: " +
+                                                (dir / "ids.yaml").string() + "}\n" + extra_server);
     config = dir / "config.yaml";
     std::ofstream(config) << text;
   }
@@ -137,8 +138,8 @@ inline void openAndCloseStreams(const std::string& address, const client::Channe
 }
 
 /// Writes cycle requests asking for the search sets and never reads an answer.
-inline void neverRead(const std::string& address, const client::ChannelOptions& options, const std::string& robot_id,
-                      const std::atomic<bool>& stop, Outcomes& out) {
+inline void neverRead(const std::string& address, const client::ChannelOptions& options,
+                      const std::string& robot_id, const std::atomic<bool>& stop, Outcomes& out) {
   auto channel = client::makeChannel(address, options);
   auto stub = v1::Planner::NewStub(channel);
   grpc::ClientContext ctx;
@@ -197,8 +198,8 @@ inline void churnResolutions(const std::string& address, const client::ChannelOp
 }
 
 /// Messages over the server's size limit, truncated and garbled frames, nonsense fields.
-inline void malformed(const std::string& address, const client::ChannelOptions& options, const std::string& robot_id,
-                      const std::atomic<bool>& stop, Outcomes& out) {
+inline void malformed(const std::string& address, const client::ChannelOptions& options,
+                      const std::string& robot_id, const std::atomic<bool>& stop, Outcomes& out) {
   auto channel = client::makeChannel(address, options);
   auto stub = v1::Planner::NewStub(channel);
   std::string token;
@@ -244,8 +245,8 @@ inline void malformed(const std::string& address, const client::ChannelOptions& 
 }
 
 /// Calls every method without credentials (or with a made-up token).
-inline void noCredentials(const std::string& address, client::ChannelOptions options, const std::atomic<bool>& stop,
-                          Outcomes& out) {
+inline void noCredentials(const std::string& address, client::ChannelOptions options,
+                          const std::atomic<bool>& stop, Outcomes& out) {
   options.token_file.clear();
   client::Client anonymous(address, options);
   client::Client forged(client::makeChannel(address, options), "forged-token");
@@ -261,8 +262,8 @@ inline void noCredentials(const std::string& address, client::ChannelOptions opt
 }
 
 /// A robot that says hello under another robot's id, again and again.
-inline void takeOver(const std::string& address, const client::ChannelOptions& thief, const std::string& victim_id,
-                     const std::atomic<bool>& stop, Outcomes& out) {
+inline void takeOver(const std::string& address, const client::ChannelOptions& thief,
+                     const std::string& victim_id, const std::atomic<bool>& stop, Outcomes& out) {
   client::Client c(address, thief);
   while (!stop) {
     std::unique_ptr<client::Session> s;

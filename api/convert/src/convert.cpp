@@ -236,6 +236,7 @@ const char* routeName(v1::Route r) {
     case v1::ROUTE_NEW_BEYOND_DISTANCE: return "new_beyond_distance";
     case v1::ROUTE_NO_PATH: return "no_path";
     case v1::ROUTE_PREVIOUS_REJOINED: return "previous_rejoined";
+    case v1::ROUTE_NEW_UNCOMPARED: return "new_uncompared";
     default: return "?";
   }
 }

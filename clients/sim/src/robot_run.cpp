@@ -144,8 +144,10 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
   }
   RobotState state = start;
   (void)world.observe(state.pose.position());
-  session->sendMap(world.known());
-  session->sendGoal(goal, 1);
+  if (auto st = session->sendMap(world.known()); !st.ok() || !(st = session->sendGoal(goal, 1)).ok()) {
+    sum.outcome = "gave up: the stream ended before the first cycle: " + st.toString();
+    return sum;
+  }
   PurePursuit tracker(robot);
   int no_path_run = 0;
   std::vector<double> recovery_headings_tried;  // since the robot last had a path
@@ -334,7 +336,10 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
   }
   sum.cycles = static_cast<int>(sum.records.size());
   if (sum.outcome.empty()) sum.outcome = "cycle limit";
-  session->close();
+  if (auto st = session->close(); !st.ok() && sum.reached_goal) {
+    // The run is over either way; a stream that ended badly after it is worth a line in the outcome.
+    sum.outcome += " (the stream then ended " + st.toString() + ")";
+  }
   return sum;
 }
 

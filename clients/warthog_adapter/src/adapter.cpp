@@ -204,6 +204,10 @@ void Adapter::publishTrajectory(const Trajectory& t, double start) {
   ros_->publishTrajectory(toPathPoints(t), config_.odom_frame, config_.base_frame, start);
 }
 
+void Adapter::sent(const client::CallStatus& status, const char* what) {
+  if (!status.ok()) RosIo::warn(std::string("could not send the ") + what + ": " + status.toString());
+}
+
 void Adapter::drainResults(double now) {
   while (auto m = session_->next(std::chrono::milliseconds(0))) {
     if (m->has_error()) {
@@ -251,28 +255,28 @@ void Adapter::run() {
               pending_elevation_.reset();
             }
             if (!region_sent_) {
-              session_->sendMap(*region_.map());
+              sent(session_->sendMap(*region_.map()), "map");
               region_sent_ = true;
             } else {
-              for (const auto& p : changed) session_->sendPatch(p);
+              for (const auto& p : changed) sent(session_->sendPatch(p), "patch");
             }
           } catch (const Error& e) {
             RosIo::warn(std::string("cost map not used: ") + e.what());
           }
         }
         if (state_ && now >= next_state) {
-          session_->sendState(*state_);
+          sent(session_->sendState(*state_), "state");
           next_state = now + 1.0 / config_.state_rate_hz;
         }
         if (goal_ && goal_dirty_) {
-          session_->sendGoal(*goal_, goal_id_);
+          sent(session_->sendGoal(*goal_, goal_id_), "goal");
           goal_dirty_ = false;
         }
         const bool waiting = outstanding_ != 0 && now - outstanding_since_ < config_.staleness_s;
         if (goal_ && state_ && grid_ && now >= next_plan && !waiting) {
           client::CycleOptions o;
           o.deadline_ms = config_.cycle_deadline_ms;
-          session_->sendState(*state_);
+          sent(session_->sendState(*state_), "state");
           outstanding_ = session_->requestCycle(o);
           outstanding_since_ = now;
           next_plan = now + 1.0 / config_.planning_rate_hz;

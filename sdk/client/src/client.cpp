@@ -227,12 +227,17 @@ CycleOutcome Session::waitFor(std::uint64_t sequence, std::chrono::milliseconds 
         out.result = std::move(*m.mutable_cycle());
         return out;
       }
-      if (m.has_error() && m.sequence() == sequence) {
-        out.status = {static_cast<grpc::StatusCode>(m.error().code()), m.error().field(),
-                      m.error().message()};
-        return out;
+      if (m.has_error()) {
+        CallStatus error{static_cast<grpc::StatusCode>(m.error().code()), m.error().field(),
+                         m.error().message()};
+        if (m.sequence() == sequence) {
+          out.status = std::move(error);
+          return out;
+        }
+        // About another message the caller sent: reported with this outcome, not dropped.
+        out.message_errors.push_back({m.sequence(), std::move(error)});
       }
-      // An older answer or an error about another message: not what the caller waits for.
+      // An older cycle's result: not what the caller waits for.
     }
     if (ended_) {
       out.status = {grpc::StatusCode::UNAVAILABLE, {}, "the stream ended: " + ended_->toString()};

@@ -74,7 +74,7 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
     progress_segment_ = 0;
     d.route = have_now ? Route::kFirstCycle : Route::kNoPath;
   } else if (options.always_publish_new) {
-    d.route = have_now ? Route::kNewCheaper : Route::kNoPath;
+    d.route = have_now ? Route::kNewUncompared : Route::kNoPath;
   } else {
     // 2. t_prev': trim at the robot's projection (searched forward from the last progress) and
     // re-time on the new map from the robot's speed.
@@ -92,6 +92,7 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
     }
     d.update_ms = msSince(t0);
     // Infeasible: it collides, or on a terrain-aware search space exceeds the attitude limits.
+    d.prev_evaluated = true;
     d.prev_collided = !updated.feasible();
     if (updated.feasible()) d.cost_prev_updated = updated.cost;
     if (options.adaptive.enabled) {
@@ -117,6 +118,10 @@ Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, con
       const Status st = search.repair(request, stop, repaired);
       d.repair_ms += msSince(tr);
       if (st.ok() && !repaired.found) d.repair_note = repaired.cannot;
+      if (!st.ok()) {
+        d.repair_error_code = toString(st.code);
+        d.repair_error = st.message;
+      }
       if (!st.ok() || !repaired.found) return std::nullopt;  // UNIMPLEMENTED falls back to t_now
       d.cost_prev_repaired = repaired.cost;
       return repaired;

@@ -34,6 +34,7 @@ const char* toString(Route route) {
     case Route::kNewBeyondDistance: return "new_beyond_distance";
     case Route::kNoPath: return "no_path";
     case Route::kPreviousRejoined: return "previous_rejoined";
+    case Route::kNewUncompared: return "new_uncompared";
   }
   return "unknown";
 }

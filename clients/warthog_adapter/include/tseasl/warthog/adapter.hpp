@@ -70,6 +70,8 @@ class Adapter {
 
   bool ensureSession(double now);
   void drainResults(double now);
+  /// A send that failed means the stream ended: say so; the control loop reconnects.
+  static void sent(const client::CallStatus& status, const char* what);
   void publishTrajectory(const Trajectory& t, double start);
 
   AdapterConfig config_;

@@ -23,11 +23,13 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 namespace tseasl::client {
 
-/// A gRPC status, or a per-message error the server answered in the stream.
-struct CallStatus {
+/// A gRPC status, or a per-message error the server answered in the stream. Not to be ignored:
+/// a send that failed means the stream has ended.
+struct [[nodiscard]] CallStatus {
   grpc::StatusCode code = grpc::StatusCode::OK;
   std::string field;  ///< for per-message errors: the field at fault
   std::string message;
@@ -65,9 +67,18 @@ struct SessionOptions {
   MotionFilter motions{false, false};
 };
 
+/// The server's error about one message the client sent (a map, patch, state, goal, cycle).
+struct MessageErrorReport {
+  std::uint64_t sequence = 0;  ///< the message's sequence number (what its send returned)
+  CallStatus status;           ///< code, field at fault, message
+};
+
 struct CycleOutcome {
   CallStatus status;
   v1::CycleResult result;  ///< when status.ok()
+  /// Errors the server answered to earlier messages (a refused map or patch, a state off the map)
+  /// that arrived while this cycle was awaited: the cycle ran without what they refused.
+  std::vector<MessageErrorReport> message_errors;
   [[nodiscard]] bool ok() const { return status.ok(); }
 };
 

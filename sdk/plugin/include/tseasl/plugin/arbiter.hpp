@@ -23,6 +23,7 @@ enum class Route : int {
   kNewBeyondDistance = 5,     ///< robot farther than the distance threshold from t_prev
   kNoPath = 6,                ///< nothing to publish
   kPreviousRejoined = 7,      ///< t_prev' collided, no lateral repair; t_now's detour joined back to it
+  kNewUncompared = 8,         ///< t_now published without comparing (the baseline arbiter)
 };
 [[nodiscard]] const char* toString(Route route);
 
@@ -43,15 +44,21 @@ struct Decision {
   double cost_prev_repaired = -1.0;  ///< s; cost(t_prev''), -1 when not computed
   double alpha = 1.0;
   double distance_to_prev = -1.0;  ///< m from the robot to t_prev, -1 without t_prev
-  bool prev_collided = false;
-  double mhd = 0.0;          ///< m, published vs previously published (0 on the first)
-  bool mhd_defined = false;  ///< false on the first cycle
+  bool prev_evaluated = false;     ///< t_prev' was evaluated on the new map (prev_collided says how)
+  bool prev_collided = false;      ///< t_prev' was infeasible on the new map; false when not evaluated
+  double mhd = 0.0;                ///< m, published vs previously published (0 on the first)
+  bool mhd_defined = false;        ///< false on the first cycle
   double plan_ms = 0.0;
   double update_ms = 0.0;
   double repair_ms = 0.0;
   /// Why t_prev' could not be repaired when the repair could not try (a window that holds a cusp
   /// or a turn in place); empty otherwise.
   std::string repair_note;
+  /// The repair failed with an error (not "could not get round"): its status code's name
+  /// ("INTERNAL", "UNIMPLEMENTED", ...) and message; empty otherwise. The route then falls back
+  /// as if it could not be repaired, but the failure is reported, not hidden.
+  std::string repair_error_code;
+  std::string repair_error;
 };
 
 struct CycleResult {
