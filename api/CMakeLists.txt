@@ -43,6 +43,12 @@ target_include_directories(tseasl_api_convert PUBLIC
 target_link_libraries(tseasl_api_convert PUBLIC tseasl_api tseasl_core)
 tseasl_warnings(tseasl_api_convert)
 
+# The plugin SDK's results to messages and back (the server encodes, the CLI decodes); internal.
+add_library(tseasl_api_plugin_convert STATIC convert/src/plugin_convert.cpp)
+target_link_libraries(tseasl_api_plugin_convert PUBLIC tseasl_api_convert tseasl_plugin)
+set_target_properties(tseasl_api_plugin_convert PROPERTIES POSITION_INDEPENDENT_CODE ON)
+tseasl_warnings(tseasl_api_plugin_convert)
+
 install(TARGETS tseasl_api tseasl_api_convert EXPORT tseaslTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${TSEASL_API_GEN_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(DIRECTORY tseasl DESTINATION ${CMAKE_INSTALL_DATADIR}/tseasl/proto FILES_MATCHING PATTERN "*.proto")

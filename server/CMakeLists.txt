@@ -4,7 +4,7 @@ find_package(OpenSSL REQUIRED)
 add_library(tseasl_server_lib STATIC src/server_options.cpp src/worker_pool.cpp src/metrics.cpp src/session.cpp
   src/navigate_stream.cpp src/planner_service.cpp src/server.cpp src/auth.cpp src/limits.cpp)
 target_include_directories(tseasl_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(tseasl_server_lib PUBLIC tseasl_plugin_host tseasl_api_convert gRPC::grpc++
+target_link_libraries(tseasl_server_lib PUBLIC tseasl_plugin_host tseasl_api_convert tseasl_api_plugin_convert gRPC::grpc++
   gRPC::grpc++_reflection prometheus-cpp::pull spdlog::spdlog OpenSSL::Crypto)
 target_compile_definitions(tseasl_server_lib PRIVATE TSEASL_VERSION="${PROJECT_VERSION}")
 tseasl_warnings(tseasl_server_lib)

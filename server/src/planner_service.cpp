@@ -3,6 +3,7 @@
 #include "navigate_stream.hpp"
 
 #include "tseasl/api/convert.hpp"
+#include "tseasl/api/plugin_convert.hpp"
 #include "tseasl/core/error.hpp"
 #include "tseasl/plugin/export.hpp"
 
@@ -292,7 +293,7 @@ void PlannerService::runPlan(grpc::ServerUnaryReactor& call, const std::atomic<b
     api::toMessage(res.trajectory, *response.mutable_trajectory());
     response.set_cost(res.found ? res.cost : 0.0);
     response.set_collision_free(collision_free);
-    toMessage(res, *response.mutable_search());
+    api::toMessage(res, *response.mutable_search());
     response.set_search_space(profile->search_space_id);
     response.set_plugin(profile->search_space_type);
   } catch (const std::exception& e) {

@@ -1,5 +1,6 @@
 #include "session.hpp"
 
+#include "tseasl/api/plugin_convert.hpp"
 #include "tseasl/core/error.hpp"
 
 #include <cmath>
@@ -196,59 +197,13 @@ std::optional<MessageError> Session::run(const CycleJob& job, const std::atomic<
                              result.decision.route == plugin::Route::kPreviousRepaired ||
                              result.decision.route == plugin::Route::kPreviousRejoined;
   if (kept_previous) api::toMessage(result.t_now, *out.mutable_t_now());  // otherwise it is `selected`
-  toMessage(result.decision, *out.mutable_decision());
-  toMessage(result.plan, *out.mutable_search());
+  api::toMessage(result.decision, *out.mutable_decision());
+  api::toMessage(result.plan, *out.mutable_search());
   out.set_cycle_ms(std::chrono::duration<double, std::milli>(finished - started).count());
   out.set_queue_ms(std::chrono::duration<double, std::milli>(started - job.requested).count());
   out.set_map_version(job.map_version);
   route = plugin::toString(result.decision.route);
   return std::nullopt;
-}
-
-void toMessage(const plugin::PlanResult& plan, v1::SearchStats& out) {
-  const auto bound = [](double eps) { return std::isfinite(eps) ? eps : 0.0; };
-  out.set_found(plan.found);
-  out.set_no_path(plan.no_path);
-  out.set_stop_reason(toString(plan.stop));
-  out.set_final_eps(bound(plan.final_eps));
-  out.set_expansions(plan.expansions);
-  out.set_first_solution_ms(plan.first_solution_ms);
-  out.set_planning_ms(plan.planning_ms);
-  out.set_heuristic_ms(plan.heuristic_ms);
-  for (const auto& s : plan.solutions) {
-    auto* m = out.add_solutions();
-    m->set_eps(bound(s.eps));
-    m->set_cost(s.cost);
-    m->set_expansions(s.expansions);
-    m->set_time_ms(s.time_ms);
-  }
-  for (const auto& p : plan.open_nodes) {
-    out.add_open_nodes(p.x());
-    out.add_open_nodes(p.y());
-  }
-  for (const auto& p : plan.closed_nodes) {
-    out.add_closed_nodes(p.x());
-    out.add_closed_nodes(p.y());
-  }
-}
-
-void toMessage(const plugin::Decision& d, v1::Decision& out) {
-  out.set_route(static_cast<v1::Route>(static_cast<int>(d.route)));
-  out.set_cost_now(d.cost_now);
-  out.set_cost_prev_updated(d.cost_prev_updated);
-  out.set_cost_prev_repaired(d.cost_prev_repaired);
-  out.set_alpha(d.alpha);
-  out.set_distance_to_prev(d.distance_to_prev);
-  out.set_prev_collided(d.prev_collided);
-  out.set_mhd(d.mhd);
-  out.set_mhd_defined(d.mhd_defined);
-  out.set_plan_ms(d.plan_ms);
-  out.set_update_ms(d.update_ms);
-  out.set_repair_ms(d.repair_ms);
-  out.set_repair_note(d.repair_note);
-  out.set_prev_evaluated(d.prev_evaluated);
-  out.set_repair_error_code(d.repair_error_code);
-  out.set_repair_error(d.repair_error);
 }
 
 }  // namespace tseasl::server

@@ -91,8 +91,4 @@ class Session {
   std::uint64_t cycle_ = 0;
 };
 
-// Plugin results -> messages (the server is the only user of both sides).
-void toMessage(const plugin::PlanResult& plan, v1::SearchStats& out);
-void toMessage(const plugin::Decision& decision, v1::Decision& out);
-
 }  // namespace tseasl::server

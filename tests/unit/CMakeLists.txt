@@ -7,3 +7,4 @@ tseasl_add_test(tseasl_config_tests SOURCES config_test.cpp LIBS tseasl_plugin_h
 tseasl_add_test(tseasl_table_cache_tests SOURCES table_cache_test.cpp LIBS tseasl_plugin)
 tseasl_add_test(tseasl_worker_pool_tests SOURCES worker_pool_test.cpp LIBS tseasl_server_lib)
 tseasl_add_test(tseasl_auth_limits_tests SOURCES auth_limits_test.cpp LIBS tseasl_server_lib)
+tseasl_add_test(tseasl_plugin_convert_tests SOURCES plugin_convert_test.cpp LIBS tseasl_api_plugin_convert)

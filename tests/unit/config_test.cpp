@@ -25,7 +25,7 @@ plugin_dirs: [plugins, /abs]
 robots:
   warthog: {max_speed: 2.5, footprint: [[0.5, 0.4], [0.5, -0.4], [-0.5, -0.4], [-0.5, 0.4]]}
 search_spaces:
-  lattice: {plugin: state_lattice, lattice_spacing: 1.0, headings: 16, unknown_policy: lethal, eps_schedule: [3, 1]}
+  lattice: {plugin: state_lattice, lattice_spacing: 1.0, max_heading_change: 2, unknown_policy: lethal, eps_schedule: [3, 1]}
 arbiters:
   baseline: {plugin: passthrough}
 profiles:
@@ -40,7 +40,7 @@ profiles:
   const auto& lattice = c.search_spaces.at("lattice");
   EXPECT_EQ(lattice.type, "state_lattice");
   EXPECT_EQ(std::get<double>(lattice.parameters.at("lattice_spacing")), 1.0);
-  EXPECT_EQ(std::get<std::int64_t>(lattice.parameters.at("headings")), 16);
+  EXPECT_EQ(std::get<std::int64_t>(lattice.parameters.at("max_heading_change")), 2);
   EXPECT_EQ(std::get<std::string>(lattice.parameters.at("unknown_policy")), "lethal");
   EXPECT_EQ(std::get<std::vector<double>>(lattice.parameters.at("eps_schedule")).size(), 2U);
   EXPECT_EQ(c.profiles.at("default").search_space, "lattice");

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 #include "setup.hpp"
 
+#include "tseasl/api/plugin_convert.hpp"
 #include "tseasl/client/channel_flags.hpp"
 #include "tseasl/client/client.hpp"
 #include "tseasl/core/error.hpp"
@@ -39,35 +40,6 @@ struct PlanOptions {
   client::ChannelOptions channel;
   std::string profile = "default";
 };
-
-/// A plan from the server, in the form offline planning gives.
-plugin::PlanResult fromResponse(const v1::PlanResponse& r) {
-  plugin::PlanResult out;
-  const auto& s = r.search();
-  out.found = s.found();
-  out.trajectory = api::fromMessage(r.trajectory());
-  out.cost = r.cost();
-  out.no_path = s.no_path();
-  out.final_eps = s.found() ? s.final_eps() : std::numeric_limits<double>::infinity();
-  for (const StopReason reason :
-       {StopReason::kDeadline, StopReason::kCancelled, StopReason::kExpansionLimit}) {
-    if (s.stop_reason() == toString(reason)) out.stop = reason;
-  }
-  out.expansions = s.expansions();
-  out.first_solution_ms = s.first_solution_ms();
-  out.planning_ms = s.planning_ms();
-  out.heuristic_ms = s.heuristic_ms();
-  for (const auto& sol : s.solutions()) {
-    out.solutions.push_back({sol.eps() > 0.0 ? sol.eps() : std::numeric_limits<double>::infinity(),
-                             sol.cost(), sol.expansions(), sol.time_ms()});
-  }
-  for (int i = 0; i + 1 < s.open_nodes_size(); i += 2)
-    out.open_nodes.emplace_back(s.open_nodes(i), s.open_nodes(i + 1));
-  for (int i = 0; i + 1 < s.closed_nodes_size(); i += 2) {
-    out.closed_nodes.emplace_back(s.closed_nodes(i), s.closed_nodes(i + 1));
-  }
-  return out;
-}
 
 void drawPicture(const PlanOptions& o, const CostMap& map, const RobotModel& robot,
                  const plugin::PlanRequest& req, const plugin::PlanResult& res) {
@@ -163,7 +135,7 @@ Runner addPlanCommand(CLI::App& app) {
                      *request.mutable_motions());  // every motion the robot model has, as offline
       v1::PlanResponse response;
       if (auto st = client.plan(request, response); !st.ok()) throw Error(opt->server + ": " + st.toString());
-      res = fromResponse(response);
+      res = api::planResultFromMessage(response);
       collision_free = response.collision_free();
       setup.id = response.search_space();
       setup.type = response.plugin();

@@ -71,7 +71,6 @@ class CostMap {
   [[nodiscard]] int height() const { return info_.height; }
   [[nodiscard]] double resolution() const { return info_.resolution; }
   [[nodiscard]] const std::vector<std::uint8_t>& cells() const { return cells_; }
-  [[nodiscard]] std::vector<std::uint8_t>& mutableCells() { return cells_; }
 
   /// The ground elevation layer: metres per cell (the height at the cell's centre), row-major like
   /// the cells, NaN where unknown; empty when the map has none (a flat-world 2D map).
