@@ -46,6 +46,34 @@ profiles:
   EXPECT_EQ(c.profiles.at("default").search_space, "lattice");
 }
 
+TEST(Config, ScalarsAreTypedByYamlsOwnRulesAndQuotedOnesStayStrings) {
+  const auto typed = [](const std::string& yaml) {
+    plugin::ParameterValue v;
+    EXPECT_TRUE(toParameterValue(YAML::Load(yaml), v)) << yaml;
+    return v;
+  };
+  for (const char* yes : {"true", "True", "TRUE", "yes", "on"}) {
+    const auto v = typed(yes);
+    ASSERT_TRUE(std::holds_alternative<bool>(v)) << yes;
+    EXPECT_TRUE(std::get<bool>(v)) << yes;
+  }
+  for (const char* no : {"false", "FALSE", "no", "off"}) {
+    const auto v = typed(no);
+    ASSERT_TRUE(std::holds_alternative<bool>(v)) << no;
+    EXPECT_FALSE(std::get<bool>(v)) << no;
+  }
+  EXPECT_EQ(std::get<std::int64_t>(typed("16")), 16);
+  EXPECT_EQ(std::get<std::int64_t>(typed("-3")), -3);
+  EXPECT_DOUBLE_EQ(std::get<double>(typed("0.25")), 0.25);
+  EXPECT_DOUBLE_EQ(std::get<double>(typed("1e3")), 1000.0);
+  EXPECT_EQ(std::get<std::string>(typed("lethal")), "lethal");
+  EXPECT_EQ(std::get<std::string>(typed("\"true\"")), "true") << "quoted: a string";
+  EXPECT_EQ(std::get<std::string>(typed("'16'")), "16");
+  const auto list = typed("[3, 1.5, 1]");
+  ASSERT_TRUE(std::holds_alternative<std::vector<double>>(list));
+  EXPECT_EQ(std::get<std::vector<double>>(list).size(), 3U);
+}
+
 TEST(Config, FootprintPaddingGrowsTheCheckedFootprintAndKeepsTheBody) {
   std::vector<std::string> errors;
   const Config c = parse(R"(

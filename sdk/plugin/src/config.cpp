@@ -17,34 +17,23 @@ bool toParameterValue(const YAML::Node& node, plugin::ParameterValue& value) {
     return true;
   }
   if (!node.IsScalar()) return false;
-  const std::string& s = node.Scalar();
-  if (node.Tag() != "!") {  // unquoted scalars may be numbers or booleans
-    bool b = false;
-    if (s == "true" || s == "false" || s == "True" || s == "False") {
-      b = s == "true" || s == "True";
+  // An unquoted scalar is typed by yaml-cpp's own conversions (YAML 1.1: true/True/TRUE, yes, on
+  // are booleans; integers before other numbers); a quoted one is always a string.
+  if (node.Tag() != "!") {
+    if (bool b = false; YAML::convert<bool>::decode(node, b)) {
       value = b;
       return true;
     }
-    long long i = 0;
-    std::size_t pos = 0;
-    try {
-      i = std::stoll(s, &pos);
-      if (pos == s.size()) {
-        value = static_cast<std::int64_t>(i);
-        return true;
-      }
-    } catch (const std::exception&) {
+    if (long long i = 0; YAML::convert<long long>::decode(node, i)) {
+      value = static_cast<std::int64_t>(i);
+      return true;
     }
-    try {
-      const double d = std::stod(s, &pos);
-      if (pos == s.size()) {
-        value = d;
-        return true;
-      }
-    } catch (const std::exception&) {
+    if (double d = 0.0; YAML::convert<double>::decode(node, d)) {
+      value = d;
+      return true;
     }
   }
-  value = s;
+  value = node.Scalar();
   return true;
 }
 
