@@ -70,22 +70,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   api::MapLimits limits;
   limits.max_cells = 4096;  // small maps only: the fuzzer looks for crashes, not slow plans
   const bool keasl = size > 0 && (data[0] & 1) != 0;
-  server::Session session("fuzz", *g_registry->profile(keasl ? "keasl" : "default"), limits,
+  server::Session session(*g_registry->profile(keasl ? "keasl" : "default"), limits,
                           MotionFilter{true, true});
-  for (const auto* seed : {&g_map, &g_state, &g_goal}) (void)session.apply(*seed);
+  for (const auto* seed : {&g_map, &g_state, &g_goal}) (void)session.inputs.apply(*seed);
   if (message.has_cycle()) {
-    if (session.applyCycleInputs(message.cycle())) return 0;
-    auto prepared = session.prepareCycle(message.cycle(), 1, SteadyClock::time_point::max());
+    if (session.inputs.applyCycleInputs(message.cycle())) return 0;
+    auto prepared = session.inputs.prepareCycle(message.cycle(), 1, SteadyClock::time_point::max());
     if (auto* job = std::get_if<server::CycleJob>(&prepared)) {
       job->max_expansions =
           std::min<std::uint64_t>(job->max_expansions == 0 ? 500 : job->max_expansions, 500);
       const std::atomic<bool> cancel{false};
       v1::CycleResult out;
       std::string route;
-      (void)session.run(*job, cancel, std::chrono::milliseconds(1000), out, route);
+      (void)session.planner.run(*job, cancel, std::chrono::milliseconds(1000), out, route);
     }
     return 0;
   }
-  (void)session.apply(message);
+  (void)session.inputs.apply(message);
   return 0;
 }

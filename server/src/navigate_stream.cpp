@@ -71,12 +71,12 @@ void NavigateStream::OnReadDone(bool ok) {
     }
     const std::uint64_t seq = incoming_.sequence();
     if (incoming_.has_cycle()) {
-      if (auto err = session_->applyCycleInputs(incoming_.cycle())) {
+      if (auto err = session_->inputs.applyCycleInputs(incoming_.cycle())) {
         sendErrorLocked(seq, *err);
       } else {
         handleCycleLocked(incoming_.cycle(), seq);
       }
-    } else if (auto err = session_->apply(incoming_)) {
+    } else if (auto err = session_->inputs.apply(incoming_)) {
       sendErrorLocked(seq, *err);
     }
   }
@@ -133,8 +133,7 @@ void NavigateStream::handleHello(const v1::ClientMessage& message) {
   try {
     api::MapLimits limits;
     limits.max_cells = service_.options().max_map_cells;
-    session =
-        std::make_unique<Session>(robot_id, *profile, limits, api::fromMessage(message.hello().motions()));
+    session = std::make_unique<Session>(*profile, limits, api::fromMessage(message.hello().motions()));
   } catch (const std::exception& e) {
     refuse(grpc::StatusCode::INTERNAL,
            std::string("hello: cannot create the session's plugin contexts: ") + e.what());
@@ -173,7 +172,7 @@ void NavigateStream::handleHello(const v1::ClientMessage& message) {
   a->set_arbiter(profile->arbiter_id);
   a->set_robot(profile->robot_id);
   a->set_replaced_previous(claim.replaced != nullptr);
-  api::toMessage(session_->motions(), *a->mutable_motions());
+  api::toMessage(session_->inputs.motions(), *a->mutable_motions());
   enqueueLocked(std::move(ack));
   if (draining_) finishLocked(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
 }
@@ -189,7 +188,7 @@ void NavigateStream::handleCycleLocked(const v1::CycleRequest& request, std::uin
 
 void NavigateStream::startCycleLocked(const v1::CycleRequest& request, std::uint64_t sequence,
                                       std::uint32_t coalesced) {
-  auto prepared = session_->prepareCycle(request, sequence, rpcDeadline(context_));
+  auto prepared = session_->inputs.prepareCycle(request, sequence, rpcDeadline(context_));
   if (auto* err = std::get_if<MessageError>(&prepared)) {
     sendErrorLocked(sequence, *err);
     if (read_closed_) finishLocked(grpc::Status::OK);
@@ -206,8 +205,10 @@ void NavigateStream::runCycle(const CycleJob& job, std::uint32_t coalesced) {
   message.set_sequence(job.sequence);
   std::string route;
   const auto grace = std::chrono::duration<double, std::milli>(service_.options().deadline_grace_ms);
-  // The session's contexts are used by this worker only: cycle_running_ keeps others out.
-  std::optional<MessageError> err = session_->run(job, cancel_, grace, *message.mutable_cycle(), route);
+  // The planner is this worker's alone (cycle_running_ keeps other workers out, the reactor never
+  // touches it); session_ itself was set at the hello, before any cycle.
+  std::optional<MessageError> err =
+      session_->planner.run(job, cancel_, grace, *message.mutable_cycle(), route);
   const double latency_ms =
       std::chrono::duration<double, std::milli>(SteadyClock::now() - job.requested).count();
 
@@ -323,7 +324,7 @@ void NavigateStream::OnDone() {
     if (!limit_key_.empty()) service_.limiter().closeStream(limit_key_);
     robot = robot_id_;
     had_session = session_ != nullptr;
-    if (session_) cycles = session_->cycles();
+    if (session_) cycles = session_->inputs.cycles();
   }
   cancel_ = true;
   service_.streamDone(this, robot);

@@ -30,15 +30,14 @@ grpc::StatusCode toGrpcCode(plugin::StatusCode code) {
   return grpc::StatusCode::UNKNOWN;
 }
 
-Session::Session(std::string robot_id, const host::ResolvedProfile& profile, api::MapLimits limits,
-                 MotionFilter motions)
-    : robot_id_(std::move(robot_id)),
-      profile_(profile),
-      limits_(limits),
+SessionInputs::SessionInputs(const RobotModel& robot, api::MapLimits limits, MotionFilter motions)
+    : limits_(limits),
+      motions_{motions.reverse && robot.reverse.enabled, motions.turn_in_place && robot.turn_in_place} {}
+
+CyclePlanner::CyclePlanner(const host::ResolvedProfile& profile)
+    : profile_(profile),
       search_(host::makeContext(profile.search_space)),
-      arbiter_(host::makeContext(profile.arbiter)),
-      motions_{motions.reverse && profile.robot.reverse.enabled,
-               motions.turn_in_place && profile.robot.turn_in_place} {}
+      arbiter_(host::makeContext(profile.arbiter)) {}
 
 namespace {
 /// Runs `f`, turning the conversion layer's exceptions into the error they name.
@@ -56,7 +55,7 @@ std::optional<MessageError> guarded(F&& f) {
 }
 }  // namespace
 
-std::optional<MessageError> Session::applyPatch(const v1::MapPatch& message, const std::string& field) {
+std::optional<MessageError> SessionInputs::applyPatch(const v1::MapPatch& message, const std::string& field) {
   if (!map_) return MessageError{grpc::StatusCode::FAILED_PRECONDITION, field, "a patch before any map"};
   const MapPatch patch = api::fromMessage(message, field, map_->info());
   // Copy on write: a running cycle may still read the current map.
@@ -67,7 +66,7 @@ std::optional<MessageError> Session::applyPatch(const v1::MapPatch& message, con
   return std::nullopt;
 }
 
-std::optional<MessageError> Session::apply(const v1::ClientMessage& message) {
+std::optional<MessageError> SessionInputs::apply(const v1::ClientMessage& message) {
   return guarded([&]() -> std::optional<MessageError> {
     switch (message.payload_case()) {
       case v1::ClientMessage::kMap:
@@ -100,7 +99,7 @@ std::optional<MessageError> Session::apply(const v1::ClientMessage& message) {
   });
 }
 
-std::optional<MessageError> Session::applyCycleInputs(const v1::CycleRequest& request) {
+std::optional<MessageError> SessionInputs::applyCycleInputs(const v1::CycleRequest& request) {
   return guarded([&]() -> std::optional<MessageError> {
     // The state is checked before the patch changes anything, so an error changes nothing.
     std::optional<RobotState> state;
@@ -113,9 +112,9 @@ std::optional<MessageError> Session::applyCycleInputs(const v1::CycleRequest& re
   });
 }
 
-std::variant<CycleJob, MessageError> Session::prepareCycle(const v1::CycleRequest& request,
-                                                           std::uint64_t sequence,
-                                                           SteadyClock::time_point rpc_deadline) {
+std::variant<CycleJob, MessageError> SessionInputs::prepareCycle(const v1::CycleRequest& request,
+                                                                 std::uint64_t sequence,
+                                                                 SteadyClock::time_point rpc_deadline) {
   const auto missing = [](const char* what) {
     return MessageError{grpc::StatusCode::FAILED_PRECONDITION, "cycle",
                         std::string("a cycle before any ") + what + " was sent"};
@@ -155,9 +154,9 @@ std::variant<CycleJob, MessageError> Session::prepareCycle(const v1::CycleReques
   return job;
 }
 
-std::optional<MessageError> Session::run(const CycleJob& job, const std::atomic<bool>& cancel,
-                                         std::chrono::duration<double, std::milli> grace,
-                                         v1::CycleResult& out, std::string& route) {
+std::optional<MessageError> CyclePlanner::run(const CycleJob& job, const std::atomic<bool>& cancel,
+                                              std::chrono::duration<double, std::milli> grace,
+                                              v1::CycleResult& out, std::string& route) {
   // Only failures say where they happened: no string is built on a cycle that succeeds.
   const auto where = [&] {
     return "profile '" + profile_.name + "' (" + profile_.search_space_id + " + " + profile_.arbiter_id +

@@ -1,7 +1,9 @@
 #pragma once
-// One robot's planning session, free of gRPC: the latest map, state and goal the robot sent, its
-// own search and arbiter contexts, and the cycle counter. Not thread-safe: the stream applies
-// messages and prepares cycles under its lock; one worker at a time runs a prepared cycle.
+// One robot's planning session, free of gRPC, in two parts that two threads use: the inputs
+// (the latest map, state and goal the robot sent, the cycle counter), which the stream applies
+// messages to and prepares cycles from under its lock, and the planner (its own search and
+// arbiter contexts), which one worker at a time runs a prepared cycle with. A prepared cycle
+// shares nothing mutable with the inputs (the map is copy-on-write).
 
 #include "tseasl/api/convert.hpp"
 #include "tseasl/host/registry.hpp"
@@ -40,48 +42,34 @@ struct CycleJob {
   std::uint64_t map_version = 0;
 };
 
-class Session {
+/// What a robot has sent: its map (patches applied copy-on-write), state and goal, and the
+/// cycle count. Used by the stream's reactor under the stream's lock only.
+class SessionInputs {
  public:
-  /// Creates the session's contexts from the profile; throws tseasl::Error when a plugin cannot.
-  /// `motions`: what the robot said it can follow; its plans use those of them the profile's robot
-  /// model allows (motions()).
-  Session(std::string robot_id, const host::ResolvedProfile& profile, api::MapLimits limits,
-          MotionFilter motions = {false, false});
+  /// `motions`: what the robot said it can follow, kept as far as `robot` allows them.
+  SessionInputs(const RobotModel& robot, api::MapLimits limits, MotionFilter motions);
 
-  [[nodiscard]] const std::string& robotId() const { return robot_id_; }
-  [[nodiscard]] const host::ResolvedProfile& profile() const { return profile_; }
   [[nodiscard]] std::uint64_t cycles() const { return cycle_; }
   /// The skid-steer motions this session's plans may use.
   [[nodiscard]] const MotionFilter& motions() const { return motions_; }
 
-  /// Applies a map, patch, state or goal message; an error leaves the session as it was.
+  /// Applies a map, patch, state or goal message; an error leaves the inputs as they were.
   [[nodiscard]] std::optional<MessageError> apply(const v1::ClientMessage& message);
   /// Applies the patch and state a cycle request carries (before its cycle); an error changes
   /// nothing.
   [[nodiscard]] std::optional<MessageError> applyCycleInputs(const v1::CycleRequest& request);
 
-  /// Checks that a cycle can run (map, state and goal present and on the map) and snapshots it.
+  /// Checks that a cycle can run (map, state and goal present and on the map) and snapshots it:
+  /// the job shares the map, so later patches do not change what the cycle sees.
   [[nodiscard]] std::variant<CycleJob, MessageError> prepareCycle(const v1::CycleRequest& request,
                                                                   std::uint64_t sequence,
                                                                   SteadyClock::time_point rpc_deadline);
 
-  /// Runs a prepared cycle with the session's contexts and fills the result message. Errors
-  /// (a plugin failing, throwing or overrunning the deadline by more than `grace`) come back
-  /// as MessageError with the code of the failure.
-  [[nodiscard]] std::optional<MessageError> run(const CycleJob& job, const std::atomic<bool>& cancel,
-                                                std::chrono::duration<double, std::milli> grace,
-                                                v1::CycleResult& out, std::string& route);
-
  private:
   std::optional<MessageError> applyPatch(const v1::MapPatch& message, const std::string& field);
 
-  std::string robot_id_;
-  host::ResolvedProfile profile_;
   api::MapLimits limits_;
-  std::shared_ptr<plugin::SearchContext> search_;
-  std::shared_ptr<plugin::ArbiterContext> arbiter_;
   MotionFilter motions_;
-
   std::shared_ptr<const CostMap> map_;
   std::uint64_t map_version_ = 0;
   std::optional<RobotState> state_;
@@ -89,6 +77,38 @@ class Session {
   std::uint64_t client_goal_id_ = 0;
   std::uint64_t goal_serial_ = 0;  ///< changes with every new goal (id or pose)
   std::uint64_t cycle_ = 0;
+};
+
+/// The session's plugin contexts (search space and arbiter, holding t_prev). Used by one worker
+/// at a time: the stream runs at most one cycle of its session at once, and never touches these
+/// from its reactor.
+class CyclePlanner {
+ public:
+  /// Creates the contexts from the profile; throws tseasl::Error when a plugin cannot.
+  explicit CyclePlanner(const host::ResolvedProfile& profile);
+
+  [[nodiscard]] const host::ResolvedProfile& profile() const { return profile_; }
+
+  /// Runs a prepared cycle and fills the result message. Errors (a plugin failing, throwing or
+  /// overrunning the deadline by more than `grace`) come back as MessageError with the code of
+  /// the failure.
+  [[nodiscard]] std::optional<MessageError> run(const CycleJob& job, const std::atomic<bool>& cancel,
+                                                std::chrono::duration<double, std::milli> grace,
+                                                v1::CycleResult& out, std::string& route);
+
+ private:
+  host::ResolvedProfile profile_;
+  std::shared_ptr<plugin::SearchContext> search_;
+  std::shared_ptr<plugin::ArbiterContext> arbiter_;
+};
+
+/// One robot's session: its inputs (the reactor's, under the stream's lock) and its planner (the
+/// worker's), two objects so that neither side can reach the other's state.
+struct Session {
+  Session(const host::ResolvedProfile& profile, api::MapLimits limits, MotionFilter motions = {false, false})
+      : inputs(profile.robot, limits, motions), planner(profile) {}
+  SessionInputs inputs;
+  CyclePlanner planner;
 };
 
 }  // namespace tseasl::server
