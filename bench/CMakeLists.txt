@@ -22,19 +22,17 @@ add_dependencies(tseasl_keasl_bench tseasl_state_lattice tseasl_keasl)
 tseasl_add_benchmark(tseasl_arbitration_bench SOURCES arbitration_bench.cpp LIBS tseasl_plugin_host)
 add_dependencies(tseasl_arbitration_bench tseasl_keasl)
 
-tseasl_add_benchmark(tseasl_server_bench SOURCES server_bench.cpp LIBS tseasl_plugin_host tseasl_client)
-target_include_directories(tseasl_server_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
-target_compile_definitions(tseasl_server_bench PRIVATE TSEASL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  TSEASL_BIN_DIR="${CMAKE_BINARY_DIR}/bin" TSEASL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
-add_dependencies(tseasl_server_bench tseasl-server tseasl_keasl tseasl_tseasl_alpha tseasl_passthrough
-  tseasl_state_lattice tseasl_distance_threshold tseasl_adaptive_alpha)
-
-tseasl_add_benchmark(tseasl_abuse_bench SOURCES abuse_bench.cpp LIBS tseasl_plugin_host tseasl_client)
-target_include_directories(tseasl_abuse_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
-target_compile_definitions(tseasl_abuse_bench PRIVATE TSEASL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  TSEASL_BIN_DIR="${CMAKE_BINARY_DIR}/bin" TSEASL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
-add_dependencies(tseasl_abuse_bench tseasl-server tseasl_keasl tseasl_tseasl_alpha tseasl_passthrough
-  tseasl_state_lattice tseasl_distance_threshold tseasl_adaptive_alpha)
+# Benchmarks that start real servers (tests/support's ServerProcess) with the shipped plugins.
+function(tseasl_add_server_benchmark name source)
+  tseasl_add_benchmark(${name} SOURCES ${source} LIBS tseasl_plugin_host tseasl_client)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+  target_compile_definitions(${name} PRIVATE TSEASL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    TSEASL_BIN_DIR="${CMAKE_BINARY_DIR}/bin" TSEASL_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins")
+  add_dependencies(${name} tseasl-server tseasl_keasl tseasl_tseasl_alpha tseasl_passthrough
+    tseasl_state_lattice tseasl_distance_threshold tseasl_adaptive_alpha)
+endfunction()
+tseasl_add_server_benchmark(tseasl_server_bench server_bench.cpp)
+tseasl_add_server_benchmark(tseasl_abuse_bench abuse_bench.cpp)
 
 tseasl_add_benchmark(tseasl_skid_steer_bench SOURCES skid_steer_bench.cpp LIBS tseasl_plugin_host)
 target_include_directories(tseasl_skid_steer_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
