@@ -121,9 +121,11 @@ class UnderAttack : public ::testing::Test {
 };
 
 TEST_F(UnderAttack, TwoThousandStreamsOpenedAndClosed) {
-  run([&](const std::string& a, const std::atomic<bool>& stop) {
-    openAndCloseStreams(a, files_.as("opener"), "opener", 2000, stop, out_);
-  }, 4);
+  run(
+      [&](const std::string& a, const std::atomic<bool>& stop) {
+        openAndCloseStreams(a, files_.as("opener"), "opener", 2000, stop, out_);
+      },
+      4);
   // The robot's few cycles may end before all 2,000: the attack runs on to the count alone.
   std::atomic<bool> never{false};
   const int before = out_.total();
@@ -137,7 +139,9 @@ TEST_F(UnderAttack, TwoThousandStreamsOpenedAndClosed) {
 }
 
 TEST_F(UnderAttack, AClientThatNeverReads) {
-  run([&](const std::string& a, const std::atomic<bool>& stop) { neverRead(a, files_.as("greedy"), "greedy", stop, out_); });
+  run([&](const std::string& a, const std::atomic<bool>& stop) {
+    neverRead(a, files_.as("greedy"), "greedy", stop, out_);
+  });
 }
 
 TEST_F(UnderAttack, AClientChurningResolutions) {
@@ -149,20 +153,26 @@ TEST_F(UnderAttack, AClientChurningResolutions) {
 }
 
 TEST_F(UnderAttack, OversizedAndMalformedMessages) {
-  run([&](const std::string& a, const std::atomic<bool>& stop) { malformed(a, files_.as("flooder"), "flooder", stop, out_); });
+  run([&](const std::string& a, const std::atomic<bool>& stop) {
+    malformed(a, files_.as("flooder"), "flooder", stop, out_);
+  });
   EXPECT_GT(out_.count("RESOURCE_EXHAUSTED"), 0) << out_.summary();
   EXPECT_GT(out_.count("INVALID_ARGUMENT"), 0) << out_.summary();
   EXPECT_EQ(out_.count("INTERNAL"), 0) << out_.summary();
 }
 
 TEST_F(UnderAttack, ClientsWithoutCredentials) {
-  run([&](const std::string& a, const std::atomic<bool>& stop) { noCredentials(a, files_.as(""), stop, out_); });
+  run([&](const std::string& a, const std::atomic<bool>& stop) {
+    noCredentials(a, files_.as(""), stop, out_);
+  });
   EXPECT_GT(out_.total(), 0);
   EXPECT_EQ(out_.count("UNAUTHENTICATED"), out_.total()) << out_.summary();
 }
 
 TEST_F(UnderAttack, ARobotTakingAnotherRobotsId) {
-  run([&](const std::string& a, const std::atomic<bool>& stop) { takeOver(a, files_.as("thief"), "steady", stop, out_); });
+  run([&](const std::string& a, const std::atomic<bool>& stop) {
+    takeOver(a, files_.as("thief"), "steady", stop, out_);
+  });
   EXPECT_GT(out_.total(), 0);
   EXPECT_EQ(out_.count("PERMISSION_DENIED"), out_.total()) << out_.summary();
 }
