@@ -58,17 +58,11 @@ Metrics::Metrics(const std::string& listen) : registry_(std::make_shared<prometh
 void Metrics::cycleDone(double latency_ms, const std::string& route) {
   cycles_->Increment();
   latency_->Observe(latency_ms);
-  std::lock_guard lock(mutex_);
-  auto& c = route_counters_[route];
-  if (c == nullptr) c = &routes_->Add({{"route", route}});
-  c->Increment();
+  incrementLabelled(*routes_, {{"route", route}});
 }
 
 void Metrics::error(const std::string& code) {
-  std::lock_guard lock(mutex_);
-  auto& c = error_counters_[code];
-  if (c == nullptr) c = &errors_->Add({{"code", code}});
-  c->Increment();
+  incrementLabelled(*errors_, {{"code", code}});
 }
 
 void Metrics::incrementLabelled(prometheus::Family<prometheus::Counter>& family,

@@ -45,9 +45,7 @@ class Metrics {
   prometheus::Histogram* latency_ = nullptr;
   prometheus::Family<prometheus::Counter>* routes_ = nullptr;
   prometheus::Family<prometheus::Counter>* errors_ = nullptr;
-  std::mutex mutex_;  // Family::Add is thread-safe; the caches below are not
-  std::map<std::string, prometheus::Counter*> route_counters_;
-  std::map<std::string, prometheus::Counter*> error_counters_;
+  std::mutex mutex_;  // Family::Add is thread-safe; the cache below is not
   prometheus::Family<prometheus::Counter>* auth_refusals_ = nullptr;
   prometheus::Family<prometheus::Counter>* limit_refusals_ = nullptr;
   prometheus::Family<prometheus::Counter>* repair_failures_ = nullptr;

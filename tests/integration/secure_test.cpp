@@ -1,5 +1,6 @@
 // TLS, identities, authorization and per-identity limits against a real server: certificates
 // made with scripts/make-pki.sh (openssl), clients through the SDK's channel options.
+#include "attacks.hpp"
 #include "integration_support.hpp"
 #include "net.hpp"
 
@@ -16,17 +17,6 @@ namespace tseasl::test {
 namespace {
 
 using namespace std::chrono_literals;
-
-std::string sha256Hex(const std::string& dir, const std::string& token) {
-  const auto file = std::filesystem::path(dir) / "token.tmp";
-  std::ofstream(file) << token;
-  const std::string cmd = "sha256sum " + file.string() + " > " + file.string() + ".sum";
-  EXPECT_EQ(std::system(cmd.c_str()), 0);
-  std::ifstream in(file.string() + ".sum");
-  std::string hex;
-  in >> hex;
-  return hex;
-}
 
 /// One PKI for the suite: CA "ca", a second CA "other" (an impostor's), clients, tokens.
 class Secure : public ::testing::Test {
@@ -55,15 +45,12 @@ class Secure : public ::testing::Test {
   static void writeIdentities(bool with_late_tool) {
     std::ofstream out(*dir_ / "identities.yaml");
     out << "identities:\n"
-        << "  planner-tool: {role: tool, token_sha256: " << sha256Hex(dir_->string(), "tool-token-5f1c")
-        << "}\n"
-        << "  warthog-3: {role: robot, token_sha256: " << sha256Hex(dir_->string(), "robot-token-77aa")
-        << "}\n"
-        << "  ops: {role: admin, token_sha256: " << sha256Hex(dir_->string(), "admin-token-9e02") << "}\n"
+        << "  planner-tool: {role: tool, token_sha256: " << sha256Hex("tool-token-5f1c") << "}\n"
+        << "  warthog-3: {role: robot, token_sha256: " << sha256Hex("robot-token-77aa") << "}\n"
+        << "  ops: {role: admin, token_sha256: " << sha256Hex("admin-token-9e02") << "}\n"
         << "  spiffe://fleet.test/robot/warthog-1: {role: robot, robot_id: warthog-1}\n";
     if (with_late_tool)
-      out << "  late-tool: {role: tool, token_sha256: " << sha256Hex(dir_->string(), "late-token-31")
-          << "}\n";
+      out << "  late-tool: {role: tool, token_sha256: " << sha256Hex("late-token-31") << "}\n";
   }
   /// A configuration in the suite's folder (its files are relative to it).
   static std::filesystem::path config(const std::string& name, const std::string& server_section) {

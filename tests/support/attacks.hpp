@@ -27,6 +27,28 @@
 
 namespace tseasl::test {
 
+/// SHA-256 of `text` in hex, by sha256sum (as an operator makes a tokens file's entries).
+inline std::string sha256Hex(const std::string& text) {
+  const auto file = std::filesystem::temp_directory_path() / ("tseasl-sha-" + std::to_string(::getpid()));
+  std::ofstream(file) << text;
+  FILE* pipe = ::popen(("sha256sum " + file.string()).c_str(), "r");
+  if (pipe == nullptr) throw std::runtime_error("sha256sum");
+  char buf[65] = {};
+  const std::size_t n = std::fread(buf, 1, 64, pipe);
+  ::pclose(pipe);
+  std::filesystem::remove(file);
+  if (n != 64) throw std::runtime_error("sha256sum printed no digest");
+  return {buf, 64};
+}
+
+/// The bearer token of `options` on a raw call, as the SDK's Client sends it.
+inline void addToken(grpc::ClientContext& ctx, const client::ChannelOptions& options) {
+  if (options.token_file.empty()) return;
+  std::string token;
+  std::ifstream(options.token_file) >> token;
+  ctx.AddMetadata("authorization", "Bearer " + token);
+}
+
 struct SecureFiles {
   std::filesystem::path dir;
   std::filesystem::path config;  ///< the default configuration with TLS and authentication on
@@ -46,7 +68,7 @@ struct SecureFiles {
       const std::string token = r + "-secret-" + std::to_string(::getpid());
       std::ofstream(dir / (r + ".token")) << token;
       ids << "  " << r << ": {role: " << (r == "tool" ? "tool" : "robot")
-          << ", token_sha256: " << sha256(token) << "}\n";
+          << ", token_sha256: " << sha256Hex(token) << "}\n";
     }
     ids.close();
     std::ifstream in(std::filesystem::path(TSEASL_SOURCE_DIR) / "deploy/config/default.yaml");
@@ -67,18 +89,6 @@ struct SecureFiles {
     o.ca_file = (dir / "pki/ca.pem").string();
     if (!identity.empty()) o.token_file = (dir / (identity + ".token")).string();
     return o;
-  }
-
- private:
-  static std::string sha256(const std::string& text) {
-    const std::string cmd = "printf %s '" + text + "' | sha256sum";
-    FILE* pipe = ::popen(cmd.c_str(), "r");
-    if (pipe == nullptr) throw std::runtime_error("sha256sum");
-    char buf[65] = {};
-    const std::size_t n = std::fread(buf, 1, 64, pipe);
-    ::pclose(pipe);
-    if (n != 64) throw std::runtime_error("sha256sum printed no digest");
-    return {buf, 64};
   }
 };
 
@@ -143,12 +153,7 @@ inline void neverRead(const std::string& address, const client::ChannelOptions& 
   auto channel = client::makeChannel(address, options);
   auto stub = v1::Planner::NewStub(channel);
   grpc::ClientContext ctx;
-  if (!options.token_file.empty()) {
-    std::ifstream in(options.token_file);
-    std::string token;
-    in >> token;
-    ctx.AddMetadata("authorization", "Bearer " + token);
-  }
+  addToken(ctx, options);
   auto stream = stub->Navigate(&ctx);
   std::vector<v1::ClientMessage> world(4);
   world[0].mutable_hello()->set_robot_id(robot_id);
@@ -202,12 +207,10 @@ inline void malformed(const std::string& address, const client::ChannelOptions& 
                       const std::string& robot_id, const std::atomic<bool>& stop, Outcomes& out) {
   auto channel = client::makeChannel(address, options);
   auto stub = v1::Planner::NewStub(channel);
-  std::string token;
-  if (!options.token_file.empty()) std::ifstream(options.token_file) >> token;
   for (int k = 0; !stop; ++k) {
     grpc::ClientContext ctx;
     ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
-    if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
+    addToken(ctx, options);
     auto stream = stub->Navigate(&ctx);
     v1::ClientMessage hello;
     hello.mutable_hello()->set_robot_id(robot_id);
