@@ -20,13 +20,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-/// A counter's value on a metrics page (-1 when absent).
-double metric(const std::string& page, const std::string& name) {
-  const std::regex line("(^|\n)" + name + " ([0-9.e+]+)");
-  std::smatch m;
-  return std::regex_search(page, m, line) ? std::stod(m[2].str()) : -1.0;
-}
-
 TEST(Abuse, AClientThatWritesButNeverReadsStopsBeingServedAndOthersPlanOn) {
   const int metrics_port = freePort();
   ServerProcess server(defaultConfig(), {"--metrics-listen", "127.0.0.1:" + std::to_string(metrics_port)});

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <regex>
 #include <string>
 
 namespace tseasl::test {
@@ -55,6 +56,13 @@ inline std::string fetchMetrics(int port) {
   for (ssize_t n; (n = ::recv(fd, buf, sizeof buf, 0)) > 0;) body.append(buf, static_cast<std::size_t>(n));
   ::close(fd);
   return body;
+}
+
+/// An unlabelled metric's value on a metrics page (-1 when absent).
+inline double metric(const std::string& page, const std::string& name) {
+  const std::regex line("(^|\n)" + name + " ([0-9.e+]+)");
+  std::smatch m;
+  return std::regex_search(page, m, line) ? std::stod(m[2].str()) : -1.0;
 }
 
 }  // namespace tseasl::test

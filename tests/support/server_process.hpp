@@ -81,6 +81,9 @@ class ServerProcess {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
 
+  /// Kills it at once (SIGKILL), as a crash or a lost host would.
+  void kill() { child_->stop(SIGKILL, std::chrono::seconds(5)); }
+
   /// Sends SIGTERM and waits; the exit code, or nullopt if it did not exit within `timeout`.
   std::optional<int> terminate(std::chrono::seconds timeout = std::chrono::seconds(30)) {
     return child_->terminate(SIGTERM, timeout);
