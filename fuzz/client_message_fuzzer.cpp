@@ -1,8 +1,8 @@
 // libFuzzer harness: bytes from a client through what the server does with them. The input is a
 // serialized tseasl.v1.ClientMessage; it is parsed, then applied to a session that already has a
 // small map, state and goal (so patches, states and cycle requests reach their checks), and a
-// cycle request is prepared and run with a small expansion cap. Nothing may crash, leak or hit
-// undefined behaviour; errors are expected and are the server's answers.
+// cycle request (or a hello with a resume record) is prepared and run with a small expansion cap. Nothing may
+// crash, leak or hit undefined behaviour; errors are expected and are the server's answers.
 #include "session.hpp"
 
 #include "tseasl/api/convert.hpp"
@@ -73,16 +73,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   server::Session session(*g_registry->profile(keasl ? "keasl" : "default"), limits,
                           MotionFilter{true, true});
   for (const auto* seed : {&g_map, &g_state, &g_goal}) (void)session.inputs.apply(*seed);
-  if (message.has_cycle()) {
-    if (session.inputs.applyCycleInputs(message.cycle())) return 0;
-    auto prepared = session.inputs.prepareCycle(message.cycle(), 1, SteadyClock::time_point::max());
+  // A hello's resume record is checked, then the first cycle arbitrates against it.
+  const bool resume = message.has_hello() && message.hello().has_resume();
+  if (resume && session.inputs.setResume(message.hello().resume())) return 0;
+  if (message.has_cycle() || resume) {
+    const v1::CycleRequest request = message.has_cycle() ? message.cycle() : v1::CycleRequest{};
+    if (session.inputs.applyCycleInputs(request)) return 0;
+    auto prepared = session.inputs.prepareCycle(request, 1, SteadyClock::time_point::max());
     if (auto* job = std::get_if<server::CycleJob>(&prepared)) {
       job->max_expansions =
           std::min<std::uint64_t>(job->max_expansions == 0 ? 500 : job->max_expansions, 500);
       const std::atomic<bool> cancel{false};
       v1::CycleResult out;
-      std::string route;
-      (void)session.planner.run(*job, cancel, std::chrono::milliseconds(1000), out, route);
+      std::string route, resume_note;
+      (void)session.planner.run(*job, cancel, std::chrono::milliseconds(1000), out, route, resume_note);
     }
     return 0;
   }

@@ -37,6 +37,18 @@ int main(int argc, char** argv) {
   m.mutable_hello()->set_robot_id("robot-1");
   m.mutable_hello()->mutable_motions()->set_reverse(true);
   save("hello", m);
+  // A resume record along the fuzzer's 8 m map, from its start to its goal (goal id 0).
+  auto* resume = m.mutable_hello()->mutable_resume();
+  for (int k = 0; k <= 10; ++k) {
+    auto* p = resume->mutable_trajectory()->add_points();
+    p->set_x(1.5 + 0.5 * k);
+    p->set_y(4.0);
+    p->set_s(0.5 * k);
+    p->set_t(0.5 * k);
+    p->set_v(1.0);
+  }
+  resume->set_last_cycle(9);
+  save("hello_resume", m);
   m.Clear();
   api::toMessage(map, *m.mutable_map());
   save("map", m);

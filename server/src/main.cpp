@@ -28,8 +28,11 @@ struct Options {
   std::string metrics_listen;
   std::string port_file;
   std::string log_level;
+  std::string replica_id;
   std::vector<std::string> plugin_dirs;
   int planning_threads = 0;
+  bool allow_insecure = false;
+  tseasl::server::TlsOptions tls;  ///< --tls-*: override server.tls (a container's mounted files)
 };
 
 /// Loads the configuration, the server section and every plugin; prints every error.
@@ -75,6 +78,15 @@ int main(int argc, char** argv) {
   app.add_option("--port-file", o.port_file, "Write the bound port to this file once serving");
   app.add_option("--log-level", o.log_level,
                  "Override server.log_level (trace, debug, info, warn, error, off)");
+  app.add_option("--tls-cert", o.tls.cert_file, "Override server.tls.cert_file (PEM certificate chain)");
+  app.add_option("--tls-key", o.tls.key_file, "Override server.tls.key_file (PEM private key)");
+  app.add_option("--tls-client-ca", o.tls.client_ca_file,
+                 "Override server.tls.client_ca_file (PEM CA bundle)");
+  app.add_option("--client-auth", o.tls.client_auth, "Override server.tls.client_auth")
+      ->check(CLI::IsMember({"none", "request", "require"}));
+  app.add_flag("--allow-insecure", o.allow_insecure,
+               "Set server.allow_insecure: serve plaintext on a non-loopback --listen (a trusted network)");
+  app.add_option("--replica-id", o.replica_id, "Override server.replica_id (HelloAck.server_id)");
   app.add_option("--plugin-dir", o.plugin_dirs, "Extra plugin directory (repeatable)");
   // A later occurrence of an override wins (scripts append to a base command line).
   for (auto* opt : app.get_options()) {
@@ -118,6 +130,22 @@ int main(int argc, char** argv) {
     server_options.metrics_listen = o.metrics_listen == "off" ? "" : o.metrics_listen;
   if (o.planning_threads > 0) server_options.planning_threads = o.planning_threads;
   if (!o.log_level.empty()) server_options.log_level = o.log_level;
+  if (!o.replica_id.empty()) server_options.replica_id = o.replica_id;
+  if (o.allow_insecure) server_options.allow_insecure = true;
+  if (!o.tls.cert_file.empty() || !o.tls.key_file.empty() || !o.tls.client_ca_file.empty() ||
+      o.tls.client_auth != "none") {
+    auto& tls = server_options.tls;
+    for (auto [flag, value] : {std::pair{&o.tls.cert_file, &tls.cert_file},
+                               {&o.tls.key_file, &tls.key_file},
+                               {&o.tls.client_ca_file, &tls.client_ca_file}}) {
+      if (!flag->empty()) *value = *flag;
+    }
+    if (o.tls.client_auth != "none") tls.client_auth = o.tls.client_auth;
+    std::vector<std::string> errors;
+    tseasl::server::checkTlsOptions(tls, errors);
+    for (const auto& e : errors) std::cerr << "tseasl-server: " << e << " (with the --tls options)\n";
+    if (!errors.empty()) return 2;
+  }
   spdlog::set_level(spdlog::level::from_str(server_options.log_level));
 
   std::unique_ptr<tseasl::server::Server> server;

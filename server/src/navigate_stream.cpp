@@ -139,6 +139,9 @@ void NavigateStream::handleHello(const v1::ClientMessage& message) {
            std::string("hello: cannot create the session's plugin contexts: ") + e.what());
     return;
   }
+  // A malformed resume record is answered after the ack; the session opens without it.
+  std::optional<MessageError> resume_error;
+  if (message.hello().has_resume()) resume_error = session->inputs.setResume(message.hello().resume());
   const std::string limit_key = caller_.identity.empty() ? "robot " + robot_id : caller_.identity;
   if (auto r = service_.limiter().openStream(limit_key); r.refused()) {
     const grpc::Status st = service_.limitRefused(r);
@@ -159,11 +162,14 @@ void NavigateStream::handleHello(const v1::ClientMessage& message) {
   if (claim.replaced) claim.replaced->endReplaced();
   service_.metrics().sessionOpened();
   const std::uint64_t session_id = service_.nextSessionId();
-  spdlog::info("[{}] session {} opened with profile '{}' ({} + {}, robot {}){}", robot_id, session_id,
+  const bool resuming = session->inputs.resumePending();
+  spdlog::info("[{}] session {} opened with profile '{}' ({} + {}, robot {}){}{}", robot_id, session_id,
                profile_name, profile->search_space_id, profile->arbiter_id, profile->robot_id,
-               claim.replaced ? ", replacing the older stream" : "");
+               claim.replaced ? ", replacing the older stream" : "",
+               resuming ? ", resuming after cycle " + std::to_string(session->inputs.cycles()) : "");
   std::lock_guard lock(mutex_);
   session_ = std::move(session);
+  hello_sequence_ = message.sequence();
   v1::ServerMessage ack;
   auto* a = ack.mutable_hello_ack();
   a->set_session_id(std::to_string(session_id));
@@ -173,8 +179,14 @@ void NavigateStream::handleHello(const v1::ClientMessage& message) {
   a->set_robot(profile->robot_id);
   a->set_replaced_previous(claim.replaced != nullptr);
   api::toMessage(session_->inputs.motions(), *a->mutable_motions());
+  a->set_server_id(service_.replicaId());
+  a->set_resume_accepted(resuming);
   enqueueLocked(std::move(ack));
-  if (draining_) finishLocked(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+  if (resume_error) {
+    spdlog::warn("[{}] resume record refused: {}: {}", robot_id, resume_error->field, resume_error->message);
+    sendErrorLocked(hello_sequence_, *resume_error);
+  }
+  if (draining_) finishLocked(drainStatus());
 }
 
 void NavigateStream::handleCycleLocked(const v1::CycleRequest& request, std::uint64_t sequence) {
@@ -194,6 +206,10 @@ void NavigateStream::startCycleLocked(const v1::CycleRequest& request, std::uint
     if (read_closed_) finishLocked(grpc::Status::OK);
     return;
   }
+  if (const auto& dropped = std::get<CycleJob>(prepared).resume_dropped) {
+    spdlog::info("{} resume record not used: {}: {}", tag(), dropped->field, dropped->message);
+    sendErrorLocked(hello_sequence_, *dropped);
+  }
   cycle_running_ = true;
   service_.pool().post([self = shared_from_this(), job = std::get<CycleJob>(std::move(prepared)), coalesced] {
     self->runCycle(job, coalesced);
@@ -204,16 +220,21 @@ void NavigateStream::runCycle(const CycleJob& job, std::uint32_t coalesced) {
   v1::ServerMessage message;
   message.set_sequence(job.sequence);
   std::string route;
+  std::string resume_note;
   const auto grace = std::chrono::duration<double, std::milli>(service_.options().deadline_grace_ms);
   // The planner is this worker's alone (cycle_running_ keeps other workers out, the reactor never
   // touches it); session_ itself was set at the hello, before any cycle.
   std::optional<MessageError> err =
-      session_->planner.run(job, cancel_, grace, *message.mutable_cycle(), route);
+      session_->planner.run(job, cancel_, grace, *message.mutable_cycle(), route, resume_note);
   const double latency_ms =
       std::chrono::duration<double, std::milli>(SteadyClock::now() - job.requested).count();
 
   std::lock_guard lock(mutex_);
   cycle_running_ = false;
+  if (!resume_note.empty()) {
+    sendErrorLocked(hello_sequence_, {grpc::StatusCode::UNIMPLEMENTED, "hello.resume",
+                                      resume_note + ": a first cycle instead"});
+  }
   if (err) {
     spdlog::warn("[{} #{}] cycle failed: {} {}", robot_id_, job.input.cycle, codeName(err->code),
                  err->message);
@@ -238,7 +259,7 @@ void NavigateStream::runCycle(const CycleJob& job, std::uint32_t coalesced) {
     enqueueLocked(std::move(message));
   }
   if (draining_) {
-    finishLocked(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+    finishLocked(drainStatus());
   } else if (pending_ && !finish_) {
     Pending next = std::move(*pending_);
     pending_.reset();
@@ -307,8 +328,7 @@ void NavigateStream::endReplaced() {
 void NavigateStream::drain() {
   std::lock_guard lock(mutex_);
   draining_ = true;
-  if (!cycle_running_)
-    finishLocked(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+  if (!cycle_running_) finishLocked(drainStatus());
 }
 
 void NavigateStream::OnCancel() {

@@ -67,6 +67,7 @@ class NavigateStream final : public grpc::ServerBidiReactor<v1::ClientMessage, v
   bool finish_sent_ = false;
   bool draining_ = false;
   std::string robot_id_;
+  std::uint64_t hello_sequence_ = 0;  ///< errors about the hello (its resume record) carry it
   std::unique_ptr<Session> session_;
   bool cycle_running_ = false;
   struct Pending {

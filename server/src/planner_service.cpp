@@ -115,7 +115,7 @@ PlannerService::Claim PlannerService::claimRobot(const std::string& robot_id,
   std::lock_guard lock(mutex_);
   Claim claim;
   if (draining_) {
-    claim.status = grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+    claim.status = drainStatus();
     return claim;
   }
   auto it = by_robot_.find(robot_id);
@@ -150,6 +150,21 @@ void PlannerService::streamDone(NavigateStream* stream, const std::string& robot
     const auto current = it->second.lock();
     if (!current || current.get() == stream) by_robot_.erase(it);
   }
+}
+
+grpc::Status drainStatus() {
+  return {grpc::StatusCode::UNAVAILABLE,
+          "move: the server is draining (a restart or a scale-down): resume the session on another replica"};
+}
+
+std::string PlannerService::replicaId() const {
+  std::lock_guard lock(mutex_);
+  return replica_id_;
+}
+
+void PlannerService::setReplicaId(std::string id) {
+  std::lock_guard lock(mutex_);
+  replica_id_ = std::move(id);
 }
 
 std::uint64_t PlannerService::nextSessionId() {

@@ -24,6 +24,10 @@ namespace tseasl::server {
 
 class NavigateStream;
 
+/// How a draining server ends its streams and refuses new ones: UNAVAILABLE with a message that
+/// starts with "move:", so that a client resumes on another replica at once (no backoff).
+[[nodiscard]] grpc::Status drainStatus();
+
 /// A peer ("ipv4:10.0.0.7:40312") without its port: the limits' key when authentication is off.
 [[nodiscard]] std::string peerHost(const std::string& peer);
 
@@ -59,6 +63,9 @@ class PlannerService final : public v1::Planner::CallbackService {
   [[nodiscard]] Metrics& metrics() { return metrics_; }
   [[nodiscard]] WorkerPool& pool() { return pool_; }
   [[nodiscard]] std::uint64_t nextSessionId();
+  /// server.replica_id, or host:port once the server has bound its port (HelloAck.server_id).
+  [[nodiscard]] std::string replicaId() const;
+  void setReplicaId(std::string id);
   [[nodiscard]] Authenticator& authenticator() { return auth_; }
   [[nodiscard]] IdentityLimiter& limiter() { return limiter_; }
   /// Authenticates the caller of `context` for `method`; a refusal is counted and audited.
@@ -82,6 +89,7 @@ class PlannerService final : public v1::Planner::CallbackService {
   mutable std::mutex mutex_;
   bool draining_ = false;
   std::uint64_t session_counter_ = 0;
+  std::string replica_id_;
   std::map<NavigateStream*, std::weak_ptr<NavigateStream>> streams_;
   std::map<std::string, std::weak_ptr<NavigateStream>> by_robot_;
   Authenticator auth_;

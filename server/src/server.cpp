@@ -12,7 +12,10 @@
 #include <openssl/x509.h>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -118,8 +121,16 @@ Server::Server(std::shared_ptr<const host::Registry> registry, const ServerOptio
   builder.RegisterService(service_.get());
   server_ = builder.BuildAndStart();
   if (!server_ || port_ == 0) throw Error("server.listen: cannot listen on '" + options.listen + "'");
+  if (options.replica_id.empty()) {
+    char host[256] = {};
+    if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "localhost");
+    service_->setReplicaId(std::string(host) + ":" + std::to_string(port_));
+  } else {
+    service_->setReplicaId(options.replica_id);
+  }
   server_->GetHealthCheckService()->SetServingStatus(true);
-  spdlog::info("serving tseasl.v1.Planner on port {} ({}, authentication {}, {} planning threads{})", port_,
+  spdlog::info("serving tseasl.v1.Planner on port {} as '{}' ({}, authentication {}, {} planning threads{})",
+               port_, service_->replicaId(),
                options.tls.enabled() ? "TLS, client certificates: " + options.tls.client_auth : "plaintext",
                options.tokens_file.empty() ? "off" : "by " + options.tokens_file, options.planning_threads,
                options.metrics_listen.empty() ? "" : ", metrics on port " + metrics_->boundAddress());

@@ -78,6 +78,13 @@ void parseTls(const YAML::Node& node, TlsOptions& tls, std::vector<std::string>&
   readString(node, "client_ca_file", tls.client_ca_file, errors, at);
   readString(node, "client_auth", tls.client_auth, errors, at);
   read(node, "reload_interval_s", tls.reload_interval_s, errors, 1, 86400, at);
+  checkTlsOptions(tls, errors);
+}
+
+}  // namespace
+
+void checkTlsOptions(const TlsOptions& tls, std::vector<std::string>& errors) {
+  const std::string at = "server.tls";
   if (tls.cert_file.empty() != tls.key_file.empty()) {
     errors.push_back(at + ": cert_file and key_file go together");
   }
@@ -92,8 +99,6 @@ void parseTls(const YAML::Node& node, TlsOptions& tls, std::vector<std::string>&
   }
 }
 
-}  // namespace
-
 namespace {
 ServerOptions parseServerOptionsUnguarded(const YAML::Node& node, std::vector<std::string>& errors) {
   ServerOptions o;
@@ -102,11 +107,12 @@ ServerOptions parseServerOptionsUnguarded(const YAML::Node& node, std::vector<st
     errors.push_back("server: must be a mapping");
     return o;
   }
-  checkKeys(node, "server",
-            {"listen", "metrics_listen", "planning_threads", "max_sessions", "max_map_cells",
-             "max_message_bytes", "drain_timeout_s", "deadline_grace_ms", "log_level", "plugin_dirs",
-             "max_queued_plans", "plan_queue_timeout_ms", "tls", "allow_insecure", "auth", "limits"},
-            errors);
+  checkKeys(
+      node, "server",
+      {"listen", "metrics_listen", "planning_threads", "max_sessions", "max_map_cells", "max_message_bytes",
+       "drain_timeout_s", "deadline_grace_ms", "log_level", "plugin_dirs", "max_queued_plans",
+       "plan_queue_timeout_ms", "tls", "allow_insecure", "auth", "limits", "replica_id"},
+      errors);
   parseTls(node["tls"], o.tls, errors);
   readBool(node, "allow_insecure", o.allow_insecure, errors);
   if (section(node["auth"], "server.auth", errors)) {
@@ -131,6 +137,8 @@ ServerOptions parseServerOptionsUnguarded(const YAML::Node& node, std::vector<st
   read(node, "max_queued_plans", o.max_queued_plans, errors, 1, 10000);
   read(node, "plan_queue_timeout_ms", o.plan_queue_timeout_ms, errors, 1, 3.6e6);
   readString(node, "log_level", o.log_level, errors);
+  readString(node, "replica_id", o.replica_id, errors);
+  if (o.replica_id.size() > 128) errors.push_back("server.replica_id: at most 128 characters");
   static const std::set<std::string> levels = {"trace", "debug", "info", "warn", "error", "off"};
   if (!levels.contains(o.log_level)) {
     errors.push_back("server.log_level: '" + o.log_level +

@@ -35,11 +35,17 @@ struct ServerOptions {
   int max_queued_plans = 8;                  ///< Plan calls waiting for a worker; more: RESOURCE_EXHAUSTED
   double plan_queue_timeout_ms = 2000.0;     ///< a Plan call that waited this long is not run
   std::string log_level = "info";
+  /// The name HelloAck.server_id gives this replica; "" = the host's name and the bound port.
+  std::string replica_id;
   TlsOptions tls;
   bool allow_insecure = false;  ///< plaintext on a non-loopback address (warned about)
   std::string tokens_file;      ///< server.auth.tokens_file; "" = authentication off
   LimitOptions limits;          ///< server.limits
 };
+
+/// The TLS section's consistency (key with certificate, client_auth and its CA); problems are
+/// appended to `errors` as "server.tls...: what is wrong".
+void checkTlsOptions(const TlsOptions& tls, std::vector<std::string>& errors);
 
 /// True when `listen` (host:port) binds only the loopback interface.
 [[nodiscard]] bool isLoopbackAddress(const std::string& listen);

@@ -3,6 +3,7 @@
 #include "tseasl/api/plugin_convert.hpp"
 #include "tseasl/core/error.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tseasl::server {
@@ -99,6 +100,22 @@ std::optional<MessageError> SessionInputs::apply(const v1::ClientMessage& messag
   });
 }
 
+std::optional<MessageError> SessionInputs::setResume(const v1::ResumeRecord& record) {
+  return guarded([&]() -> std::optional<MessageError> {
+    // Cycle numbers go on after the robot's last one; far below the counter's end.
+    constexpr std::uint64_t kMaxCycle = std::uint64_t{1} << 53;
+    if (record.last_cycle() > kMaxCycle) {
+      return MessageError{grpc::StatusCode::INVALID_ARGUMENT, "hello.resume.last_cycle",
+                          "must be at most 2^53, not " + std::to_string(record.last_cycle())};
+    }
+    resume_ = std::make_shared<const Trajectory>(
+        api::checkedTrajectory(record.trajectory(), "hello.resume.trajectory"));
+    resume_goal_id_ = record.goal_id();
+    cycle_ = record.last_cycle();
+    return std::nullopt;
+  });
+}
+
 std::optional<MessageError> SessionInputs::applyCycleInputs(const v1::CycleRequest& request) {
   return guarded([&]() -> std::optional<MessageError> {
     // The state is checked before the patch changes anything, so an error changes nothing.
@@ -151,12 +168,33 @@ std::variant<CycleJob, MessageError> SessionInputs::prepareCycle(const v1::Cycle
   job.input.cycle = ++cycle_;
   job.input.record_search_sets = request.record_search_sets();
   job.input.motions = motions_;
+  if (resume_) {
+    // The first cycle: resume only for the goal the trajectory was planned for, on this map.
+    const auto off_map =
+        std::find_if(resume_->points.begin(), resume_->points.end(),
+                     [&](const TrajectoryPoint& p) { return !map_->containsWorld(p.x, p.y); });
+    if (client_goal_id_ != resume_goal_id_) {
+      job.resume_dropped = MessageError{grpc::StatusCode::FAILED_PRECONDITION, "hello.resume.goal_id",
+                                        "the record is for goal " + std::to_string(resume_goal_id_) +
+                                            ", the session's goal is " + std::to_string(client_goal_id_) +
+                                            ": a first cycle instead"};
+    } else if (off_map != resume_->points.end()) {
+      job.resume_dropped = MessageError{
+          grpc::StatusCode::INVALID_ARGUMENT,
+          "hello.resume.trajectory.points[" + std::to_string(off_map - resume_->points.begin()) + "]",
+          "lies outside the session's map: a first cycle instead"};
+    } else {
+      job.resume = std::move(resume_);
+    }
+    resume_.reset();
+  }
   return job;
 }
 
 std::optional<MessageError> CyclePlanner::run(const CycleJob& job, const std::atomic<bool>& cancel,
                                               std::chrono::duration<double, std::milli> grace,
-                                              v1::CycleResult& out, std::string& route) {
+                                              v1::CycleResult& out, std::string& route,
+                                              std::string& resume_note) {
   // Only failures say where they happened: no string is built on a cycle that succeeds.
   const auto where = [&] {
     return "profile '" + profile_.name + "' (" + profile_.search_space_id + " + " + profile_.arbiter_id +
@@ -176,6 +214,13 @@ std::optional<MessageError> CyclePlanner::run(const CycleJob& job, const std::at
   if (job.max_expansions > 0) stop.max_expansions = job.max_expansions;
   const auto started = SteadyClock::now();
   plugin::CycleResult result;
+  bool resumed = false;
+  if (job.resume) {
+    // An arbiter that cannot resume says so; the cycle is then a first cycle.
+    const plugin::Status rs = arbiter_->resume(*job.resume, job.input.goal_id);
+    resumed = rs.ok();
+    if (!rs.ok()) resume_note = rs.toString();
+  }
   const plugin::Status st = arbiter_->runCycle(job.input, *search_, stop, result);
   const auto finished = SteadyClock::now();
   if (!st.ok()) {
@@ -201,6 +246,7 @@ std::optional<MessageError> CyclePlanner::run(const CycleJob& job, const std::at
   out.set_cycle_ms(std::chrono::duration<double, std::milli>(finished - started).count());
   out.set_queue_ms(std::chrono::duration<double, std::milli>(started - job.requested).count());
   out.set_map_version(job.map_version);
+  out.set_resumed(resumed);
   route = plugin::toString(result.decision.route);
   return std::nullopt;
 }

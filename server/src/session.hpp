@@ -40,6 +40,10 @@ struct CycleJob {
   SteadyClock::time_point deadline = SteadyClock::time_point::max();
   std::uint64_t max_expansions = 0;
   std::uint64_t map_version = 0;
+  /// The hello's resume record, for the session's first cycle: t_prev to start from.
+  std::shared_ptr<const Trajectory> resume;
+  /// Why a resume record waiting for this cycle was not used (answered as an Error).
+  std::optional<MessageError> resume_dropped;
 };
 
 /// What a robot has sent: its map (patches applied copy-on-write), state and goal, and the
@@ -52,6 +56,11 @@ class SessionInputs {
   [[nodiscard]] std::uint64_t cycles() const { return cycle_; }
   /// The skid-steer motions this session's plans may use.
   [[nodiscard]] const MotionFilter& motions() const { return motions_; }
+
+  /// Keeps a hello's resume record for the first cycle and continues the cycle numbers after its
+  /// last_cycle; an error (a malformed record, naming its field) keeps nothing.
+  [[nodiscard]] std::optional<MessageError> setResume(const v1::ResumeRecord& record);
+  [[nodiscard]] bool resumePending() const { return resume_ != nullptr; }
 
   /// Applies a map, patch, state or goal message; an error leaves the inputs as they were.
   [[nodiscard]] std::optional<MessageError> apply(const v1::ClientMessage& message);
@@ -77,6 +86,8 @@ class SessionInputs {
   std::uint64_t client_goal_id_ = 0;
   std::uint64_t goal_serial_ = 0;  ///< changes with every new goal (id or pose)
   std::uint64_t cycle_ = 0;
+  std::shared_ptr<const Trajectory> resume_;  ///< the hello's resume record, until the first cycle
+  std::uint64_t resume_goal_id_ = 0;
 };
 
 /// The session's plugin contexts (search space and arbiter, holding t_prev). Used by one worker
@@ -91,10 +102,12 @@ class CyclePlanner {
 
   /// Runs a prepared cycle and fills the result message. Errors (a plugin failing, throwing or
   /// overrunning the deadline by more than `grace`) come back as MessageError with the code of
-  /// the failure.
+  /// the failure. A job with a resume record starts from it (CycleResult.resumed); when the
+  /// arbiter cannot resume, `resume_note` says why and the cycle is a first cycle.
   [[nodiscard]] std::optional<MessageError> run(const CycleJob& job, const std::atomic<bool>& cancel,
                                                 std::chrono::duration<double, std::milli> grace,
-                                                v1::CycleResult& out, std::string& route);
+                                                v1::CycleResult& out, std::string& route,
+                                                std::string& resume_note);
 
  private:
   host::ResolvedProfile profile_;

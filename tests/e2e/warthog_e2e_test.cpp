@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <sstream>
 
 namespace tseasl::test {
@@ -73,8 +74,7 @@ class WarthogE2E : public ::testing::Test {
     saveRosMap(generateForest(o), dir_ / "world.yaml");
     std::ofstream(dir_ / "adapter.yaml") << "server: \"127.0.0.1:" << server_port_ << "\"\n"
                                          << "robot_id: warthog-e2e\ntrack: true\nstaleness_s: 2.0\n"
-                                         << "reconnect_initial_s: 0.2\nreconnect_max_s: 1.0\n"
-                                         << "elevation_topic: /elevation\n";
+                                         << "elevation_topic: /elevation\n";  // the default backoff
   }
   void TearDown() override {
     adapter_.reset();
@@ -161,6 +161,16 @@ TEST_F(WarthogE2E, TheRobotReachesItsGoalAndAnEstopStopsIt) {
   // sanitizer build.)
   EXPECT_GT(speedAt(ev, 7.9), 0.05) << "moving before the e-stop";
   EXPECT_LT(speedAt(ev, 12.9), 0.01) << "stopped under the e-stop";
+  // An external local planner following the path stops too: the e-stop publishes an empty path,
+  // and no other until its release.
+  EXPECT_TRUE(std::any_of(ev.begin(), ev.end(), [](const Event& e) {
+    return e.kind == "path" && e.t >= 8.0 && e.t < 9.0 && e.fields.at(0) == "0";
+  })) << logs();
+  EXPECT_FALSE(std::any_of(
+      ev.begin(), ev.end(),
+      [](const Event& e) { return e.kind == "path" && e.t > 8.5 && e.t < 12.9 && e.fields.at(0) != "0"; }))
+      << "no trajectory under the e-stop\n"
+      << logs();
   double after = 0.0;
   for (const auto& e : ev)
     if (e.kind == "odom" && e.t > 13.0 && e.t < 20.0) after = std::max(after, std::stod(e.fields.at(3)));
@@ -216,7 +226,27 @@ TEST_F(WarthogE2E, TheRobotStopsWhileTheServerIsGoneAndGoesOnWhenItIsBack) {
   EXPECT_TRUE(std::any_of(ev.begin(), ev.end(), [&](const Event& e) {
     return e.kind == "path" && e.t > killed && e.fields.at(0) == "0";
   })) << "an empty path is published when the trajectory goes stale";
+  // Down for several seconds, long enough for every backoff to reach its maximum.
   startServer();  // the same port: the adapter reconnects and resends map, state and goal
+  const double back = events(*fake_).back().t;
+  ASSERT_TRUE(waitFor(
+      [&](const std::vector<Event>& e) {
+        return std::any_of(e.begin(), e.end(), [&](const Event& x) {
+          return x.kind == "path" && x.t > back && x.fields.at(0) != "0";
+        });
+      },
+      30s))
+      << logs();
+  ev = events(*fake_);
+  const auto first = std::find_if(ev.begin(), ev.end(), [&](const Event& x) {
+    return x.kind == "path" && x.t > back && x.fields.at(0) != "0";
+  });
+  const double gap = first->t - back;
+  std::cout << "paths again " << gap << " s after the server was back\n";
+  RecordProperty("gap_s", std::to_string(gap));
+  // The channel's backoff is at most 2 s, a planning cycle 1 s; before the wait-for-ready hello
+  // off the control loop's lock it took 13.8 s.
+  EXPECT_LT(gap, 4.0) << logs();
   const bool reached = waitForGoal(120s);
   EXPECT_TRUE(reached) << logs();
   ev = events(*fake_);

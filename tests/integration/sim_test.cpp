@@ -391,20 +391,13 @@ TEST(SimClosedLoop, AShortStabilityExperimentWritesTableCsvAndPlotsWhoseCountsAd
   const auto table = nlohmann::json::parse(std::ifstream(dir / "table.json"));
   std::map<std::string, int> rows;
   int tseasl_compared = 0, tseasl_disagree = 0;
-  std::ifstream csv(dir / "cycles.csv");
-  std::string line;
-  std::getline(csv, line);
-  while (std::getline(csv, line)) {
-    std::vector<std::string> field;
-    std::stringstream fields(line);
-    for (std::string f; std::getline(fields, f, ',');) field.push_back(f);
-    ASSERT_GE(field.size(), 31u) << line;
-    ++rows[field[1]];
+  for (auto& row : readCsv(dir / "cycles.csv")) {
+    ASSERT_TRUE(row.contains("prev_blocked") && row.contains("prev_collided") && row.contains("profile"));
+    ++rows[row["profile"]];
     // The sim's own check of the guidance it had is the arbiter's: TSEASL reports the same.
-    const std::string& prev_blocked = field[field.size() - 4];
-    if (field[1] == "tseasl_0.95" && prev_blocked != "-1") {
+    if (row["profile"] == "tseasl_0.95" && row["prev_blocked"] != "-1") {
       ++tseasl_compared;
-      tseasl_disagree += prev_blocked != field[14] ? 1 : 0;  // prev_collided
+      tseasl_disagree += row["prev_blocked"] != row["prev_collided"] ? 1 : 0;
     }
   }
   EXPECT_GT(tseasl_compared, 50);

@@ -203,6 +203,46 @@ Trajectory fromMessage(const v1::Trajectory& msg) {
   return t;
 }
 
+Trajectory checkedTrajectory(const v1::Trajectory& msg, const std::string& field) {
+  const int n = msg.points_size();
+  if (n < 2 || n > kMaxClientTrajectoryPoints) {
+    throw WireError(field + ".points", "must hold 2 to " + std::to_string(kMaxClientTrajectoryPoints) +
+                                           " points, not " + std::to_string(n));
+  }
+  // Far beyond any map the server accepts (2^30 cells of at most 1000 m), yet far from overflow.
+  constexpr double kMaxCoordinate = 1e12;
+  for (int k = 0; k < n; ++k) {
+    const auto& p = msg.points(k);
+    const std::string at = field + ".points[" + std::to_string(k) + "]";
+    for (const auto& [value, name] : {std::pair{p.x(), ".x"},
+                                      {p.y(), ".y"},
+                                      {p.yaw(), ".yaw"},
+                                      {p.kappa(), ".kappa"},
+                                      {p.s(), ".s"},
+                                      {p.v(), ".v"},
+                                      {p.t(), ".t"},
+                                      {p.omega(), ".omega"},
+                                      {p.roll(), ".roll"},
+                                      {p.pitch(), ".pitch"}}) {
+      (void)finite(value, at + name);
+    }
+    if (std::abs(p.x()) > kMaxCoordinate || std::abs(p.y()) > kMaxCoordinate)
+      throw WireError(at, "lies farther from the frame's origin than any map");
+    if (std::abs(p.v()) > kMaxStateSpeed)
+      throw WireError(at + ".v",
+                      "must be within +-" + std::to_string(static_cast<int>(kMaxStateSpeed)) + " m/s");
+    if (k == 0) continue;
+    const auto& q = msg.points(k - 1);
+    if (p.s() < q.s() || p.t() < q.t())
+      throw WireError(at, "s and t must never decrease along the trajectory");
+    if (std::hypot(p.x() - q.x(), p.y() - q.y()) > kMaxClientTrajectoryStepM) {
+      throw WireError(at, "lies more than " + std::to_string(static_cast<int>(kMaxClientTrajectoryStepM)) +
+                              " m from the point before it");
+    }
+  }
+  return fromMessage(msg);
+}
+
 const char* codeName(grpc::StatusCode code) {
   switch (code) {
     case grpc::StatusCode::OK: return "OK";

@@ -173,10 +173,12 @@ int main(int argc, char** argv) {
   bool all = true;
   std::printf("\nsummary (profile %s)\n", o.profile.c_str());
   for (const auto& r : results) {
-    int zero = 0, above = 0, defined = 0, side_changes = 0;
+    int zero = 0, above = 0, defined = 0, side_changes = 0, lost = 0, resumed = 0;
     double sum_above = 0.0;
     for (const auto& rec : r.records) {
       side_changes += rec.side_change > 0 ? 1 : 0;
+      lost += rec.lost ? 1 : 0;
+      resumed += rec.resumed ? 1 : 0;
       if (!rec.mhd_defined) continue;
       ++defined;
       if (rec.mhd == 0.0) ++zero;
@@ -189,10 +191,10 @@ int main(int argc, char** argv) {
         "  %s: %s after %d cycles, %.1f s, %.1f m; %d interventions (%d collisions, %d off track, %d "
         "attitude), %d near "
         "misses, %d recoveries, %.1f m in reverse and %d turns in place as planned; MHD exactly 0 on %d of "
-        "%d cycles, %d above 0.2 m (mean %.2f m); %d side changes\n",
+        "%d cycles, %d above 0.2 m (mean %.2f m); %d side changes; %d lost cycles, %d resumed sessions\n",
         r.robot_id.c_str(), r.outcome.c_str(), r.cycles, r.time_s, r.distance_m, r.interventions,
         r.collisions, r.off_track, r.attitude, r.near_misses, r.recoveries, r.reverse_driven_m,
-        r.turns_driven, zero, defined, above, above ? sum_above / above : 0.0, side_changes);
+        r.turns_driven, zero, defined, above, above ? sum_above / above : 0.0, side_changes, lost, resumed);
     all = all && r.reached_goal;
   }
   if (!o.run.render_dir.empty()) std::printf("pictures in %s\n", o.run.render_dir.c_str());

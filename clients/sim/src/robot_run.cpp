@@ -138,7 +138,9 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
   sum.robot_id = o.robot_id;
   sum.profile = o.profile;
   std::unique_ptr<client::Session> session;
-  if (auto st = client.tryNavigate(o.robot_id, o.profile, session, {o.motions}); !st.ok()) {
+  client::SessionOptions session_options(o.motions);
+  session_options.auto_resume = true;
+  if (auto st = client.tryNavigate(o.robot_id, o.profile, session, session_options); !st.ok()) {
     sum.outcome = "gave up: the server refused the session: " + st.toString();
     return sum;
   }
@@ -150,6 +152,7 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
   }
   PurePursuit tracker(robot);
   int no_path_run = 0;
+  int lost_run = 0;  // lost cycles in a row (the stream ended while one was awaited)
   std::vector<double> recovery_headings_tried;  // since the robot last had a path
   std::vector<Pose2> driven{start.pose};        // the way it came, for backing up along it
   const auto drove = [&](const Pose2& p) {
@@ -180,17 +183,32 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
     auto out = session->cycleWith(patch ? &*patch : nullptr, state, co, std::chrono::minutes(10));
     rec.round_trip_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    rec.server = session->helloAck().server_id();  // the replica that answered (after a resume)
     Trajectory t_now, published;
+    bool cycle_lost = false;
     if (!out.ok()) {
       rec.error = out.status.toString();
       rec.route = "error";
-      if (session->ended()) {
-        sum.outcome = "gave up: the stream ended: " + rec.error;
-        sum.records.push_back(rec);
-        break;
+      if (const auto end = session->ended()) {
+        // Gone, draining, overloaded: the next cycle resumes (auto_resume). Anything else, or
+        // too many in a row, ends the run.
+        cycle_lost = client::isResumable(*end) && client::isResumable(out.status);
+        rec.route = "lost";
+        rec.lost = true;
+        ++lost_run;
+        if (!cycle_lost || lost_run > o.give_up_after_lost) {
+          sum.outcome = "gave up: the stream ended: " + rec.error;
+          sum.records.push_back(rec);
+          break;
+        }
       }
       tracker.brake();
     } else {
+      lost_run = 0;
+      rec.resumed = out.result.resumed();
+      // The stream ended while it waited and the cycle ran again after the resume: lost when
+      // that took longer than a planning period (a real robot went a period without an answer).
+      rec.lost = out.retried && rec.round_trip_ms > o.cycle_period_s * 1000.0;
       const auto& r = out.result;
       const auto& d = r.decision();
       rec.route = api::routeName(d.route());
@@ -228,8 +246,9 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
       }
     }
     // After a cycle without guidance the server starts afresh (a first cycle, no MHD), and so do
-    // these questions.
-    last_published = published;
+    // these questions. A lost cycle changes nothing: the robot still has its guidance, and the
+    // resumed session arbitrates against it.
+    if (!cycle_lost) last_published = published;
     if (no_path_run == 0) recovery_headings_tried.clear();
     if (!o.render_dir.empty()) {
       char name[64];

@@ -7,6 +7,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <set>
+#include <thread>
 
 namespace tseasl::warthog {
 
@@ -88,10 +89,7 @@ AdapterConfig loadAdapterConfig(const std::filesystem::path& file) {
 }
 
 Adapter::Adapter(AdapterConfig config)
-    : config_(std::move(config)),
-      client_(config_.server, config_.channel),
-      tracker_(config_.robot),
-      backoff_s_(config_.reconnect_initial_s) {
+    : config_(std::move(config)), client_(config_.server, config_.channel), tracker_(config_.robot) {
   RosTopics t{config_.odometry_topic,   config_.costmap_topic, config_.costmap_updates_topic,
               config_.goal_topic,       config_.estop_topic,   config_.path_topic,
               config_.trajectory_topic, config_.cmd_vel_topic, config_.track,
@@ -174,29 +172,69 @@ void Adapter::onGoal(const GoalData& m) {
 
 void Adapter::onEstop(bool engaged) {
   std::lock_guard lock(mutex_);
-  if (engaged != estop_) RosIo::warn(engaged ? "e-stop ENGAGED: no commands" : "e-stop released");
+  if (engaged && !estop_) {
+    // An external local planner follows the path: an empty one stops it too, not only cmd_vel.
+    RosIo::warn("e-stop ENGAGED: an empty path, no commands, no trajectories until it is released");
+    publishTrajectory({}, RosIo::now());
+    tracker_.follow({});
+  } else if (!engaged && estop_) {
+    RosIo::warn("e-stop released: trajectories from the next cycle");
+  }
   estop_ = engaged;
 }
 
-bool Adapter::ensureSession(double now) {
-  if (session_ && !session_->ended()) return true;
-  if (now < next_reconnect_) return false;
-  // A restarted server gets the same robot id; reconnect() resends the map, state and goal.
-  const client::CallStatus st = session_ ? session_->reconnect(std::chrono::seconds(2))
-                                         : client_.tryNavigate(config_.robot_id, config_.profile, session_,
-                                                               {config_.motions}, std::chrono::seconds(2));
-  if (st.ok() && session_) {
-    RosIo::info("connected to " + config_.server + " as '" + config_.robot_id + "' (profile " +
-                config_.profile + ")");
-    backoff_s_ = config_.reconnect_initial_s;
-    outstanding_ = 0;
-    region_sent_ = false;  // a new session starts without a map
-    return true;
+void Adapter::connectLoop() {
+  client::SessionOptions options(config_.motions);
+  options.resume.initial_backoff =
+      std::chrono::milliseconds(static_cast<int>(config_.reconnect_initial_s * 1000));
+  options.resume.max_backoff = std::chrono::milliseconds(static_cast<int>(config_.reconnect_max_s * 1000));
+  // Each hello waits for the connection this long; rounds go on until ROS shuts down.
+  options.resume.attempt_timeout = std::chrono::seconds(2);
+  options.resume.give_up_after = std::chrono::seconds(2);
+  const auto give_up_backoff = std::chrono::milliseconds(static_cast<int>(config_.reconnect_max_s * 1000));
+  for (;;) {
+    {
+      std::unique_lock lock(mutex_);
+      reconnect_.wait(lock, [this] { return stopping_ || !connected_; });
+      if (stopping_) return;
+    }
+    // Nothing here holds the lock: the control loop goes on without the session meanwhile.
+    client::CallStatus st;
+    std::unique_ptr<client::Session> opened;
+    if (!session_) {
+      st = client_.tryNavigate(config_.robot_id, config_.profile, opened, options,
+                               options.resume.attempt_timeout);
+    } else {
+      // A restarted server or another replica: the same robot id, the map, state and goal
+      // resent, and the trajectory the robot follows as the resume record.
+      st = session_->resume();
+    }
+    std::unique_lock lock(mutex_);
+    if (stopping_) return;
+    if (st.ok()) {
+      if (opened) {
+        session_ = std::move(opened);
+        region_sent_ = false;  // a new session starts without a map
+      }
+      RosIo::info("connected to " + session_->address() + " (" + session_->helloAck().server_id() + ") as '" +
+                  config_.robot_id + "' (profile " + config_.profile + ")" +
+                  (session_->resumes() > 0 ? ", resumed" : ""));
+      outstanding_ = 0;
+      connected_ = true;
+      continue;
+    }
+    RosIo::warn("server " + config_.server + " unavailable (" + st.toString() + "); still trying");
+    // Not worth retrying at once (a refusal that would repeat): wait before the next round.
+    if (!client::isResumable(st)) reconnect_.wait_for(lock, give_up_backoff, [this] { return stopping_; });
   }
-  RosIo::warn("server " + config_.server + " unavailable (" + st.toString() + "); retrying in " +
-              std::to_string(backoff_s_) + " s");
-  next_reconnect_ = now + backoff_s_;
-  backoff_s_ = std::min(config_.reconnect_max_s, backoff_s_ * 2.0);
+}
+
+bool Adapter::sessionUsable() {
+  if (!connected_) return false;
+  if (!session_->ended()) return true;
+  RosIo::warn("the stream to the server ended (" + session_->ended()->toString() + "): resuming");
+  connected_ = false;
+  reconnect_.notify_all();
   return false;
 }
 
@@ -221,6 +259,7 @@ void Adapter::drainResults(double now) {
     if (t.empty()) continue;  // no path: the staleness limit stops the robot if this goes on
     last_result_ = now;
     stale_published_ = false;
+    if (estop_) continue;  // engaged: the empty path it published stands
     publishTrajectory(t, outstanding_since_);
     tracker_.follow(t);
   }
@@ -229,11 +268,12 @@ void Adapter::drainResults(double now) {
 void Adapter::run() {
   const double period = 1.0 / config_.control_rate_hz;
   double next_state = 0.0, next_plan = 0.0;
+  std::thread connector([this] { connectLoop(); });
   while (RosIo::ok()) {
     const double now = RosIo::now();
     {
       std::lock_guard lock(mutex_);
-      if (ensureSession(now)) {
+      if (sessionUsable()) {
         // Maps first, then state and goal, then the cycle: the server applies them in order. The
         // windows are pasted into the regional map, which covers the robot and the goal.
         if (goal_ && state_ && grid_) {
@@ -300,6 +340,12 @@ void Adapter::run() {
     }
     RosIo::sleepFor(period);
   }
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  reconnect_.notify_all();
+  connector.join();  // a hello in flight gives up within its attempt timeout
 }
 
 }  // namespace tseasl::warthog

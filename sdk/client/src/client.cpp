@@ -2,7 +2,9 @@
 
 #include "grpc/health/v1/health.grpc.pb.h"
 
+#include <algorithm>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 namespace tseasl::client {
@@ -27,9 +29,25 @@ std::string CallStatus::toString() const {
 
 // ---- Session ----------------------------------------------------------------------------------
 
-Session::Session(std::shared_ptr<v1::Planner::Stub> stub, std::string robot_id, std::string profile,
-                 SessionOptions options, std::string authorization)
-    : stub_(std::move(stub)),
+bool isResumable(const CallStatus& status) {
+  switch (status.code) {
+    case grpc::StatusCode::OK:                // the server ended the stream normally
+    case grpc::StatusCode::INVALID_ARGUMENT:  // a bad hello: it would be refused again
+    case grpc::StatusCode::NOT_FOUND:         // an unknown profile
+    case grpc::StatusCode::PERMISSION_DENIED:
+    case grpc::StatusCode::UNAUTHENTICATED:
+    case grpc::StatusCode::FAILED_PRECONDITION:
+    case grpc::StatusCode::ABORTED:  // a newer stream of this robot replaced it
+    case grpc::StatusCode::UNIMPLEMENTED:
+    case grpc::StatusCode::ALREADY_EXISTS:
+    case grpc::StatusCode::OUT_OF_RANGE: return false;
+    default: return true;  // UNAVAILABLE (gone, draining), INTERNAL (a proxy's reset), ...
+  }
+}
+
+Session::Session(std::shared_ptr<const std::vector<Endpoint>> endpoints, std::string robot_id,
+                 std::string profile, SessionOptions options, std::string authorization)
+    : endpoints_(std::move(endpoints)),
       authorization_(std::move(authorization)),
       robot_id_(std::move(robot_id)),
       profile_(std::move(profile)),
@@ -47,46 +65,94 @@ void Session::shutdownStream() {
   if (reader_.joinable()) reader_.join();
 }
 
-CallStatus Session::open(std::chrono::milliseconds timeout) {
+std::optional<v1::ResumeRecord> Session::resumeRecord() const {
+  std::lock_guard lock(mutex_);
+  if (!selected_ || !goal_) return std::nullopt;
+  v1::ResumeRecord record;
+  *record.mutable_trajectory() = *selected_;
+  record.set_goal_id(goal_->second);
+  record.set_last_cycle(last_cycle_);
+  return record;
+}
+
+std::uint64_t Session::resumes() const {
+  std::lock_guard lock(mutex_);
+  return resumes_;
+}
+
+std::string Session::address() const {
+  std::lock_guard lock(write_mutex_);
+  return (*endpoints_)[endpoint_].address;
+}
+
+CallStatus Session::open(std::size_t index, std::chrono::milliseconds timeout) {
+  shutdownStream();  // the old stream's reader, if any
+  v1::ClientMessage hello;
+  hello.mutable_hello()->set_robot_id(robot_id_);
+  hello.mutable_hello()->set_profile(profile_);
+  api::toMessage(options_.motions, *hello.mutable_hello()->mutable_motions());
+  if (auto record = resumeRecord()) *hello.mutable_hello()->mutable_resume() = std::move(*record);
   {
     std::lock_guard lock(mutex_);
     inbox_.clear();
     hello_.reset();
     ended_.reset();
+    opening_ = true;
+    hello.set_sequence(++sequence_);
   }
   {
     std::lock_guard lock(write_mutex_);
+    endpoint_ = index;
     context_ = std::make_unique<grpc::ClientContext>();
     if (!authorization_.empty()) context_->AddMetadata("authorization", authorization_);
-    stream_ = stub_->Navigate(context_.get());
+    // The hello waits for the channel to connect (a server coming back, a replica behind a
+    // balancer) instead of failing at once on a cached connection failure; the timeout below
+    // bounds that wait. The call's metadata goes out with the hello, from the reader thread.
+    context_->set_wait_for_ready(true);
+    context_->set_initial_metadata_corked(true);
+    stream_ = (*endpoints_)[index].stub->Navigate(context_.get());
     writes_done_ = false;
   }
-  reader_ = std::thread([this] { readLoop(); });
-  v1::ClientMessage hello;
-  hello.mutable_hello()->set_robot_id(robot_id_);
-  hello.mutable_hello()->set_profile(profile_);
-  api::toMessage(options_.motions, *hello.mutable_hello()->mutable_motions());
-  if (auto st = write(hello); !st.ok()) {
-    // The reason is the stream's status, which the reader collects.
-    if (auto end = waitEnded(timeout)) return *end;
-    return st;
-  }
+  reader_ = std::thread([this, hello = std::move(hello)]() mutable { readLoop(std::move(hello)); });
   std::unique_lock lock(mutex_);
   if (!changed_.wait_for(lock, timeout, [this] { return hello_.has_value() || ended_.has_value(); })) {
-    return {grpc::StatusCode::DEADLINE_EXCEEDED, {}, "no answer to the hello within the timeout"};
+    lock.unlock();
+    shutdownStream();
+    return {
+        grpc::StatusCode::DEADLINE_EXCEEDED,
+        {},
+        "no answer to the hello from " + address() + " within " + std::to_string(timeout.count()) + " ms"};
   }
   if (ended_) return *ended_;
   ack_ = *hello_;
   return {};
 }
 
-void Session::readLoop() {
+void Session::rememberResultLocked(const v1::ServerMessage& message) {
+  if (!message.has_cycle()) return;
+  last_cycle_ = std::max(last_cycle_, message.cycle().cycle());
+  // A result of a request sent before the current goal was planned for the old one.
+  if (message.sequence() < goal_sequence_) return;
+  if (message.cycle().selected().points_size() >= 2) {
+    selected_ = message.cycle().selected();
+  } else {
+    selected_.reset();  // no path: the robot has nothing to resume
+  }
+}
+
+void Session::readLoop(v1::ClientMessage hello) {
+  // Written here, not by open(): with wait-for-ready the write waits for the connection, and
+  // open() must be free to give up (cancel) at its timeout. No lock: write() refuses while
+  // opening_, and open() does not touch the stream until this thread ends or the hello is answered.
+  const bool written = stream_->Write(hello);
   v1::ServerMessage message;
-  while (stream_->Read(&message)) {
+  while (written && stream_->Read(&message)) {
     std::lock_guard lock(mutex_);
     if (message.has_hello_ack()) {
       hello_ = message.hello_ack();
+      opening_ = false;
     } else {
+      rememberResultLocked(message);
       inbox_.push_back(std::move(message));
     }
     changed_.notify_all();
@@ -94,6 +160,7 @@ void Session::readLoop() {
   const grpc::Status status = stream_->Finish();
   std::lock_guard lock(mutex_);
   ended_ = fromGrpc(status);
+  opening_ = false;
   changed_.notify_all();
 }
 
@@ -102,6 +169,8 @@ CallStatus Session::write(v1::ClientMessage& message, bool more_follow) {
   {
     std::lock_guard state(mutex_);
     if (ended_) return {grpc::StatusCode::UNAVAILABLE, {}, "the stream has ended: " + ended_->toString()};
+    if (opening_)
+      return {grpc::StatusCode::UNAVAILABLE, {}, "the stream is opening (its hello is unanswered)"};
     message.set_sequence(++sequence_);
   }
   grpc::WriteOptions options;
@@ -154,6 +223,13 @@ CallStatus Session::sendGoal(const Pose2& goal, std::uint64_t goal_id) {
   m.mutable_goal()->set_goal_id(goal_id);
   auto st = write(m);
   std::lock_guard lock(mutex_);
+  const bool same = goal_ && goal_->second == goal_id && goal_->first.x == goal.x &&
+                    goal_->first.y == goal.y && goal_->first.yaw == goal.yaw;
+  if (!same) {
+    // A new goal: the trajectory selected for the old one is nothing to resume.
+    selected_.reset();
+    goal_sequence_ = m.sequence();
+  }
   goal_ = {goal, goal_id};
   return st;
 }
@@ -183,27 +259,53 @@ CycleOutcome Session::endedOutcome() {
   return out;
 }
 
+CallStatus Session::resumeIfEnded() {
+  if (!options_.auto_resume) return {};
+  const auto end = ended();
+  if (!end || !isResumable(*end)) return {};
+  return resume(options_.resume);
+}
+
 CycleOutcome Session::cycleWith(const MapPatch* patch, const RobotState& state, const CycleOptions& options,
                                 std::chrono::milliseconds timeout) {
-  v1::ClientMessage m;
-  fillCycleRequest(options, *m.mutable_cycle());
-  if (patch != nullptr) api::toMessage(*patch, *m.mutable_cycle()->mutable_patch());
-  api::toMessage(state, *m.mutable_cycle()->mutable_state());
-  const CallStatus sent = write(m);
-  {
-    // What a reconnect resends: the same bookkeeping as sendPatch and sendState.
-    std::lock_guard lock(mutex_);
-    if (patch != nullptr) rememberPatchLocked(*patch);
-    state_ = state;
+  for (int attempt = 0;; ++attempt) {
+    if (auto st = resumeIfEnded(); !st.ok()) {
+      // Keep the patch and state for the stream that comes next.
+      std::lock_guard lock(mutex_);
+      if (patch != nullptr) rememberPatchLocked(*patch);
+      state_ = state;
+      return {st, {}, {}, attempt > 0};
+    }
+    v1::ClientMessage m;
+    fillCycleRequest(options, *m.mutable_cycle());
+    if (patch != nullptr) api::toMessage(*patch, *m.mutable_cycle()->mutable_patch());
+    api::toMessage(state, *m.mutable_cycle()->mutable_state());
+    const CallStatus sent = write(m);
+    {
+      // What a reconnect resends: the same bookkeeping as sendPatch and sendState.
+      std::lock_guard lock(mutex_);
+      if (patch != nullptr) rememberPatchLocked(*patch);
+      state_ = state;
+    }
+    CycleOutcome out = sent.ok() ? waitFor(m.sequence(), timeout) : endedOutcome();
+    out.retried = attempt > 0;
+    const auto end = ended();
+    if (out.ok() || attempt > 0 || !options_.auto_resume || !end || !isResumable(*end)) return out;
+    // The stream ended before the answer: once more on the resumed stream, whose map already
+    // holds the patch (the resume resends the client's copy).
+    patch = nullptr;
   }
-  if (!sent.ok()) return endedOutcome();
-  return waitFor(m.sequence(), timeout);
 }
 
 CycleOutcome Session::cycle(const CycleOptions& options, std::chrono::milliseconds timeout) {
-  const std::uint64_t seq = requestCycle(options);
-  if (seq == 0) return endedOutcome();
-  return waitFor(seq, timeout);
+  for (int attempt = 0;; ++attempt) {
+    if (auto st = resumeIfEnded(); !st.ok()) return {st, {}, {}, attempt > 0};
+    const std::uint64_t seq = requestCycle(options);
+    CycleOutcome out = seq == 0 ? endedOutcome() : waitFor(seq, timeout);
+    out.retried = attempt > 0;
+    const auto end = ended();
+    if (out.ok() || attempt > 0 || !options_.auto_resume || !end || !isResumable(*end)) return out;
+  }
 }
 
 std::optional<v1::ServerMessage> Session::next(std::chrono::milliseconds timeout) {
@@ -262,7 +364,6 @@ std::optional<CallStatus> Session::waitEnded(std::chrono::milliseconds timeout) 
 }
 
 CallStatus Session::reconnect(std::chrono::milliseconds timeout) {
-  shutdownStream();
   std::optional<CostMap> map;
   std::optional<RobotState> state;
   std::optional<std::pair<Pose2, std::uint64_t>> goal;
@@ -272,17 +373,57 @@ CallStatus Session::reconnect(std::chrono::milliseconds timeout) {
     state = state_;
     goal = goal_;
   }
-  if (auto st = open(timeout); !st.ok()) return st;
+  // The next address first (the last one failed or told us to move), the failed one last, and
+  // channels already known to be failing after those that may answer.
+  const std::size_t n = endpoints_->size();
+  std::vector<std::size_t> order;
+  for (std::size_t k = 1; k <= n; ++k) order.push_back((endpoint_ + k) % n);
+  std::stable_partition(order.begin(), order.end(), [&](std::size_t i) {
+    return (*endpoints_)[i].channel->GetState(true) != GRPC_CHANNEL_TRANSIENT_FAILURE;
+  });
+  CallStatus st;
+  for (const std::size_t index : order) {
+    st = open(index, timeout);
+    if (st.ok() || !isResumable(st)) break;
+  }
+  if (!st.ok()) return st;
+  {
+    std::lock_guard lock(mutex_);
+    ++resumes_;
+  }
   if (map) {
-    if (auto st = sendMap(*map); !st.ok()) return st;
+    if (auto sent = sendMap(*map); !sent.ok()) return sent;
   }
   if (state) {
-    if (auto st = sendState(*state); !st.ok()) return st;
+    if (auto sent = sendState(*state); !sent.ok()) return sent;
   }
   if (goal) {
-    if (auto st = sendGoal(goal->first, goal->second); !st.ok()) return st;
+    // The same goal again: sendGoal keeps the resume record (nothing changed).
+    if (auto sent = sendGoal(goal->first, goal->second); !sent.ok()) return sent;
   }
   return {};
+}
+
+CallStatus Session::resume(const ResumePolicy& policy) {
+  const auto give_up = std::chrono::steady_clock::now() + policy.give_up_after;
+  thread_local std::minstd_rand random(std::random_device{}());
+  std::uniform_real_distribution<double> jitter(1.0 - policy.jitter, 1.0 + policy.jitter);
+  double backoff_ms = static_cast<double>(policy.initial_backoff.count());
+  for (;;) {
+    const CallStatus st = reconnect(policy.attempt_timeout);
+    if (st.ok() || !isResumable(st)) return st;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= give_up) {
+      return {
+          st.code, st.field,
+          "gave up resuming after " + std::to_string(policy.give_up_after.count()) + " ms: " + st.message};
+    }
+    const auto wait = std::min(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                   std::chrono::duration<double, std::milli>(backoff_ms * jitter(random))),
+                               give_up - now);
+    std::this_thread::sleep_for(wait);
+    backoff_ms = std::min(static_cast<double>(policy.max_backoff.count()), backoff_ms * policy.multiplier);
+  }
 }
 
 CallStatus Session::close() {
@@ -354,13 +495,58 @@ std::shared_ptr<grpc::Channel> makeChannel(const std::string& address, const Cha
   return grpc::CreateCustomChannel(address, grpc::SslCredentials(ssl), args);
 }
 
+std::vector<std::string> splitAddresses(const std::string& addresses) {
+  // A target with a scheme is gRPC's to read (its own lists included).
+  for (const char* scheme : {"dns:", "ipv4:", "ipv6:", "unix:", "unix-abstract:", "vsock:"}) {
+    if (addresses.rfind(scheme, 0) == 0) return {addresses};
+  }
+  std::vector<std::string> out;
+  std::string item;
+  std::istringstream in(addresses);
+  while (std::getline(in, item, ',')) {
+    const auto first = item.find_first_not_of(" \t");
+    const auto last = item.find_last_not_of(" \t");
+    if (first != std::string::npos) out.push_back(item.substr(first, last - first + 1));
+  }
+  if (out.empty())
+    throw ClientError({grpc::StatusCode::INVALID_ARGUMENT, "address", "no server address given"});
+  return out;
+}
+
+namespace {
+std::shared_ptr<const std::vector<Endpoint>> makeEndpoints(const std::vector<std::string>& addresses,
+                                                           const ChannelOptions& options) {
+  auto endpoints = std::make_shared<std::vector<Endpoint>>();
+  for (const auto& address : addresses) {
+    auto channel = makeChannel(address, options);
+    endpoints->push_back({address, channel, v1::Planner::NewStub(channel)});
+  }
+  if (endpoints->empty())
+    throw ClientError({grpc::StatusCode::INVALID_ARGUMENT, "address", "no server address given"});
+  return endpoints;
+}
+}  // namespace
+
 Client::Client(const std::string& address, const ChannelOptions& options)
-    : Client(makeChannel(address, options), readToken(options.token_file)) {}
+    : Client(splitAddresses(address), options) {}
+
+Client::Client(const std::vector<std::string>& addresses, const ChannelOptions& options)
+    : endpoints_(makeEndpoints(addresses, options)) {
+  const std::string token = readToken(options.token_file);
+  if (!token.empty()) authorization_ = "Bearer " + token;
+}
 
 Client::Client(std::shared_ptr<grpc::Channel> channel, std::string token)
-    : channel_(std::move(channel)),
-      stub_(v1::Planner::NewStub(channel_)),
+    : endpoints_(std::make_shared<const std::vector<Endpoint>>(
+          std::vector<Endpoint>{{"", channel, v1::Planner::NewStub(channel)}})),
       authorization_(token.empty() ? std::string() : "Bearer " + token) {}
+
+const Endpoint& Client::endpoint() const {
+  for (const auto& e : *endpoints_) {
+    if (e.channel->GetState(false) == GRPC_CHANNEL_READY) return e;
+  }
+  return endpoints_->front();
+}
 
 void Client::authorize(grpc::ClientContext& context) const {
   if (!authorization_.empty()) context.AddMetadata("authorization", authorization_);
@@ -369,8 +555,21 @@ void Client::authorize(grpc::ClientContext& context) const {
 CallStatus Client::tryNavigate(const std::string& robot_id, const std::string& profile,
                                std::unique_ptr<Session>& session, const SessionOptions& options,
                                std::chrono::milliseconds timeout) {
-  session.reset(new Session(stub_, robot_id, profile, options, authorization_));
-  auto st = session->open(timeout);
+  session.reset(new Session(endpoints_, robot_id, profile, options, authorization_));
+  // The first session starts on a connected address when there is one.
+  std::size_t first = 0;
+  for (std::size_t k = 0; k < endpoints_->size(); ++k) {
+    if ((*endpoints_)[k].channel->GetState(false) == GRPC_CHANNEL_READY) {
+      first = k;
+      break;
+    }
+  }
+  auto st = session->open(first, timeout);
+  if (!st.ok() && endpoints_->size() > 1 && isResumable(st)) {
+    // Another address may answer: one round over the rest, as a resume would.
+    st = session->reconnect(timeout);
+    if (st.ok()) session->resumes_ = 0;
+  }
   if (!st.ok()) session.reset();
   return st;
 }
@@ -387,18 +586,18 @@ CallStatus Client::plan(const v1::PlanRequest& request, v1::PlanResponse& respon
   grpc::ClientContext ctx;
   ctx.set_deadline(after(timeout));
   authorize(ctx);
-  return fromGrpc(stub_->Plan(&ctx, request, &response));
+  return fromGrpc(endpoint().stub->Plan(&ctx, request, &response));
 }
 
 CallStatus Client::listProfiles(v1::ListProfilesResponse& response, std::chrono::milliseconds timeout) {
   grpc::ClientContext ctx;
   ctx.set_deadline(after(timeout));
   authorize(ctx);
-  return fromGrpc(stub_->ListProfiles(&ctx, v1::ListProfilesRequest{}, &response));
+  return fromGrpc(endpoint().stub->ListProfiles(&ctx, v1::ListProfilesRequest{}, &response));
 }
 
 CallStatus Client::health(bool& serving, std::chrono::milliseconds timeout) {
-  auto stub = grpc::health::v1::Health::NewStub(channel_);
+  auto stub = grpc::health::v1::Health::NewStub(endpoint().channel);
   grpc::ClientContext ctx;
   ctx.set_deadline(after(timeout));
   grpc::health::v1::HealthCheckResponse response;
@@ -408,7 +607,15 @@ CallStatus Client::health(bool& serving, std::chrono::milliseconds timeout) {
 }
 
 bool Client::waitForConnected(std::chrono::milliseconds timeout) {
-  return channel_->WaitForConnected(after(timeout));
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    for (const auto& e : *endpoints_) {
+      if (e.channel->GetState(true) == GRPC_CHANNEL_READY) return true;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    if (endpoints_->size() == 1) return endpoints_->front().channel->WaitForConnected(after(timeout));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
 }
 
 }  // namespace tseasl::client

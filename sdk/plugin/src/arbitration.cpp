@@ -46,6 +46,12 @@ void ArbitrationCycle::reset() {
   progress_segment_ = 0;
 }
 
+void ArbitrationCycle::resume(const Trajectory& previous, std::uint64_t goal_id) {
+  previous_ = previous;
+  goal_id_ = goal_id;
+  progress_segment_ = 0;
+}
+
 Status ArbitrationCycle::run(const CycleInput& input, SearchContext& search, const StopCondition& stop,
                              const ArbitrationOptions& options, CycleResult& result) {
   result = CycleResult{};

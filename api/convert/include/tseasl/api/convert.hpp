@@ -58,7 +58,16 @@ void toMessage(const MotionFilter& motions, v1::MotionCapabilities& out);
 [[nodiscard]] CostMap fromMessage(const v1::CostMap& msg, const std::string& field, const MapLimits& limits);
 /// Checks the patch against the map it will be written into.
 [[nodiscard]] MapPatch fromMessage(const v1::MapPatch& msg, const std::string& field, const GridInfo& map);
+/// Unchecked: for trajectories a server sent (the client's side).
 [[nodiscard]] Trajectory fromMessage(const v1::Trajectory& msg);
+/// The most points, and the longest step between two, of a trajectory a client sends back
+/// (ResumeRecord.trajectory).
+inline constexpr int kMaxClientTrajectoryPoints = 100000;
+inline constexpr double kMaxClientTrajectoryStepM = 10.0;
+/// A trajectory from a client, checked: 2 to kMaxClientTrajectoryPoints points, every value
+/// finite, positions within the frame a map may have, s and t never decreasing, speeds within
+/// kMaxStateSpeed and steps of at most kMaxClientTrajectoryStepM; WireError naming the point.
+[[nodiscard]] Trajectory checkedTrajectory(const v1::Trajectory& msg, const std::string& field);
 [[nodiscard]] MotionFilter fromMessage(const v1::MotionCapabilities& msg);
 
 /// "INVALID_ARGUMENT", "NOT_FOUND", ...: the name of a gRPC status code (logs, metrics, messages).

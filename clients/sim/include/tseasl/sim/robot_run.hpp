@@ -49,6 +49,12 @@ struct RunOptions {
   /// The safety driver also intervenes when the true roll or pitch exceeds the robot's limits
   /// (counted apart from collisions, as attitude interventions).
   bool attitude_interventions = true;
+  /// After a stream ends for a reason worth retrying (a server gone, draining), the session
+  /// resumes on the same or another of the client's addresses with the trajectory it follows
+  /// and the cycle that was waiting runs again there (client::SessionOptions::auto_resume).
+  /// When that fails the cycle is lost and the robot brakes; it gives up after this many lost
+  /// cycles in a row.
+  int give_up_after_lost = 5;
   std::string render_dir;      ///< a PNG per cycle when set
   bool render_search = false;  ///< draw open and closed nodes too
 };
@@ -87,6 +93,11 @@ struct CycleRecord {
   // guidance (-1 otherwise):
   int prev_blocked = -1;  ///< 1: the guidance it had collides, from where it is, on this cycle's map
   int side_change = -1;   ///< 1: the new guidance passes a known obstacle on the other side
+  std::string server;     ///< HelloAck.server_id of the replica that answered (or last served)
+  bool resumed = false;   ///< the first cycle of a resumed session (CycleResult.resumed)
+  /// No answer within the planning period: the stream ended while the cycle was awaited and
+  /// the resume failed (route "lost"), or the retried cycle's answer came later than a period.
+  bool lost = false;
 };
 
 struct RunSummary {

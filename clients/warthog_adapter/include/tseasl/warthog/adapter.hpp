@@ -8,6 +8,7 @@
 #include "tseasl/warthog/grid_conversion.hpp"
 #include "tseasl/warthog/ros_io.hpp"
 
+#include <condition_variable>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -68,7 +69,12 @@ class Adapter {
   void onEstop(bool engaged);
   void onElevation(const ImageData& msg);
 
-  bool ensureSession(double now);
+  /// The connector thread: opens the session, and resumes it (Session::resume with the
+  /// reconnect backoff) whenever its stream ends, off the control loop's lock, so that the loop
+  /// keeps publishing (staleness, e-stop, cmd_vel) while the server is away.
+  void connectLoop();
+  /// True when the session is connected; false (and the connector woken) when its stream ended.
+  bool sessionUsable();
   void drainResults(double now);
   /// A send that failed means the stream ended: say so; the control loop reconnects.
   static void sent(const client::CallStatus& status, const char* what);
@@ -78,8 +84,12 @@ class Adapter {
   client::Client client_;
   std::unique_ptr<RosIo> ros_;
 
-  std::mutex mutex_;  // guards everything below (ROS callbacks run on the spinner's threads)
+  std::mutex mutex_;                   // guards everything below (ROS callbacks run on the spinner's threads)
+  std::condition_variable reconnect_;  ///< wakes the connector
+  /// The session; the control loop uses it only while `connected_`, the connector only while not.
   std::unique_ptr<client::Session> session_;
+  bool connected_ = false;
+  bool stopping_ = false;
   std::optional<RobotState> state_;
   std::optional<GridInfo> grid_;
   std::optional<Pose2> goal_;
@@ -95,8 +105,6 @@ class Adapter {
 
   PurePursuit tracker_;
   double last_result_ = 0.0;  ///< ROS time of the last fresh trajectory (0: none yet)
-  double next_reconnect_ = 0.0;
-  double backoff_s_;
   bool stale_published_ = false;
   std::uint64_t outstanding_ = 0;  ///< sequence of the cycle request awaiting its answer
   double outstanding_since_ = 0.0;

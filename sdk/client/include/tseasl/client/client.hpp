@@ -7,8 +7,13 @@
 //   auto outcome = session->cycle();                          // one planning cycle
 //   if (outcome.ok()) follow(outcome.result.selected());
 //
-// Session keeps the latest map (with patches applied), state and goal it sent, so reconnect()
-// re-opens the stream after a server restart and resends them. All calls are thread-safe.
+// Session keeps the latest map (with patches applied), state and goal it sent and the last
+// trajectory the server selected, so that after a server restart, a failover or a drain it
+// resumes: resume() (or, with SessionOptions::auto_resume, the next cycle by itself) opens a new
+// stream on the same or another of the client's addresses with a resume record in its hello, and
+// resends them; the new server's first cycle arbitrates against the trajectory the robot follows.
+// All calls are thread-safe, except that resume() and reconnect() must not run while another
+// thread uses the same session.
 
 #include "tseasl/api/convert.hpp"
 #include "tseasl/v1/planning.grpc.pb.h"
@@ -60,12 +65,36 @@ struct ChannelOptions {
 [[nodiscard]] std::shared_ptr<grpc::Channel> makeChannel(const std::string& address,
                                                          const ChannelOptions& options = {});
 
-/// What a session tells the server about the robot in its hello.
+/// How a session finds a server again after its stream ended: rounds over the client's addresses
+/// (the one that failed last), each hello waiting for its connection (wait-for-ready) up to
+/// attempt_timeout, with exponential backoff and jitter between rounds.
+struct ResumePolicy {
+  std::chrono::milliseconds initial_backoff{100};
+  std::chrono::milliseconds max_backoff{2000};
+  double multiplier = 2.0;
+  double jitter = 0.2;  ///< each wait is scaled by a random factor in [1 - jitter, 1 + jitter]
+  std::chrono::milliseconds attempt_timeout{2000};  ///< per hello, connecting included
+  std::chrono::milliseconds give_up_after{30000};   ///< resume() fails after this long
+};
+
+/// What a session tells the server about the robot in its hello, and how it resumes.
 struct SessionOptions {
+  SessionOptions() = default;
+  SessionOptions(MotionFilter m) : motions(m) {}  // NOLINT(google-explicit-constructor): {{reverse, turn}}
   /// The skid-steer motions the robot's local planner can follow: with both false (the default,
   /// as for every client that predates them) its plans only drive forward.
   MotionFilter motions{false, false};
+  /// cycle() and cycleWith() resume by themselves (resume() with `resume`) when the stream has
+  /// ended for a reason worth retrying (isResumable), before they send or, when it ends while they
+  /// wait, then they request the cycle once more on the new stream (CycleOutcome::retried).
+  bool auto_resume = false;
+  ResumePolicy resume;
 };
+
+/// Whether a stream's end is worth resuming after (a server gone, draining, overloaded, a broken
+/// connection), as opposed to a refusal that would only repeat (bad hello, unknown profile, no
+/// permission, replaced by a newer stream of the same robot).
+[[nodiscard]] bool isResumable(const CallStatus& status);
 
 /// The server's error about one message the client sent (a map, patch, state, goal, cycle).
 struct MessageErrorReport {
@@ -73,12 +102,17 @@ struct MessageErrorReport {
   CallStatus status;           ///< code, field at fault, message
 };
 
+struct Endpoint;
+
 struct CycleOutcome {
   CallStatus status;
   v1::CycleResult result;  ///< when status.ok()
   /// Errors the server answered to earlier messages (a refused map or patch, a state off the map)
   /// that arrived while this cycle was awaited: the cycle ran without what they refused.
   std::vector<MessageErrorReport> message_errors;
+  /// With auto_resume: the stream ended before the answer came, and the cycle ran again on the
+  /// resumed stream (the answer is late by the time the resume took, not lost).
+  bool retried = false;
   [[nodiscard]] bool ok() const { return status.ok(); }
 };
 
@@ -121,17 +155,37 @@ class Session {
   [[nodiscard]] std::optional<CallStatus> ended();
   /// Waits up to `timeout` for the stream to end.
   std::optional<CallStatus> waitEnded(std::chrono::milliseconds timeout);
-  /// Re-opens the stream with the same robot id and profile and resends map, state and goal.
+  /// One round over the client's addresses: re-opens the stream with the same robot id and
+  /// profile, a resume record when the server had selected a trajectory, and resends map, state
+  /// and goal. `timeout` bounds each hello (connecting included).
   CallStatus reconnect(std::chrono::milliseconds timeout = std::chrono::seconds(10));
+  /// reconnect() in rounds with the policy's backoff and jitter until it succeeds, the status is
+  /// not resumable, or give_up_after has passed.
+  CallStatus resume(const ResumePolicy& policy);
+  /// The policy of this session's options.
+  CallStatus resume() { return resume(options_.resume); }
+  /// How many times this session has resumed on a new stream.
+  [[nodiscard]] std::uint64_t resumes() const;
+  /// The address of the server the stream is open to (one of the client's).
+  [[nodiscard]] std::string address() const;
+  /// What a resume would carry: the last selected trajectory, its goal id and cycle number
+  /// (nullopt without one, e.g. before the first cycle or after no path).
+  [[nodiscard]] std::optional<v1::ResumeRecord> resumeRecord() const;
   /// Half-closes the stream and waits for the server to end it.
   CallStatus close();
 
  private:
   friend class Client;
-  Session(std::shared_ptr<v1::Planner::Stub> stub, std::string robot_id, std::string profile,
+  Session(std::shared_ptr<const std::vector<Endpoint>> endpoints, std::string robot_id, std::string profile,
           SessionOptions options, std::string authorization);
-  CallStatus open(std::chrono::milliseconds timeout);
-  void readLoop();
+  /// Opens a stream on endpoint `index` and waits up to `timeout` for the hello's answer.
+  CallStatus open(std::size_t index, std::chrono::milliseconds timeout);
+  /// The reader thread: writes the hello (which may wait for the connection), then reads.
+  void readLoop(v1::ClientMessage hello);
+  /// Resumes first when auto_resume is on and the stream ended resumably; the status of that.
+  CallStatus resumeIfEnded();
+  /// Remembers a cycle result's selected trajectory for the resume record; mutex_ held.
+  void rememberResultLocked(const v1::ServerMessage& message);
   CallStatus write(v1::ClientMessage& message, bool more_follow = false);
   void shutdownStream();
   static void fillCycleRequest(const CycleOptions& options, v1::CycleRequest& request);
@@ -139,21 +193,23 @@ class Session {
   void rememberPatchLocked(const MapPatch& patch);
   CycleOutcome endedOutcome();
 
-  std::shared_ptr<v1::Planner::Stub> stub_;
+  std::shared_ptr<const std::vector<Endpoint>> endpoints_;
+  std::size_t endpoint_ = 0;   ///< the one the stream is (or was last) open to
   std::string authorization_;  ///< "Bearer <token>" or ""
   std::string robot_id_;
   std::string profile_;
   SessionOptions options_;
   v1::HelloAck ack_;
 
-  std::mutex write_mutex_;  // one writer at a time; also guards the stream's replacement
+  mutable std::mutex write_mutex_;  // one writer at a time; also guards the stream's replacement
   std::unique_ptr<grpc::ClientContext> context_;
   std::unique_ptr<grpc::ClientReaderWriter<v1::ClientMessage, v1::ServerMessage>> stream_;
   std::thread reader_;
   bool writes_done_ = false;
 
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable changed_;
+  bool opening_ = false;  ///< the hello is on its way: no other write until it is answered
   std::deque<v1::ServerMessage> inbox_;
   std::optional<v1::HelloAck> hello_;
   std::optional<CallStatus> ended_;
@@ -163,11 +219,32 @@ class Session {
   std::optional<CostMap> map_;
   std::optional<RobotState> state_;
   std::optional<std::pair<Pose2, std::uint64_t>> goal_;
+  std::uint64_t goal_sequence_ = 0;  ///< the sequence of the goal message that set goal_
+  // The resume record: the last trajectory selected for goal_, and the last cycle number.
+  std::optional<v1::Trajectory> selected_;
+  std::uint64_t last_cycle_ = 0;
+  std::uint64_t resumes_ = 0;
 };
+
+/// One server address of a client, with its channel.
+struct Endpoint {
+  std::string address;
+  std::shared_ptr<grpc::Channel> channel;
+  std::shared_ptr<v1::Planner::Stub> stub;
+};
+
+/// The addresses in a --server value: "host:port" or several, comma-separated
+/// ("10.0.0.1:50051,10.0.0.2:50051"); a gRPC target with a scheme ("dns:///planner:50051",
+/// "ipv4:...", "unix:...") is one address.
+[[nodiscard]] std::vector<std::string> splitAddresses(const std::string& addresses);
 
 class Client {
  public:
+  /// `address`: one address or several (splitAddresses). A DNS name resolving to several hosts
+  /// connects to the first that answers (gRPC's pick_first); a list makes sessions resume on the
+  /// next address when one fails.
   explicit Client(const std::string& address, const ChannelOptions& options = {});
+  explicit Client(const std::vector<std::string>& addresses, const ChannelOptions& options = {});
   /// `token`: the bearer token to send with every call ("" for none).
   explicit Client(std::shared_ptr<grpc::Channel> channel, std::string token = {});
 
@@ -186,16 +263,17 @@ class Client {
                           std::chrono::milliseconds timeout = std::chrono::seconds(10));
   /// grpc.health.v1 status of the whole server: true when SERVING.
   CallStatus health(bool& serving, std::chrono::milliseconds timeout = std::chrono::seconds(5));
-  /// Waits until the channel connects (for a server that is starting).
+  /// Waits until a channel connects (for a server that is starting).
   bool waitForConnected(std::chrono::milliseconds timeout);
 
-  [[nodiscard]] const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
+  /// The channel of the first address (of the first connected one, for several).
+  [[nodiscard]] std::shared_ptr<grpc::Channel> channel() const { return endpoint().channel; }
 
  private:
   void authorize(grpc::ClientContext& context) const;
+  [[nodiscard]] const Endpoint& endpoint() const;
 
-  std::shared_ptr<grpc::Channel> channel_;
-  std::shared_ptr<v1::Planner::Stub> stub_;
+  std::shared_ptr<const std::vector<Endpoint>> endpoints_;
   std::string authorization_;  ///< "Bearer <token>" or ""
 };
 

@@ -81,6 +81,17 @@ class ArbiterContext {
                           CycleResult& result) = 0;
   /// Forgets t_prev.
   virtual void reset() = 0;
+  /// Takes `previous` as t_prev, the trajectory last published to the robot for the goal whose
+  /// CycleInput::goal_id is `goal_id`: a session that resumes on another server (a failover, a
+  /// drain) arbitrates its next cycle against what the robot follows instead of starting afresh.
+  /// The server checks the trajectory (finite, on the map) before. An arbiter that cannot resume
+  /// answers UNIMPLEMENTED (this default) and its next cycle is a first cycle.
+  virtual Status resume(const Trajectory& previous, std::uint64_t goal_id) {
+    (void)previous;
+    (void)goal_id;
+    reset();
+    return {StatusCode::kUnimplemented, "this arbiter cannot resume a session"};
+  }
 };
 
 class Arbiter {

@@ -48,6 +48,8 @@ class ArbitrationCycle {
   Status run(const CycleInput& input, SearchContext& search, const StopCondition& stop,
              const ArbitrationOptions& options, CycleResult& result);
   void reset();
+  /// Takes `previous` as the published trajectory for `goal_id` (ArbiterContext::resume).
+  void resume(const Trajectory& previous, std::uint64_t goal_id);
 
  private:
   std::optional<Trajectory> previous_;

@@ -60,6 +60,13 @@ class CycleArbiter final : public Arbiter {
       });
     }
     void reset() override { cycle_.reset(); }
+    Status resume(const Trajectory& previous, std::uint64_t goal_id) override {
+      return guard(Traits::kTypeName, [&] {
+        if (previous.size() < 2) return invalidArgument("resume: a trajectory needs two points");
+        cycle_.resume(previous, goal_id);
+        return Status::success();
+      });
+    }
 
    private:
     std::shared_ptr<const ArbitrationOptions> options_;
