@@ -12,6 +12,7 @@ packages=(
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc prometheus-cpp-dev libssl-dev openssl
   python3-minimal python3-matplotlib
   clang libclang-rt-14-dev
+  nginx-core systemd python3-yaml
   ros-core libroscpp-dev libnav-msgs-dev libgeometry-msgs-dev libtrajectory-msgs-dev libmap-msgs-dev libstd-msgs-dev libsensor-msgs-dev
 )
 missing=()
@@ -21,6 +22,10 @@ done
 if [ "${#missing[@]}" -gt 0 ]; then
   echo "install-deps: installing ${missing[*]}"
   apt-get update -qq
+  # The tests start nginx themselves, on their own ports: keep the package from starting the
+  # system's (port 80) when it is installed.
+  policy=/usr/sbin/policy-rc.d
+  if [ ! -e "$policy" ]; then printf '#!/bin/sh\nexit 101\n' >"$policy" && chmod +x "$policy"; trap 'rm -f "$policy"' EXIT; fi
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 else
   echo "install-deps: all ${#packages[@]} packages present"

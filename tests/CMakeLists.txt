@@ -36,6 +36,11 @@ add_test(NAME Sdk.OutOfTreePluginIsServedByTheInstalledServer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sdk/out_of_tree_plugin.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR})
 set_tests_properties(Sdk.OutOfTreePluginIsServedByTheInstalledServer PROPERTIES TIMEOUT 600)
 
+# The deploy files (nginx, systemd, Kubernetes, the Containerfile), checked offline.
+add_test(NAME DeployFiles.PassNginxSystemdAndSchemaChecks
+  COMMAND ${CMAKE_SOURCE_DIR}/scripts/check-deploy.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(DeployFiles.PassNginxSystemdAndSchemaChecks PROPERTIES TIMEOUT 120)
+
 # The Warthog adapter (ROS 1), when it is built.
 if(TSEASL_WITH_ROS)
   add_subdirectory(e2e)

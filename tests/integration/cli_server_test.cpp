@@ -32,6 +32,42 @@ TEST(CliServer, ProfilesListsTheServersProfilesAndParameters) {
   EXPECT_NE(refused.output.find("UNAVAILABLE"), std::string::npos) << refused.output;
 }
 
+TEST(CliServer, HealthSaysServingUntilTheServerDrainsAndNamesAnUnreachableOne) {
+  ServerProcess server(testConfig("faulty.yaml"), {"--replica-id", "replica-7"});
+  ASSERT_TRUE(server.running()) << server.startError();
+  const auto ok = run(cli("health --server " + server.address()));
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("SERVING"), std::string::npos) << ok.output;
+  EXPECT_NE(server.log().find("as 'replica-7'"), std::string::npos) << server.log();
+  // A cycle keeps the server draining for a while (the slow profile's 700 ms), answering
+  // NOT_SERVING meanwhile.
+  client::Client c(server.address());
+  auto busy = c.navigate("busy", "slow");
+  EXPECT_EQ(busy->helloAck().server_id(), "replica-7");
+  sendWorld(*busy, smallForest(5), smallForestStart(), smallForestGoal());
+  (void)busy->requestCycle();
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  ::kill(server.pid(), SIGTERM);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const auto draining = run(cli("health --server " + server.address() + " --timeout 1"));
+  EXPECT_NE(draining.exit_code, 0) << draining.output;
+  const auto none = run(cli("health --server 127.0.0.1:1 --timeout 1"));
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.output.find("UNAVAILABLE"), std::string::npos) << none.output;
+}
+
+TEST(CliServer, TlsFlagsOverrideTheConfigAndAreCheckedLikeIt) {
+  const auto half = run(binary("tseasl-server").string() + " --config " + defaultConfig().string() +
+                        " --listen 127.0.0.1:0 --metrics-listen off --tls-cert /nonexistent.pem");
+  EXPECT_EQ(half.exit_code, 2);
+  EXPECT_NE(half.output.find("cert_file and key_file go together"), std::string::npos) << half.output;
+  const auto missing = run(binary("tseasl-server").string() + " --config " + defaultConfig().string() +
+                           " --listen 127.0.0.1:0 --metrics-listen off --tls-cert /nonexistent.pem --tls-key "
+                           "/nonexistent.key");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("/nonexistent.pem"), std::string::npos) << missing.output;
+}
+
 TEST(CliServer, PlanThroughTheServerGivesTheOfflinePlan) {
   ServerProcess server(defaultConfig());
   ASSERT_TRUE(server.running()) << server.startError();

@@ -16,6 +16,7 @@ Runner addScenCheckCommand(CLI::App& app);
 Runner addGenForestCommand(CLI::App& app);
 Runner addPluginsCommand(CLI::App& app);
 Runner addProfilesCommand(CLI::App& app);
+Runner addHealthCommand(CLI::App& app);
 
 /// "x,y,yaw" -> three numbers; throws CLI::ValidationError naming the option otherwise.
 struct PoseArg {

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
     add(tseasl::cli::addGenForestCommand);
     add(tseasl::cli::addPluginsCommand);
     add(tseasl::cli::addProfilesCommand);
+    add(tseasl::cli::addHealthCommand);
     return list;
   }();
   try {

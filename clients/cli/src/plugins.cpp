@@ -71,4 +71,25 @@ Runner addProfilesCommand(CLI::App& app) {
   };
 }
 
+Runner addHealthCommand(CLI::App& app) {
+  auto server = std::make_shared<std::string>();
+  auto channel = std::make_shared<client::ChannelOptions>();
+  auto timeout_s = std::make_shared<double>(3.0);
+  auto* cmd = app.add_subcommand(
+      "health",
+      "Ask a server's grpc.health.v1 whether it serves: exit 0 SERVING, 1 not serving (draining), 2 "
+      "unreachable (for container and load-balancer health checks)");
+  cmd->add_option("--server", *server, "tseasl-server address, host:port")->required();
+  cmd->add_option("--timeout", *timeout_s, "Seconds to wait for the answer")->check(CLI::Range(0.1, 60.0));
+  client::addChannelFlags(*cmd, *channel);
+  return [server, channel, timeout_s] {
+    client::Client client(*server, *channel);
+    bool serving = false;
+    const auto st = client.health(serving, std::chrono::milliseconds(static_cast<int>(*timeout_s * 1000)));
+    if (!st.ok()) throw Error(*server + ": " + st.toString());
+    std::cout << *server << ": " << (serving ? "SERVING" : "NOT_SERVING") << "\n";
+    return serving ? 0 : 1;
+  };
+}
+
 }  // namespace tseasl::cli

@@ -1,0 +1,240 @@
+// A fleet on loopback: three tseasl-server replicas behind nginx (deploy/nginx/tseasl.conf with
+// its ports rewritten), twelve simulated robots (tseasl-sim) driving through forests through the
+// balancer. One replica is killed mid-run; then the replicas restart one after the other. Every
+// process is real, bounded in time, and stopped by the test on every path.
+
+#include "integration_support.hpp"
+#include "net.hpp"
+
+#include <fstream>
+#include <iostream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace tseasl::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string readText(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// The sim's CSV rows as column -> value maps.
+std::vector<std::map<std::string, std::string>> readRows(const std::filesystem::path& file) {
+  std::ifstream csv(file);
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> names;
+  std::stringstream header(line);
+  for (std::string f; std::getline(header, f, ',');) names.push_back(f);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(csv, line)) {
+    std::map<std::string, std::string> row;
+    std::stringstream fields(line);
+    std::size_t k = 0;
+    for (std::string f; std::getline(fields, f, ',') && k < names.size(); ++k) row[names[k]] = f;
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+class Fleet : public ::testing::Test {
+ protected:
+  static constexpr int kReplicas = 3;
+  static constexpr int kRobots = 12;
+
+  void SetUp() override {
+    if (std::system("command -v nginx >/dev/null 2>&1") != 0) {
+      GTEST_SKIP() << "nginx is not installed (scripts/install-deps.sh installs it)";
+    }
+    dir_ = scratchDir("fleet");
+    for (int k = 0; k < kReplicas; ++k) {
+      ports_.push_back(freePort());
+      metrics_ports_.push_back(freePort());
+    }
+    replicas_.resize(kReplicas);
+    for (int k = 0; k < kReplicas; ++k) startReplica(k);
+    startNginx();
+  }
+  void TearDown() override {
+    sim_.reset();
+    nginx_.reset();
+    replicas_.clear();
+    if (!dir_.empty()) std::filesystem::remove_all(dir_);
+  }
+
+  void startReplica(int k) {
+    replicas_[k] = std::make_unique<ServerProcess>(
+        defaultConfig(),
+        std::vector<std::string>{"--listen", "127.0.0.1:" + std::to_string(ports_[k]), "--metrics-listen",
+                                 "127.0.0.1:" + std::to_string(metrics_ports_[k]), "--planning-threads", "1",
+                                 "--replica-id", "r" + std::to_string(k + 1)});
+    ASSERT_TRUE(replicas_[k]->running()) << replicas_[k]->startError();
+  }
+
+  /// nginx in the foreground, one process (so that it dies with the test), with the shipped
+  /// site configuration: its three upstream servers and its listener moved to the test's ports.
+  void startNginx() {
+    std::string site = readText(std::filesystem::path(TSEASL_SOURCE_DIR) / "deploy/nginx/tseasl.conf");
+    for (int k = 0; k < kReplicas; ++k) {
+      site = std::regex_replace(site, std::regex("server 127\\.0\\.0\\.1:5005" + std::to_string(k + 1) + " "),
+                                "server 127.0.0.1:" + std::to_string(ports_[k]) + " ");
+    }
+    nginx_port_ = freePort();
+    site = std::regex_replace(site, std::regex("listen 127\\.0\\.0\\.1:50050 "),
+                              "listen 127.0.0.1:" + std::to_string(nginx_port_) + " ");
+    ASSERT_NE(site.find(std::to_string(nginx_port_)), std::string::npos);
+    std::ofstream(dir_ / "tseasl.conf") << site;
+    const std::string d = dir_.string();
+    std::ofstream(dir_ / "nginx.conf")
+        << "daemon off;\nmaster_process off;\nworker_processes 1;\npid " << d << "/nginx.pid;\nerror_log "
+        << d << "/error.log notice;\n"
+        << "events { worker_connections 1024; }\nhttp {\n  access_log off;\n"
+        << "  client_body_temp_path " << d << "/body;\n  proxy_temp_path " << d
+        << "/proxy;\n  fastcgi_temp_path " << d << "/fastcgi;\n  uwsgi_temp_path " << d
+        << "/uwsgi;\n  scgi_temp_path " << d << "/scgi;\n  include " << d << "/tseasl.conf;\n}\n";
+    nginx_ = std::make_unique<ChildProcess>(
+        std::vector<std::string>{"nginx", "-p", d, "-c", (dir_ / "nginx.conf").string()},
+        std::map<std::string, std::string>{}, dir_ / "nginx.out");
+    for (int k = 0; k < 200 && !acceptsConnections(nginx_port_); ++k) std::this_thread::sleep_for(25ms);
+    ASSERT_TRUE(acceptsConnections(nginx_port_)) << nginx_->output() << readText(dir_ / "error.log");
+  }
+
+  void startSim(double size, std::uint64_t seed) {
+    sim_ = std::make_unique<ChildProcess>(
+        std::vector<std::string>{binary("tseasl-sim").string(), "--server",
+                                 "127.0.0.1:" + std::to_string(nginx_port_), "--robots",
+                                 std::to_string(kRobots), "--size", std::to_string(size), "--seed",
+                                 std::to_string(seed), "--csv", (dir_ / "cycles.csv").string(), "--quiet"},
+        std::map<std::string, std::string>{}, dir_ / "sim.log");
+  }
+
+  [[nodiscard]] double replicaMetric(int k, const std::string& name) const {
+    return metric(fetchMetrics(metrics_ports_[k]), name);
+  }
+  [[nodiscard]] double totalCycles() const {
+    double sum = 0.0;
+    for (int k = 0; k < kReplicas; ++k) sum += std::max(0.0, replicaMetric(k, "tseasl_cycles_total"));
+    return sum;
+  }
+  /// Waits until the replicas together answered `cycles` more cycles than now.
+  bool waitForCycles(double cycles, std::chrono::seconds timeout) {
+    const double target = totalCycles() + cycles;
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < until) {
+      if (totalCycles() >= target) return true;
+      if (!sim_->alive()) return false;
+      std::this_thread::sleep_for(100ms);
+    }
+    return false;
+  }
+  std::string logs() const {
+    std::string out = "--- sim\n" + sim_->output() + "\n--- nginx\n" + readText(dir_ / "error.log");
+    for (const auto& r : replicas_) {
+      if (r) out += "\n--- replica\n" + r->log().substr(0, 3000);
+    }
+    return out;
+  }
+  /// Sessions per replica, once all the robots have one.
+  std::vector<int> sessionSpread() {
+    std::vector<int> spread(kReplicas, 0);
+    for (int tries = 0; tries < 100; ++tries) {
+      int total = 0;
+      for (int k = 0; k < kReplicas; ++k) {
+        spread[k] = static_cast<int>(replicaMetric(k, "tseasl_sessions"));
+        total += spread[k];
+      }
+      if (total == kRobots) break;
+      std::this_thread::sleep_for(50ms);
+    }
+    return spread;
+  }
+
+  /// The run's figures per robot, checked against the bounds; prints them.
+  void checkRun(int max_lost, const std::set<std::string>& moved_from) {
+    const auto code = sim_->wait(240s);
+    ASSERT_TRUE(code.has_value()) << "the robots did not finish in time\n" << logs();
+    EXPECT_EQ(*code, 0) << "every robot reaches its goal\n" << logs();
+    const auto rows = readRows(dir_ / "cycles.csv");
+    ASSERT_FALSE(rows.empty());
+    std::map<std::string, int> lost, resumed, interventions, cycles;
+    std::map<std::string, std::string> last_server;
+    int resumed_kept = 0, resumed_unchanged = 0;
+    for (const auto& row : rows) {
+      const std::string& robot = row.at("robot");
+      ++cycles[robot];
+      lost[robot] += row.at("lost") == "1" ? 1 : 0;
+      interventions[robot] = std::stoi(row.at("interventions"));
+      const std::string before = last_server[robot];
+      last_server[robot] = row.at("server");
+      if (row.at("resumed") != "1") continue;
+      ++resumed[robot];
+      SCOPED_TRACE(robot + " cycle " + row.at("cycle"));
+      EXPECT_TRUE(moved_from.contains(before) || moved_from.empty()) << "resumed off " << before;
+      EXPECT_NE(row.at("server"), before) << "on another replica";
+      // The first cycle on the new replica arbitrates against what the robot follows.
+      EXPECT_NE(row.at("route"), "first_cycle");
+      EXPECT_EQ(row.at("mhd_defined"), "1");
+      if (row.at("patch_cells") == "0") {
+        ++resumed_unchanged;
+        EXPECT_EQ(row.at("route"), "previous_kept") << "an unchanged map keeps the guidance";
+        EXPECT_EQ(std::stod(row.at("mhd")), 0.0);
+      }
+      resumed_kept += row.at("route") == "previous_kept" && std::stod(row.at("mhd")) == 0.0 ? 1 : 0;
+    }
+    int total_resumed = 0;
+    for (const auto& [robot, n] : cycles) {
+      SCOPED_TRACE(robot);
+      EXPECT_LE(lost[robot], max_lost);
+      EXPECT_EQ(interventions[robot], 0);
+      total_resumed += resumed[robot];
+      std::cout << robot << ": " << n << " cycles, " << lost[robot] << " lost, " << resumed[robot]
+                << " resumed\n";
+    }
+    std::cout << total_resumed << " resumed sessions, " << resumed_kept
+              << " of them previous_kept with MHD 0 on their first cycle (" << resumed_unchanged
+              << " with an unchanged map)\n";
+    resumed_total_ = total_resumed;
+  }
+
+  std::filesystem::path dir_;
+  std::vector<int> ports_, metrics_ports_;
+  int nginx_port_ = 0;
+  std::vector<std::unique_ptr<ServerProcess>> replicas_;
+  std::unique_ptr<ChildProcess> nginx_, sim_;
+  int resumed_total_ = 0;
+};
+
+TEST_F(Fleet, AKilledReplicasRobotsResumeOnTheOthersWithoutAFlip) {
+  startSim(80.0, 51);  // worlds without an intervention when nothing fails
+  ASSERT_TRUE(waitForCycles(kRobots * 3, 60s)) << logs();
+  const auto spread = sessionSpread();
+  std::cout << "sessions per replica: " << spread[0] << " " << spread[1] << " " << spread[2] << "\n";
+  EXPECT_LE(*std::max_element(spread.begin(), spread.end()) - *std::min_element(spread.begin(), spread.end()),
+            1)
+      << "least connections spreads the streams";
+  const int on_killed = spread[1];
+  replicas_[1]->kill();
+  checkRun(2, {"r2"});
+  EXPECT_EQ(resumed_total_, on_killed) << "every robot of the killed replica resumed once, no other";
+}
+
+TEST_F(Fleet, ARollingRestartLosesAtMostOneCyclePerRobot) {
+  startSim(100.0, 41);
+  ASSERT_TRUE(waitForCycles(kRobots * 3, 60s)) << logs();
+  for (int k = 0; k < kReplicas; ++k) {
+    const auto code = replicas_[k]->terminate();
+    ASSERT_TRUE(code.has_value()) << "replica " << k + 1 << " did not drain";
+    EXPECT_EQ(*code, 0);
+    startReplica(k);
+    ASSERT_TRUE(waitForCycles(kRobots * 2, 60s)) << logs();
+  }
+  checkRun(1, {});
+  EXPECT_GE(resumed_total_, kRobots / kReplicas) << "the drained replicas' robots moved";
+}
+
+}  // namespace
+}  // namespace tseasl::test
