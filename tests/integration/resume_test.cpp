@@ -250,6 +250,11 @@ TEST(Resume, AMalformedResumeRecordIsNamedAndTheSessionGoesOnWithoutIt) {
        "hello.resume.trajectory.points[5]"},
       {"a jump", [](v1::ResumeRecord& r) { r.mutable_trajectory()->mutable_points(9)->set_y(1e6); },
        "hello.resume.trajectory.points[9]"},
+      {"an arc length that runs away (it was resampled into 1e78 samples)",
+       [](v1::ResumeRecord& r) {
+         for (auto& p : *r.mutable_trajectory()->mutable_points()) p.set_s(p.s() * 1e77);
+       },
+       "hello.resume.trajectory.points[1]"},
       {"an absurd speed", [](v1::ResumeRecord& r) { r.mutable_trajectory()->mutable_points(2)->set_v(1e30); },
        "hello.resume.trajectory.points[2].v"},
       {"a cycle number at the end of the counter", [](v1::ResumeRecord& r) { r.set_last_cycle(~0ULL); },

@@ -231,13 +231,23 @@ Trajectory checkedTrajectory(const v1::Trajectory& msg, const std::string& field
     if (std::abs(p.v()) > kMaxStateSpeed)
       throw WireError(at + ".v",
                       "must be within +-" + std::to_string(static_cast<int>(kMaxStateSpeed)) + " m/s");
-    if (k == 0) continue;
+    if (k == 0) {
+      // Where the trajectory starts along itself and in time: anything a plan could say.
+      if (std::abs(p.s()) > 1e9 || std::abs(p.t()) > 1e9) throw WireError(at, "s and t must be within +-1e9");
+      continue;
+    }
     const auto& q = msg.points(k - 1);
     if (p.s() < q.s() || p.t() < q.t())
       throw WireError(at, "s and t must never decrease along the trajectory");
-    if (std::hypot(p.x() - q.x(), p.y() - q.y()) > kMaxClientTrajectoryStepM) {
+    // A step is a sample's worth of travel and time: re-timing and resampling it must stay small.
+    if (std::hypot(p.x() - q.x(), p.y() - q.y()) > kMaxClientTrajectoryStepM ||
+        p.s() - q.s() > kMaxClientTrajectoryStepM) {
       throw WireError(at, "lies more than " + std::to_string(static_cast<int>(kMaxClientTrajectoryStepM)) +
                               " m from the point before it");
+    }
+    if (p.t() - q.t() > kMaxClientTrajectoryStepS) {
+      throw WireError(at, "lies more than " + std::to_string(static_cast<int>(kMaxClientTrajectoryStepS)) +
+                              " s after the point before it");
     }
   }
   return fromMessage(msg);

@@ -63,10 +63,12 @@ void toMessage(const MotionFilter& motions, v1::MotionCapabilities& out);
 /// The most points, and the longest step between two, of a trajectory a client sends back
 /// (ResumeRecord.trajectory).
 inline constexpr int kMaxClientTrajectoryPoints = 100000;
-inline constexpr double kMaxClientTrajectoryStepM = 10.0;
+inline constexpr double kMaxClientTrajectoryStepM = 10.0;  ///< in x, y and in s
+inline constexpr double kMaxClientTrajectoryStepS = 600.0;
 /// A trajectory from a client, checked: 2 to kMaxClientTrajectoryPoints points, every value
-/// finite, positions within the frame a map may have, s and t never decreasing, speeds within
-/// kMaxStateSpeed and steps of at most kMaxClientTrajectoryStepM; WireError naming the point.
+/// finite, positions within the frame a map may have, s and t within +-1e9 and never
+/// decreasing, speeds within kMaxStateSpeed, steps of at most kMaxClientTrajectoryStepM (in the
+/// plane and in s) and kMaxClientTrajectoryStepS; WireError naming the point.
 [[nodiscard]] Trajectory checkedTrajectory(const v1::Trajectory& msg, const std::string& field);
 [[nodiscard]] MotionFilter fromMessage(const v1::MotionCapabilities& msg);
 
