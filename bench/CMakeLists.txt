@@ -33,6 +33,7 @@ function(tseasl_add_server_benchmark name source)
 endfunction()
 tseasl_add_server_benchmark(tseasl_server_bench server_bench.cpp)
 tseasl_add_server_benchmark(tseasl_abuse_bench abuse_bench.cpp)
+tseasl_add_server_benchmark(tseasl_fleet_bench fleet_bench.cpp)
 
 tseasl_add_benchmark(tseasl_skid_steer_bench SOURCES skid_steer_bench.cpp LIBS tseasl_plugin_host)
 target_include_directories(tseasl_skid_steer_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)

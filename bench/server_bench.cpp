@@ -9,6 +9,7 @@
 //   tseasl_server_bench --benchmark_out=server.json --benchmark_out_format=json
 //   tseasl_server_bench --benchmark_filter=Load --load_seconds=30
 
+#include "server_load.hpp"
 #include "server_process.hpp"
 
 #include "tseasl/client/client.hpp"
@@ -28,53 +29,8 @@ namespace tseasl::bench {
 namespace {
 
 using namespace std::chrono_literals;
-using Clock = std::chrono::steady_clock;
 
 double g_load_seconds = 20.0;
-
-std::filesystem::path defaultConfig() {
-  return std::filesystem::path(TSEASL_SOURCE_DIR) / "deploy/config/default.yaml";
-}
-
-/// A 100 m x 100 m forest at 0.2 m (500 x 500 cells), start (5, 50) and goal (95, 50) clear.
-CostMap forest500(std::uint64_t seed) {
-  ForestOptions o;
-  o.width_m = 100.0;
-  o.height_m = 100.0;
-  o.resolution = 0.2;
-  o.tree_cover = 0.06;
-  o.seed = seed;
-  o.keep_clear = {{5.0, 50.0, 3.0}, {95.0, 50.0, 3.0}};
-  return generateForest(o);
-}
-const RobotState kStart{{5.0, 50.0, 0.0}, 0.0};
-const Pose2 kGoal{95.0, 50.0, 0.0};
-
-/// The k-th cycle's patch: a 50 x 50 block in a corner, away from the route, alternating brush.
-MapPatch patchFor(const CostMap& map, int k) {
-  MapPatch p = map.extractPatch(440, 440, 50, 50);
-  for (auto& c : p.cells) c = static_cast<std::uint8_t>(k % 2 == 0 ? 0 : 60);
-  return p;
-}
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto i = static_cast<std::size_t>(
-      std::min<double>(static_cast<double>(v.size() - 1), std::round(q * static_cast<double>(v.size() - 1))));
-  return v[i];
-}
-
-/// Map, start and goal to a new session.
-client::CallStatus sendWorld(client::Session& s, const CostMap& map) {
-  if (auto st = s.sendMap(map); !st.ok()) return st;
-  if (auto st = s.sendState(kStart); !st.ok()) return st;
-  return s.sendGoal(kGoal, 1);
-}
-
-double ms(Clock::duration d) {
-  return std::chrono::duration<double, std::milli>(d).count();
-}
 
 void BM_CycleOverhead(benchmark::State& state) {
   constexpr int kCycles = 100;
@@ -229,75 +185,21 @@ void BM_Load(benchmark::State& state) {
   std::this_thread::sleep_for(300ms);
   const double rss_before = static_cast<double>(server.residentBytes());
   client::Client c(server.address());
-
-  std::mutex mutex;
-  std::vector<double> latencies;
-  std::atomic<int> failures{0};
-  int optimal = 0;    // cycles whose search reached eps = 1
-  int unplanned = 0;  // cycles whose search found nothing in time (the arbiter kept t_prev' or had no path)
   std::atomic<double> rss_peak{rss_before};
   for (auto _ : state) {
-    std::vector<std::thread> threads;
-    const auto start = Clock::now();
-    const auto end =
-        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(g_load_seconds));
-    for (int r = 0; r < robots; ++r) {
-      threads.emplace_back([&, r] {
-        auto s = c.navigate("load-" + std::to_string(r), "default");
-        if (!sendWorld(*s, maps[static_cast<std::size_t>(r)]).ok()) {
-          ++failures;
-          return;
-        }
-        RobotState robot = kStart;
-        // Robots start spread over the first second, then ask once per second.
-        auto next = start + std::chrono::milliseconds(1000 * r / robots);
-        for (int k = 0; next < end; ++k) {
-          std::this_thread::sleep_until(next);
-          next += 1s;
-          if (!s->sendPatch(patchFor(maps[static_cast<std::size_t>(r)], k)).ok() ||
-              !s->sendState(robot).ok()) {
-            ++failures;
-            continue;
-          }
-          const auto t0 = Clock::now();
-          client::CycleOptions co;
-          co.deadline_ms = deadline_ms;
-          auto out = s->cycle(co, 30s);
-          const double latency = ms(Clock::now() - t0);
-          if (!out.ok()) {
-            ++failures;
-            continue;
-          }
-          {
-            std::lock_guard lock(mutex);
-            latencies.push_back(latency);
-            const auto& search = out.result.search();
-            if (search.found() && search.final_eps() == 1.0) ++optimal;
-            if (!search.found()) ++unplanned;
-          }
-          // The robot drives one second along what it was sent (until close to the goal).
-          const auto& t = out.result.selected();
-          if (t.points_size() > 1 && t.points(t.points_size() - 1).s() > 10.0) {
-            const v1::TrajectoryPoint* p = &t.points(0);
-            for (const auto& q : t.points()) {
-              if (q.t() > 1.0) break;
-              p = &q;
-            }
-            robot = {{p->x(), p->y(), p->yaw()}, p->v()};
-          }
-        }
-        rss_peak = std::max(rss_peak.load(), static_cast<double>(server.residentBytes()));
-        if (!s->close().ok()) ++failures;
-      });
-    }
-    for (auto& t : threads) t.join();
-    const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+    const LoadFigures f = driveRobots(c, maps, deadline_ms, g_load_seconds, "load-", [&] {
+      rss_peak = std::max(rss_peak.load(), static_cast<double>(server.residentBytes()));
+    });
+    const auto& latencies = f.latencies;
+    const double elapsed = f.elapsed_s;
+    const int optimal = f.optimal, unplanned = f.unplanned;
+    const int failures = f.failures;
     state.counters["robots"] = robots;
     state.counters["cycles_per_s"] = static_cast<double>(latencies.size()) / elapsed;
     state.counters["requested_per_s"] = robots;
     state.counters["latency_ms_p50"] = percentile(latencies, 0.5);
     state.counters["latency_ms_p99"] = percentile(latencies, 0.99);
-    state.counters["failures"] = failures.load();
+    state.counters["failures"] = failures;
     state.counters["deadline_ms"] = deadline_ms;
     state.counters["share_eps1"] =
         latencies.empty() ? 0.0 : static_cast<double>(optimal) / static_cast<double>(latencies.size());
@@ -326,18 +228,5 @@ BENCHMARK(BM_Load)
 }  // namespace tseasl::bench
 
 int main(int argc, char** argv) {
-  std::vector<char*> rest;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--load_seconds=", 0) == 0) {
-      tseasl::bench::g_load_seconds = std::stod(a.substr(15));
-    } else {
-      rest.push_back(argv[i]);
-    }
-  }
-  int n = static_cast<int>(rest.size());
-  benchmark::Initialize(&n, rest.data());
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return tseasl::bench::benchmarkMain(argc, argv, tseasl::bench::g_load_seconds);
 }

@@ -7,7 +7,7 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh
 BUILD_DIR=${BUILD_DIR:-build} scripts/build.sh -DTSEASL_BUILD_BENCHMARKS=ON
 mkdir -p bench/results
-for suite in lattice keasl skid_steer terrain arbitration server abuse; do
+for suite in lattice keasl skid_steer terrain arbitration server abuse fleet; do
   bin=${BUILD_DIR:-build}/bin/tseasl_${suite}_bench
   echo "== $suite"
   "$bin" --benchmark_out="bench/results/${suite}.json" --benchmark_out_format=json "$@"

@@ -5,6 +5,7 @@
 
 #include "integration_support.hpp"
 #include "net.hpp"
+#include "nginx_process.hpp"
 
 #include <fstream>
 #include <iostream>
@@ -17,37 +18,13 @@ namespace {
 
 using namespace std::chrono_literals;
 
-std::string readText(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
-/// The sim's CSV rows as column -> value maps.
-std::vector<std::map<std::string, std::string>> readRows(const std::filesystem::path& file) {
-  std::ifstream csv(file);
-  std::string line;
-  std::getline(csv, line);
-  std::vector<std::string> names;
-  std::stringstream header(line);
-  for (std::string f; std::getline(header, f, ',');) names.push_back(f);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(csv, line)) {
-    std::map<std::string, std::string> row;
-    std::stringstream fields(line);
-    std::size_t k = 0;
-    for (std::string f; std::getline(fields, f, ',') && k < names.size(); ++k) row[names[k]] = f;
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
 class Fleet : public ::testing::Test {
  protected:
   static constexpr int kReplicas = 3;
   static constexpr int kRobots = 12;
 
   void SetUp() override {
-    if (std::system("command -v nginx >/dev/null 2>&1") != 0) {
+    if (!NginxProcess::available()) {
       GTEST_SKIP() << "nginx is not installed (scripts/install-deps.sh installs it)";
     }
     dir_ = scratchDir("fleet");
@@ -75,32 +52,10 @@ class Fleet : public ::testing::Test {
     ASSERT_TRUE(replicas_[k]->running()) << replicas_[k]->startError();
   }
 
-  /// nginx in the foreground, one process (so that it dies with the test), with the shipped
-  /// site configuration: its three upstream servers and its listener moved to the test's ports.
   void startNginx() {
-    std::string site = readText(std::filesystem::path(TSEASL_SOURCE_DIR) / "deploy/nginx/tseasl.conf");
-    for (int k = 0; k < kReplicas; ++k) {
-      site = std::regex_replace(site, std::regex("server 127\\.0\\.0\\.1:5005" + std::to_string(k + 1) + " "),
-                                "server 127.0.0.1:" + std::to_string(ports_[k]) + " ");
-    }
-    nginx_port_ = freePort();
-    site = std::regex_replace(site, std::regex("listen 127\\.0\\.0\\.1:50050 "),
-                              "listen 127.0.0.1:" + std::to_string(nginx_port_) + " ");
-    ASSERT_NE(site.find(std::to_string(nginx_port_)), std::string::npos);
-    std::ofstream(dir_ / "tseasl.conf") << site;
-    const std::string d = dir_.string();
-    std::ofstream(dir_ / "nginx.conf")
-        << "daemon off;\nmaster_process off;\nworker_processes 1;\npid " << d << "/nginx.pid;\nerror_log "
-        << d << "/error.log notice;\n"
-        << "events { worker_connections 1024; }\nhttp {\n  access_log off;\n"
-        << "  client_body_temp_path " << d << "/body;\n  proxy_temp_path " << d
-        << "/proxy;\n  fastcgi_temp_path " << d << "/fastcgi;\n  uwsgi_temp_path " << d
-        << "/uwsgi;\n  scgi_temp_path " << d << "/scgi;\n  include " << d << "/tseasl.conf;\n}\n";
-    nginx_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{"nginx", "-p", d, "-c", (dir_ / "nginx.conf").string()},
-        std::map<std::string, std::string>{}, dir_ / "nginx.out");
-    for (int k = 0; k < 200 && !acceptsConnections(nginx_port_); ++k) std::this_thread::sleep_for(25ms);
-    ASSERT_TRUE(acceptsConnections(nginx_port_)) << nginx_->output() << readText(dir_ / "error.log");
+    nginx_ = std::make_unique<NginxProcess>(dir_ / "nginx", ports_);
+    ASSERT_TRUE(nginx_->running()) << nginx_->log();
+    nginx_port_ = std::stoi(nginx_->address().substr(nginx_->address().rfind(':') + 1));
   }
 
   void startSim(double size, std::uint64_t seed) {
@@ -132,7 +87,7 @@ class Fleet : public ::testing::Test {
     return false;
   }
   std::string logs() const {
-    std::string out = "--- sim\n" + sim_->output() + "\n--- nginx\n" + readText(dir_ / "error.log");
+    std::string out = "--- sim\n" + sim_->output() + "\n--- nginx\n" + nginx_->log();
     for (const auto& r : replicas_) {
       if (r) out += "\n--- replica\n" + r->log().substr(0, 3000);
     }
@@ -158,7 +113,7 @@ class Fleet : public ::testing::Test {
     const auto code = sim_->wait(240s);
     ASSERT_TRUE(code.has_value()) << "the robots did not finish in time\n" << logs();
     EXPECT_EQ(*code, 0) << "every robot reaches its goal\n" << logs();
-    const auto rows = readRows(dir_ / "cycles.csv");
+    const auto rows = readCsv(dir_ / "cycles.csv");
     ASSERT_FALSE(rows.empty());
     std::map<std::string, int> lost, resumed, interventions, cycles;
     std::map<std::string, std::string> last_server;
@@ -204,7 +159,8 @@ class Fleet : public ::testing::Test {
   std::vector<int> ports_, metrics_ports_;
   int nginx_port_ = 0;
   std::vector<std::unique_ptr<ServerProcess>> replicas_;
-  std::unique_ptr<ChildProcess> nginx_, sim_;
+  std::unique_ptr<NginxProcess> nginx_;
+  std::unique_ptr<ChildProcess> sim_;
   int resumed_total_ = 0;
 };
 

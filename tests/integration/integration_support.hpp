@@ -8,6 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <map>
+#include <sstream>
+
 namespace tseasl::test {
 
 inline std::filesystem::path defaultConfig() {
@@ -50,6 +54,25 @@ inline RobotState stateAfter(const v1::Trajectory& t, double seconds) {
     p = &q;
   }
   return {{p->x(), p->y(), p->yaw()}, p->v()};
+}
+
+/// The CSV's rows as maps from column name to value.
+inline std::vector<std::map<std::string, std::string>> readCsv(const std::filesystem::path& file) {
+  std::ifstream csv(file);
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> names;
+  std::stringstream header(line);
+  for (std::string f; std::getline(header, f, ',');) names.push_back(f);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(csv, line)) {
+    std::map<std::string, std::string> row;
+    std::stringstream fields(line);
+    std::size_t k = 0;
+    for (std::string f; std::getline(fields, f, ',') && k < names.size(); ++k) row[names[k]] = f;
+    rows.push_back(std::move(row));
+  }
+  return rows;
 }
 
 }  // namespace tseasl::test

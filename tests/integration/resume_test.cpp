@@ -34,13 +34,23 @@ RobotState drive(client::Session& s, RobotState state, int cycles) {
   return state;
 }
 
-TEST(Resume, ARobotWhoseServerIsKilledResumesOnTheNextAddressKeepingItsTrajectory) {
-  ServerProcess a(defaultConfig());
-  ServerProcess b(defaultConfig());
-  ASSERT_TRUE(a.running() && b.running()) << a.startError() << b.startError();
-  client::Client c(a.address() + "," + b.address());
-  ASSERT_TRUE(c.waitForConnected(10s));
-  auto s = c.navigate("walker", "default", resumingOptions());
+/// Two servers, a and b, and a resuming robot's session on a (the first of the client's list).
+class TwoServers : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ASSERT_TRUE(a.running() && b.running()) << a.startError() << b.startError();
+    ASSERT_TRUE(c.waitForConnected(10s));
+    s = c.navigate("walker", "default", resumingOptions());
+  }
+  ServerProcess a{defaultConfig()};
+  ServerProcess b{defaultConfig()};
+  client::Client c{a.address() + "," + b.address()};
+  std::unique_ptr<client::Session> s;
+};
+
+using Resume = TwoServers;
+
+TEST_F(Resume, ARobotWhoseServerIsKilledResumesOnTheNextAddressKeepingItsTrajectory) {
   ASSERT_TRUE(s->helloAck().server_id().ends_with(":" + std::to_string(a.port())))
       << s->helloAck().server_id();
   EXPECT_FALSE(s->helloAck().resume_accepted());
@@ -74,13 +84,7 @@ TEST(Resume, ARobotWhoseServerIsKilledResumesOnTheNextAddressKeepingItsTrajector
   EXPECT_NE(next.result.decision().route(), v1::ROUTE_FIRST_CYCLE);
 }
 
-TEST(Resume, AResumedTrajectoryThatNowCollidesIsRepairedNotForgotten) {
-  ServerProcess a(defaultConfig());
-  ServerProcess b(defaultConfig());
-  ASSERT_TRUE(a.running() && b.running()) << a.startError() << b.startError();
-  client::Client c(a.address() + "," + b.address());
-  ASSERT_TRUE(c.waitForConnected(10s));
-  auto s = c.navigate("walker", "default", resumingOptions());
+TEST_F(Resume, AResumedTrajectoryThatNowCollidesIsRepairedNotForgotten) {
   const CostMap map = smallForest(3);
   sendWorld(*s, map, smallForestStart(), smallForestGoal());
   const RobotState state = drive(*s, smallForestStart(), 2);
@@ -104,16 +108,10 @@ TEST(Resume, AResumedTrajectoryThatNowCollidesIsRepairedNotForgotten) {
   EXPECT_GE(d.cost_prev_repaired(), 0.0) << "it was repaired: " << api::routeName(d.route());
 }
 
-TEST(Resume, ADrainingServerSendsItsRobotsToAnotherReplicaWithoutLosingACycle) {
-  ServerProcess a(defaultConfig());
-  ServerProcess b(defaultConfig());
-  ASSERT_TRUE(a.running() && b.running()) << a.startError() << b.startError();
-  client::Client c(a.address() + "," + b.address());
-  ASSERT_TRUE(c.waitForConnected(10s));
-  auto s = c.navigate("walker", "default", resumingOptions());
+TEST_F(Resume, ADrainingServerSendsItsRobotsToAnotherReplicaWithoutLosingACycle) {
   sendWorld(*s, smallForest(4), smallForestStart(), smallForestGoal());
   const RobotState state = drive(*s, smallForestStart(), 2);
-  auto exit_code = std::async(std::launch::async, [&a] { return a.terminate(); });
+  auto exit_code = std::async(std::launch::async, [this] { return a.terminate(); });
   const auto end = s->waitEnded(10s);
   ASSERT_TRUE(end.has_value());
   EXPECT_EQ(end->code, grpc::StatusCode::UNAVAILABLE);
@@ -130,7 +128,7 @@ TEST(Resume, ADrainingServerSendsItsRobotsToAnotherReplicaWithoutLosingACycle) {
   EXPECT_EQ(exit_code.get(), 0);
 }
 
-TEST(Resume, AClientReconnectsWithinItsBackoffOnceItsServerIsBack) {
+TEST(ResumeOnePort, AClientReconnectsWithinItsBackoffOnceItsServerIsBack) {
   const int port = freePort();
   const std::vector<std::string> same_port = {"--listen", "127.0.0.1:" + std::to_string(port)};
   auto server = std::make_unique<ServerProcess>(defaultConfig(), same_port);
@@ -231,7 +229,7 @@ std::pair<std::vector<v1::Error>, v1::CycleResult> helloThenCycle(const std::str
   }
 }
 
-TEST(Resume, AMalformedResumeRecordIsNamedAndTheSessionGoesOnWithoutIt) {
+TEST(ResumeRecord, AMalformedResumeRecordIsNamedAndTheSessionGoesOnWithoutIt) {
   ServerProcess server(defaultConfig());
   ASSERT_TRUE(server.running()) << server.startError();
   struct Case {

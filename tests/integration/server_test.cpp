@@ -381,7 +381,8 @@ TEST(Server, SigtermDrainsOpenStreamsAndExitsZero) {
     const auto end = s->waitEnded(10s);
     ASSERT_TRUE(end.has_value());
     EXPECT_EQ(end->code, grpc::StatusCode::UNAVAILABLE) << end->toString();
-    EXPECT_TRUE(end->message.starts_with("move:")) << "tells the client to resume elsewhere: " << end->message;
+    EXPECT_TRUE(end->message.starts_with("move:"))
+        << "tells the client to resume elsewhere: " << end->message;
   }
   const auto code = exit_code.get();
   ASSERT_TRUE(code.has_value()) << "the server did not exit";

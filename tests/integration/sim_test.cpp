@@ -266,25 +266,6 @@ TEST(SimClosedLoop, ARobotReachesItsGoalThroughTheServerAndRendersItsCycles) {
   std::filesystem::remove_all(dir);
 }
 
-/// The CSV's rows as maps from column name to value.
-std::vector<std::map<std::string, std::string>> readCsv(const std::filesystem::path& file) {
-  std::ifstream csv(file);
-  std::string line;
-  std::getline(csv, line);
-  std::vector<std::string> names;
-  std::stringstream header(line);
-  for (std::string f; std::getline(header, f, ',');) names.push_back(f);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(csv, line)) {
-    std::map<std::string, std::string> row;
-    std::stringstream fields(line);
-    std::size_t k = 0;
-    for (std::string f; std::getline(fields, f, ',') && k < names.size(); ++k) row[names[k]] = f;
-    rows.push_back(std::move(row));
-  }
-  return rows;
-}
-
 TEST(SimWorld, HillsAreSeenWithTheirElevationWithinRangeAndTheRobotFeelsThem) {
   const auto sc = sim::forestScenario(5, 60.0, 0.05, 140, /*hills=*/true);
   ASSERT_TRUE(sc.world.hasElevation());

@@ -78,16 +78,7 @@ class ChildProcess {
   std::optional<int> terminate(int signal, std::chrono::milliseconds timeout) {
     if (pid_ <= 0) return std::nullopt;
     ::kill(pid_, signal);
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < until) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    return std::nullopt;
+    return wait(timeout);
   }
   /// Waits up to `timeout` for the exit without signalling; its exit code, or nullopt.
   std::optional<int> wait(std::chrono::milliseconds timeout) {
@@ -99,7 +90,7 @@ class ChildProcess {
         pid_ = -1;
         return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return std::nullopt;
   }
