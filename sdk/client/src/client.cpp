@@ -259,21 +259,27 @@ CycleOutcome Session::endedOutcome() {
   return out;
 }
 
-CallStatus Session::resumeIfEnded() {
-  if (!options_.auto_resume) return {};
+bool Session::endedResumably() {
+  if (!options_.auto_resume) return false;
   const auto end = ended();
-  if (!end || !isResumable(*end)) return {};
-  return resume(options_.resume);
+  return end && isResumable(*end);
+}
+
+CallStatus Session::resumeIfEnded() {
+  return endedResumably() ? resume(options_.resume) : CallStatus{};
 }
 
 CycleOutcome Session::cycleWith(const MapPatch* patch, const RobotState& state, const CycleOptions& options,
                                 std::chrono::milliseconds timeout) {
+  // What a reconnect resends, sent or not: the same bookkeeping as sendPatch and sendState.
+  const auto remember = [&] {
+    std::lock_guard lock(mutex_);
+    if (patch != nullptr) rememberPatchLocked(*patch);
+    state_ = state;
+  };
   for (int attempt = 0;; ++attempt) {
     if (auto st = resumeIfEnded(); !st.ok()) {
-      // Keep the patch and state for the stream that comes next.
-      std::lock_guard lock(mutex_);
-      if (patch != nullptr) rememberPatchLocked(*patch);
-      state_ = state;
+      remember();  // for the stream that comes next
       return {st, {}, {}, attempt > 0};
     }
     v1::ClientMessage m;
@@ -281,16 +287,10 @@ CycleOutcome Session::cycleWith(const MapPatch* patch, const RobotState& state, 
     if (patch != nullptr) api::toMessage(*patch, *m.mutable_cycle()->mutable_patch());
     api::toMessage(state, *m.mutable_cycle()->mutable_state());
     const CallStatus sent = write(m);
-    {
-      // What a reconnect resends: the same bookkeeping as sendPatch and sendState.
-      std::lock_guard lock(mutex_);
-      if (patch != nullptr) rememberPatchLocked(*patch);
-      state_ = state;
-    }
+    remember();
     CycleOutcome out = sent.ok() ? waitFor(m.sequence(), timeout) : endedOutcome();
     out.retried = attempt > 0;
-    const auto end = ended();
-    if (out.ok() || attempt > 0 || !options_.auto_resume || !end || !isResumable(*end)) return out;
+    if (out.ok() || attempt > 0 || !endedResumably()) return out;
     // The stream ended before the answer: once more on the resumed stream, whose map already
     // holds the patch (the resume resends the client's copy).
     patch = nullptr;
@@ -303,8 +303,7 @@ CycleOutcome Session::cycle(const CycleOptions& options, std::chrono::millisecon
     const std::uint64_t seq = requestCycle(options);
     CycleOutcome out = seq == 0 ? endedOutcome() : waitFor(seq, timeout);
     out.retried = attempt > 0;
-    const auto end = ended();
-    if (out.ok() || attempt > 0 || !options_.auto_resume || !end || !isResumable(*end)) return out;
+    if (out.ok() || attempt > 0 || !endedResumably()) return out;
   }
 }
 
@@ -541,11 +540,15 @@ Client::Client(std::shared_ptr<grpc::Channel> channel, std::string token)
           std::vector<Endpoint>{{"", channel, v1::Planner::NewStub(channel)}})),
       authorization_(token.empty() ? std::string() : "Bearer " + token) {}
 
-const Endpoint& Client::endpoint() const {
-  for (const auto& e : *endpoints_) {
-    if (e.channel->GetState(false) == GRPC_CHANNEL_READY) return e;
+std::size_t Client::connectedIndex() const {
+  for (std::size_t k = 0; k < endpoints_->size(); ++k) {
+    if ((*endpoints_)[k].channel->GetState(false) == GRPC_CHANNEL_READY) return k;
   }
-  return endpoints_->front();
+  return 0;
+}
+
+const Endpoint& Client::endpoint() const {
+  return (*endpoints_)[connectedIndex()];
 }
 
 void Client::authorize(grpc::ClientContext& context) const {
@@ -557,14 +560,7 @@ CallStatus Client::tryNavigate(const std::string& robot_id, const std::string& p
                                std::chrono::milliseconds timeout) {
   session.reset(new Session(endpoints_, robot_id, profile, options, authorization_));
   // The first session starts on a connected address when there is one.
-  std::size_t first = 0;
-  for (std::size_t k = 0; k < endpoints_->size(); ++k) {
-    if ((*endpoints_)[k].channel->GetState(false) == GRPC_CHANNEL_READY) {
-      first = k;
-      break;
-    }
-  }
-  auto st = session->open(first, timeout);
+  auto st = session->open(connectedIndex(), timeout);
   if (!st.ok() && endpoints_->size() > 1 && isResumable(st)) {
     // Another address may answer: one round over the rest, as a resume would.
     st = session->reconnect(timeout);

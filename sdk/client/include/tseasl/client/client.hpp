@@ -182,7 +182,9 @@ class Session {
   CallStatus open(std::size_t index, std::chrono::milliseconds timeout);
   /// The reader thread: writes the hello (which may wait for the connection), then reads.
   void readLoop(v1::ClientMessage hello);
-  /// Resumes first when auto_resume is on and the stream ended resumably; the status of that.
+  /// auto_resume is on and the stream has ended for a reason worth resuming after.
+  bool endedResumably();
+  /// Resumes first when endedResumably(); the status of that.
   CallStatus resumeIfEnded();
   /// Remembers a cycle result's selected trajectory for the resume record; mutex_ held.
   void rememberResultLocked(const v1::ServerMessage& message);
@@ -271,6 +273,8 @@ class Client {
 
  private:
   void authorize(grpc::ClientContext& context) const;
+  /// The first connected address's index (0 when none is).
+  [[nodiscard]] std::size_t connectedIndex() const;
   [[nodiscard]] const Endpoint& endpoint() const;
 
   std::shared_ptr<const std::vector<Endpoint>> endpoints_;
