@@ -131,6 +131,8 @@ inline std::vector<SkidQuery> skidSteerQueries(const std::filesystem::path& shar
   for (const auto& [name, map] : maps) {
     SeededRandom rng(1000 + ++salt);
     const CollisionChecker checker(map, robot, UnknownCellPolicy{});
+    // Exact at any distance (the checker's own field stops at the footprint's reach).
+    const DistanceField clearance(*map, UnknownCellPolicy{});
     const double w = map->info().widthMetres();
     const double h = map->info().heightMetres();
     const auto randomPose = [&](double margin) {
@@ -152,7 +154,7 @@ inline std::vector<SkidQuery> skidSteerQueries(const std::filesystem::path& shar
     for (int tries = 0; made < 1 && tries < 5000; ++tries) {
       const Pose2 s = randomPose(8.0);
       const CellIndex c = map->worldToCell(s.x, s.y);
-      if (static_cast<double>(checker.distanceField().at(c.i, c.j)) < 5.0) continue;
+      if (static_cast<double>(clearance.at(c.i, c.j)) < 5.0) continue;
       CostMap carved = *map;
       detail::wall(carved, s, 1.26, -1.6, 1.66, 1.6);     // 0.5 m ahead of the front
       detail::wall(carved, s, -3.0, 1.14, 1.66, 1.54);    // 0.45 m beside the left side

@@ -127,5 +127,52 @@ TEST(DistanceField, MeasuresMetresToTheNearestLethalCell) {
   EXPECT_TRUE(std::isinf(none.at(2, 2)));
 }
 
+TEST(DistanceField, ALazyFieldIsExactUpToItsReachAndInfiniteBeyond) {
+  std::mt19937 rng(3);
+  for (int round = 0; round < 4; ++round) {
+    // Sizes that are and are not multiples of the tile, sparse and dense obstacles, unknown cells.
+    const int w = round % 2 == 0 ? 150 : 128;
+    const int h = round % 2 == 0 ? 97 : 192;
+    auto map = std::make_shared<CostMap>(test::emptyMap(w, h, 0.2));
+    const unsigned density = round < 2 ? 60 : 400;
+    for (int j = 0; j < h; ++j) {
+      for (int i = 0; i < w; ++i) {
+        const unsigned x = static_cast<unsigned>(rng()) % density;
+        if (x == 0) map->set(i, j, cost::kLethal);
+        if (x == 1) map->set(i, j, cost::kUnknown);
+      }
+    }
+    for (const auto policy : {UnknownCellPolicy{}, UnknownCellPolicy{UnknownCellPolicy::Kind::kLethal, 0}}) {
+      const DistanceField exact(*map, policy);
+      for (const double reach : {0.5, 1.3, 3.0}) {
+        const DistanceField lazy(std::shared_ptr<const CostMap>(map), policy, reach);
+        EXPECT_EQ(lazy.tilesComputed(), 0U);
+        for (int j = 0; j < h; ++j) {
+          for (int i = 0; i < w; ++i) {
+            const float e = exact.at(i, j);
+            const float l = lazy.at(i, j);
+            if (static_cast<double>(e) <= reach) {
+              ASSERT_EQ(l, e) << i << "," << j << " reach " << reach;
+            } else {
+              ASSERT_TRUE(std::isinf(l)) << i << "," << j << " exact " << e << " reach " << reach;
+            }
+          }
+        }
+        EXPECT_EQ(lazy.tilesComputed(), lazy.tileCount());
+      }
+    }
+  }
+}
+
+TEST(DistanceField, ALazyFieldComputesOnlyTheTilesRead) {
+  auto map = std::make_shared<CostMap>(test::emptyMap(2000, 2000, 0.2));
+  map->set(1000, 1000, cost::kLethal);
+  const DistanceField lazy(std::shared_ptr<const CostMap>(map), UnknownCellPolicy{}, 1.5);
+  EXPECT_NEAR(lazy.at(1003, 1004), 1.0, 1e-6);
+  lazy.ensure(990, 990, 1010, 1010);
+  EXPECT_LE(lazy.tilesComputed(), 4U);
+  EXPECT_LT(lazy.residentBytes(), std::size_t{2} << 20);  // of 16 MB written out
+}
+
 }  // namespace
 }  // namespace tseasl

@@ -3,6 +3,7 @@
 #include "tseasl/core/ara_star.hpp"
 #include "tseasl/core/grid_dijkstra.hpp"
 #include "tseasl/core/lattice_search.hpp"
+#include "tseasl/core/zero_paged.hpp"
 
 #include <gtest/gtest.h>
 
@@ -70,6 +71,81 @@ TEST(GridDijkstra, ABlockedCellIsAnsweredWithoutExpandingTheGrid) {
   EXPECT_TRUE(std::isinf(d.value(50, 50)));
   EXPECT_EQ(d.expansions(), 0U);  // it can never be settled, so nothing was searched for it
   EXPECT_DOUBLE_EQ(d.value(2, 0), 2.0);
+}
+
+TEST(GridDijkstra, WeightsAskedForLazilyGiveTheSameValuesAndOnlyWhereTheSearchWent) {
+  std::mt19937 rng(9);
+  const int w = 400;
+  const int h = 300;
+  std::vector<float> weights(static_cast<std::size_t>(w * h));
+  for (auto& x : weights)
+    x = rng() % 9 == 0 ? GridDijkstra::kInfinity : 0.5F + static_cast<float>(rng() % 100) / 50.0F;
+  weights[0] = 1.0F;
+  GridDijkstra full;
+  full.reset(w, h, weights, true);
+  full.addSource(0, 0);
+  full.expandAll();
+  std::size_t asked = 0;
+  const auto weight = [&](int i, int j) {
+    ++asked;
+    return weights[static_cast<std::size_t>(j * w + i)];
+  };
+  GridDijkstra lazy;
+  lazy.reset(w, h, weight, true, false);
+  lazy.addSource(0, 0);
+  // A query near the source asks for the weights of that corner only.
+  (void)lazy.value(5, 5);
+  EXPECT_LT(asked, 2000U);
+  for (int k = 0; k < 300; ++k) {
+    const int i = static_cast<int>(rng() % w);
+    const int j = static_cast<int>(rng() % h);
+    const double a = lazy.value(i, j);
+    const double b = full.value(i, j);
+    if (std::isinf(b)) {
+      EXPECT_TRUE(std::isinf(a)) << i << "," << j;
+    } else {
+      EXPECT_DOUBLE_EQ(a, b) << i << "," << j;
+    }
+  }
+  // A new search with the same weights asks for none of those again and gives the same values.
+  const std::size_t before = asked;
+  lazy.reset(w, h, weight, true, true);
+  lazy.addSource(0, 0);
+  EXPECT_DOUBLE_EQ(lazy.value(5, 5), full.value(5, 5));
+  EXPECT_EQ(asked, before);
+  // A new search with other weights (not the same) does not reuse them.
+  std::vector<float> other = weights;
+  for (auto& x : other) x = std::isfinite(x) ? 2.0F * x : x;
+  lazy.reset(
+      w, h, [&](int i, int j) { return other[static_cast<std::size_t>(j * w + i)]; }, true, false);
+  lazy.addSource(0, 0);
+  EXPECT_DOUBLE_EQ(lazy.value(5, 5), 2.0 * full.value(5, 5));
+}
+
+TEST(GridDijkstra, ASearchNearItsSourceOnAHugeGridKeepsLittleMemory) {
+  // 4000 x 4000 cells: the records would take 256 MB written out; a query 20 cells away touches
+  // a few pages of them.
+  GridDijkstra d;
+  d.reset(
+      4000, 4000, [](int, int) { return 1.0F; }, true, false);
+  d.addSource(2000, 2000);
+  EXPECT_DOUBLE_EQ(d.value(2020, 2000), 20.0);
+  EXPECT_LT(d.scratchBytes(), std::size_t{4} << 20);
+}
+
+TEST(ZeroPagedArray, IsZeroUntilWrittenAndAgainAfterClear) {
+  ZeroPagedArray<double> a(1 << 22);  // 32 MB of address space
+  EXPECT_EQ(a.size(), std::size_t{1} << 22);
+  EXPECT_LT(a.residentBytes(), std::size_t{1} << 16);
+  for (std::size_t i = 0; i < a.size(); i += 4096) EXPECT_EQ(a[i], 0.0);
+  for (std::size_t i = 0; i < 10000; ++i) a[i] = 1.5;
+  EXPECT_GE(a.residentBytes(), 10000 * sizeof(double));
+  EXPECT_EQ(a[9999], 1.5);
+  a.clear();
+  EXPECT_EQ(a[9999], 0.0);
+  ZeroPagedArray<double> b = std::move(a);
+  EXPECT_EQ(b.size(), std::size_t{1} << 22);
+  EXPECT_TRUE(a.empty());  // NOLINT(bugprone-use-after-move): moved-from is empty by contract
 }
 
 /// A 4-connected grid with unit costs and a Manhattan heuristic, for the generic ARA* tests.

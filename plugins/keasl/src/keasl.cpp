@@ -41,39 +41,50 @@ struct SharedKeasl {
 };
 
 /// Per-search scratch of the KEASL graph: the arrival speed of each state (set by the best
-/// parent ARA* accepted), valid where stamp == the search id.
+/// parent ARA* accepted), valid where its stamp == the search id. In zero pages (ZeroPagedArray),
+/// so a plan pays for the states it touches, not for the map's.
 struct NodeScratch {
-  std::vector<float> speed;
-  /// The length (m) of the edge it arrived by: a change of direction there needs the room to stop
-  /// from `speed` within it.
-  std::vector<float> room;
-  std::vector<std::uint32_t> stamp;
+  struct Arrival {
+    float speed;
+    /// The length (m) of the edge it arrived by: a change of direction there needs the room to
+    /// stop from `speed` within it.
+    float room;
+    std::uint32_t stamp;
+  };
+  ZeroPagedArray<Arrival> arrival;
   std::uint32_t search = 0;
   // Per lattice state: the lowest g at which one of its states was expanded in the current
-  // ARA* iteration (valid where expanded_stamp == iteration).
-  std::vector<double> expanded_g;
-  std::vector<std::uint32_t> expanded_stamp;
+  // ARA* iteration (valid where its stamp == iteration).
+  struct Expansion {
+    double g;
+    std::uint32_t stamp;
+  };
+  ZeroPagedArray<Expansion> expanded;
   std::uint32_t iteration = 0;
 
   void prepare(std::size_t n, std::size_t lattice_states) {
-    if (stamp.size() != n || search == 0xffffffffU || iteration > 0xfffffff0U) {
-      speed.assign(n, 0.0F);
-      room.assign(n, 0.0F);
-      stamp.assign(n, 0);
+    if (arrival.size() != n || expanded.size() != lattice_states) {
+      arrival.resize(n);
+      expanded.resize(lattice_states);
       search = 0;
-      expanded_g.assign(lattice_states, 0.0);
-      expanded_stamp.assign(lattice_states, 0);
+      iteration = 0;
+    } else if (search == 0xffffffffU || iteration > 0xfffffff0U ||
+               arrival.residentBytes() + expanded.residentBytes() > AraStar::kKeptRecordBytes) {
+      arrival.clear();
+      expanded.clear();
+      search = 0;
       iteration = 0;
     }
     ++search;
   }
-  void set(std::uint32_t s, float v, float edge_length = 1e30F) {
-    speed[s] = v;
-    room[s] = edge_length;
-    stamp[s] = search;
+  void set(std::uint32_t s, float v, float edge_length = 1e30F) { arrival[s] = {v, edge_length, search}; }
+  [[nodiscard]] float get(std::uint32_t s) const {
+    return arrival[s].stamp == search ? arrival[s].speed : 0.0F;
   }
-  [[nodiscard]] float get(std::uint32_t s) const { return stamp[s] == search ? speed[s] : 0.0F; }
-  [[nodiscard]] float roomToStop(std::uint32_t s) const { return stamp[s] == search ? room[s] : 1e30F; }
+  [[nodiscard]] float roomToStop(std::uint32_t s) const {
+    return arrival[s].stamp == search ? arrival[s].room : 1e30F;
+  }
+  [[nodiscard]] std::size_t bytes() const { return arrival.residentBytes() + expanded.residentBytes(); }
 };
 
 /// Time lost stopping from `speed` at the end of the edge before a change of direction instead of
@@ -646,14 +657,14 @@ class KeaslGraph {
     skip_ = false;
     if (isVirtual(s)) return;
     const std::uint32_t l = lattice(s);
-    const bool seen = nodes_.expanded_stamp[l] == nodes_.iteration;
-    if (seen && nodes_.expanded_g[l] <= g) {
+    NodeScratch::Expansion& e = nodes_.expanded[l];
+    const bool seen = e.stamp == nodes_.iteration;
+    if (seen && e.g <= g) {
       skip_ = true;
       return;
     }
-    if (!seen || g < nodes_.expanded_g[l]) {
-      nodes_.expanded_g[l] = g;
-      nodes_.expanded_stamp[l] = nodes_.iteration;
+    if (!seen || g < e.g) {
+      e = {g, nodes_.iteration};
     }
   }
 

@@ -3,8 +3,14 @@
 namespace tseasl {
 
 void AraStar::prepare(std::size_t n) {
-  if (nodes_.size() != n || search_id_ >= 0x7ffffff0U || iteration_ >= 0xfffffff0U) {
-    nodes_.assign(n, Node{0.0, 0, 0, 0, 0});
+  // Zero pages, not written ones: a search pays for the states it touches, not for the map.
+  if (nodes_.size() != n) {
+    nodes_.resize(n);
+    search_id_ = 0;
+    iteration_ = 0;
+  } else if (search_id_ >= 0x7ffffff0U || iteration_ >= 0xfffffff0U ||
+             nodes_.residentBytes() > kKeptRecordBytes) {
+    nodes_.clear();
     search_id_ = 0;
     iteration_ = 0;
   }

@@ -16,7 +16,6 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CostMap> map, const Rob
       robot_(robot),
       policy_(policy),
       terrain_aware_(terrain_aware && map_->hasElevation()),
-      distance_(*map_, policy),
       padded_(shapeOf(robot.footprint, map_->resolution())),
       body_(robot.footprint_padding > 0.0 ? shapeOf(robot.bodyFootprint(), map_->resolution()) : padded_),
       turn_step_(kTurnSampleShift * map_->resolution() / std::max(1e-3, robot.circumscribedRadius())),
@@ -25,7 +24,10 @@ CollisionChecker::CollisionChecker(std::shared_ptr<const CostMap> map, const Rob
                   map_->resolution())),
       body_turning_(
           shapeOf(offsetConvexPolygon(robot.bodyFootprint(), 0.5 * kTurnSampleShift * map_->resolution()),
-                  map_->resolution())) {}
+                  map_->resolution())),
+      distance_(map_, policy_,
+                std::max({padded_.surely_free, body_.surely_free, padded_turning_.surely_free,
+                          body_turning_.surely_free})) {}
 
 CollisionChecker::Shape CollisionChecker::shapeOf(std::vector<Vec2> polygon, double resolution) {
   Shape shape;

@@ -9,27 +9,52 @@ namespace tseasl {
 
 void GridDijkstra::reset(int width, int height, const std::vector<float>& weights,
                          bool allow_corner_cutting) {
+  owned_weights_ = weights;
+  startSearch(width, height, allow_corner_cutting, false);
+  // The vector's buffer, not `this`: it moves with the object.
+  weight_ = [w = owned_weights_.data(), row = static_cast<std::size_t>(width)](int i, int j) {
+    return w[static_cast<std::size_t>(j) * row + static_cast<std::size_t>(i)];
+  };
+}
+
+void GridDijkstra::reset(int width, int height, WeightFunction weight, bool allow_corner_cutting,
+                         bool same_weights) {
+  owned_weights_.clear();
+  startSearch(width, height, allow_corner_cutting, same_weights);
+  weight_ = std::move(weight);
+}
+
+void GridDijkstra::startSearch(int width, int height, bool allow_corner_cutting, bool same_weights) {
   corner_cutting_ = allow_corner_cutting;
-  width_ = width;
-  height_ = height;
-  const auto pw = static_cast<std::size_t>(width + 2);
-  const auto n = pw * static_cast<std::size_t>(height + 2);
-  weights_.assign(n, kInfinity);
-  for (int j = 0; j < height; ++j) {
-    const auto* src = weights.data() + static_cast<std::ptrdiff_t>(j) * width;
-    std::copy(src, src + width, weights_.begin() + static_cast<std::ptrdiff_t>(padded(0, j)));
+  const auto n = static_cast<std::size_t>(width + 2) * static_cast<std::size_t>(height + 2);
+  if (width != width_ || height != height_ || cells_.size() != n) {
+    width_ = width;
+    height_ = height;
+    cells_.resize(n);
+    epoch_ = 0;
+  } else if (!same_weights || epoch_ >= 0x7ffffff0U || cells_.residentBytes() > kKeptRecordBytes) {
+    cells_.clear();
+    epoch_ = 0;
   }
-  g_.assign(n, std::numeric_limits<double>::infinity());
-  settled_.assign(n, 0);
+  ++epoch_;
   heap_.clear();
   expansions_ = 0;
+}
+
+float GridDijkstra::askWeight(std::uint32_t p) const {
+  const auto pw = static_cast<std::uint32_t>(width_ + 2);
+  const int i = static_cast<int>(p % pw) - 1;
+  const int j = static_cast<int>(p / pw) - 1;
+  if (i < 0 || j < 0 || i >= width_ || j >= height_) return kInfinity;
+  return weight_(i, j);
 }
 
 void GridDijkstra::addSource(int i, int j) {
   if (i < 0 || j < 0 || i >= width_ || j >= height_) return;
   const std::uint32_t c = padded(i, j);
-  if (!std::isfinite(weights_[c])) return;
-  g_[c] = 0.0;
+  if (!std::isfinite(weightAt(c))) return;
+  cells_[c].g = 0.0;
+  cells_[c].stamp = 2 * epoch_;
   heap_.push_back({0.0, c});
   std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
 }
@@ -39,9 +64,9 @@ double GridDijkstra::value(int i, int j) {
   if (i < 0 || j < 0 || i >= width_ || j >= height_) return kInf;
   const std::uint32_t c = padded(i, j);
   // A blocked cell is never settled: asking for it must not expand the whole grid.
-  if (!std::isfinite(weights_[c])) return kInf;
-  if (settled_[c] == 0) expandUntil(c);
-  return settled_[c] != 0 ? g_[c] : kInf;
+  if (!std::isfinite(weightAt(c))) return kInf;
+  if (!settled(c)) expandUntil(c);
+  return settled(c) ? cells_[c].g : kInf;
 }
 
 void GridDijkstra::expandAll() {
@@ -53,42 +78,48 @@ void GridDijkstra::expandUntil(std::uint32_t target) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
     const Entry e = heap_.back();
     heap_.pop_back();
-    if (settled_[e.cell] != 0 || e.key > g_[e.cell]) continue;
-    settled_[e.cell] = 1;
+    if (settled(e.cell) || e.key > g(e.cell)) continue;
+    cells_[e.cell].stamp = 2 * epoch_ + 1;
     ++expansions_;
     relax(e.cell, e.key);
     if (e.cell == target) return;
   }
 }
 
-void GridDijkstra::relax(std::uint32_t from, double g) {
-  const float* w = weights_.data();
+void GridDijkstra::relax(std::uint32_t from, double g_from) {
   const auto pw = static_cast<std::ptrdiff_t>(width_ + 2);
   const auto c = static_cast<std::ptrdiff_t>(from);
-  const double wf = w[c];
+  const double wf = cells_[from].w;
   constexpr double kDiag = std::numbers::sqrt2;
-  auto visit = [&](std::ptrdiff_t n, double length) {
-    if (settled_[static_cast<std::size_t>(n)] != 0 || !std::isfinite(w[n])) return;
-    const double ng = g + length * 0.5 * (wf + static_cast<double>(w[n]));
-    if (ng < g_[static_cast<std::size_t>(n)]) {
-      g_[static_cast<std::size_t>(n)] = ng;
-      heap_.push_back({ng, static_cast<std::uint32_t>(n)});
+  const auto w = [this](std::ptrdiff_t n) { return weightAt(static_cast<std::uint32_t>(n)); };
+  auto visit = [&](std::ptrdiff_t n, float wn, double length) {
+    const auto u = static_cast<std::uint32_t>(n);
+    if (settled(u) || !std::isfinite(wn)) return;
+    const double ng = g_from + length * 0.5 * (wf + static_cast<double>(wn));
+    if (ng < g(u)) {
+      cells_[u].g = ng;
+      cells_[u].stamp = 2 * epoch_;
+      heap_.push_back({ng, u});
       std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
     }
   };
-  const bool east = std::isfinite(w[c + 1]);
-  const bool west = std::isfinite(w[c - 1]);
-  const bool north = std::isfinite(w[c + pw]);
-  const bool south = std::isfinite(w[c - pw]);
-  visit(c + 1, 1.0);
-  visit(c - 1, 1.0);
-  visit(c + pw, 1.0);
-  visit(c - pw, 1.0);
+  const float we = w(c + 1);
+  const float ww = w(c - 1);
+  const float wn = w(c + pw);
+  const float ws = w(c - pw);
+  visit(c + 1, we, 1.0);
+  visit(c - 1, ww, 1.0);
+  visit(c + pw, wn, 1.0);
+  visit(c - pw, ws, 1.0);
+  const bool east = std::isfinite(we);
+  const bool west = std::isfinite(ww);
+  const bool north = std::isfinite(wn);
+  const bool south = std::isfinite(ws);
   // A diagonal step needs both orthogonal neighbours open, unless corner cutting is allowed.
-  if (corner_cutting_ || (east && north)) visit(c + 1 + pw, kDiag);
-  if (corner_cutting_ || (west && north)) visit(c - 1 + pw, kDiag);
-  if (corner_cutting_ || (east && south)) visit(c + 1 - pw, kDiag);
-  if (corner_cutting_ || (west && south)) visit(c - 1 - pw, kDiag);
+  if (corner_cutting_ || (east && north)) visit(c + 1 + pw, w(c + 1 + pw), kDiag);
+  if (corner_cutting_ || (west && north)) visit(c - 1 + pw, w(c - 1 + pw), kDiag);
+  if (corner_cutting_ || (east && south)) visit(c + 1 - pw, w(c + 1 - pw), kDiag);
+  if (corner_cutting_ || (west && south)) visit(c - 1 - pw, w(c - 1 - pw), kDiag);
 }
 
 }  // namespace tseasl

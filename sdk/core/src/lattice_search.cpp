@@ -1,6 +1,7 @@
 #include "tseasl/core/lattice_search.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace tseasl {
@@ -35,7 +36,11 @@ LatticeMapData::LatticeMapData(std::shared_ptr<const CostMap> map, const RobotMo
                                const UnknownCellPolicy& policy, bool terrain_aware)
     : checker_(std::move(map), robot, policy, terrain_aware),
       surely_free_(static_cast<float>(checker_.surelyFreeDistance())),
-      surely_colliding_(static_cast<float>(checker_.surelyCollidingDistance())) {
+      surely_colliding_(static_cast<float>(checker_.surelyCollidingDistance())),
+      generation_([] {
+        static std::atomic<std::uint64_t> next{1};
+        return next.fetch_add(1, std::memory_order_relaxed);
+      }()) {
   const auto speeds = robot.terrainSpeedTable(policy);
   for (std::size_t c = 0; c < speeds.size(); ++c) {
     inv_speed_[c] =
@@ -51,7 +56,9 @@ bool LatticeMapData::motionBlocked(const Motion& m, int i, int j) const {
   }
   const auto w = static_cast<std::ptrdiff_t>(map.width());
   const auto base = static_cast<std::ptrdiff_t>(map.index(i, j));
-  const float* dist = checker_.distanceField().data().data() + base;
+  const DistanceField& field = checker_.distanceField();
+  field.ensure(i + m.min_di, j + m.min_dj, i + m.max_di, j + m.max_dj);
+  const float* dist = field.data() + base;
   float min_dist = std::numeric_limits<float>::infinity();
   for (const auto& s : m.samples) min_dist = std::min(min_dist, dist[s.di + s.dj * w]);
   if (min_dist < surely_colliding_) return true;
@@ -92,26 +99,26 @@ bool LatticeMapData::footprintBlocked(const std::vector<CellIndex>& footprint, i
 
 void TimeHeuristic::reset(const LatticeMapData& data, const Vec2& goal, double goal_tolerance, double scale) {
   const CostMap& map = data.map();
-  const auto& df = data.checker().distanceField();
   const auto blocked_below = static_cast<float>(data.checker().surelyCollidingDistance());
   const auto r = static_cast<float>(map.resolution());
-  weights_.resize(map.cells().size());
-  for (int j = 0; j < map.height(); ++j) {
-    for (int i = 0; i < map.width(); ++i) {
-      const std::size_t idx = map.index(i, j);
-      weights_[idx] = df.at(i, j) < blocked_below ? std::numeric_limits<float>::infinity()
-                                                  : r * data.invTerrainSpeed(map.cells()[idx]);
-    }
-  }
+  // Weights asked for where the search goes (the distance field's tiles with them); kept from
+  // the last reset on the same map data.
+  auto weight = [&data, blocked_below, r](int i, int j) {
+    const CostMap& m = data.map();
+    return data.checker().distanceField().at(i, j) < blocked_below
+               ? std::numeric_limits<float>::infinity()
+               : r * data.invTerrainSpeed(m.cells()[m.index(i, j)]);
+  };
   // Corner cutting allowed: a continuous motion may pass diagonally between two blocked cells.
-  dijkstra_.reset(map.width(), map.height(), weights_, true);
+  dijkstra_.reset(map.width(), map.height(), weight, true, weights_of_ == data.generation());
+  weights_of_ = data.generation();
   scale_ = scale;
   sources_ = 0;
   const int reach = static_cast<int>(std::ceil(goal_tolerance / map.resolution())) + 1;
   const CellIndex g = map.worldToCell(goal.x(), goal.y());
   for (int j = g.j - reach; j <= g.j + reach; ++j) {
     for (int i = g.i - reach; i <= g.i + reach; ++i) {
-      if (!map.inBounds(i, j) || !std::isfinite(weights_[map.index(i, j)])) continue;
+      if (!map.inBounds(i, j) || !std::isfinite(dijkstra_.weight(i, j))) continue;
       if ((map.cellCenter(i, j) - goal).norm() <= goal_tolerance) {
         dijkstra_.addSource(i, j);
         ++sources_;

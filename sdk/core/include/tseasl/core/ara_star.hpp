@@ -28,6 +28,7 @@
 // checked at every expansion (the clock every 64); when it fires the best solution so far is kept.
 
 #include "tseasl/core/stop_condition.hpp"
+#include "tseasl/core/zero_paged.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -91,6 +92,14 @@ class AraStar {
   [[nodiscard]] std::vector<std::uint32_t> closedStates() const;
   /// States in OPEN or INCONS when the last search ended (for drawing: open, red).
   [[nodiscard]] std::vector<std::uint32_t> openStates() const;
+  /// Bytes of per-state records in memory (those of the states the recent searches touched).
+  [[nodiscard]] std::size_t scratchBytes() const {
+    return nodes_.residentBytes() + heap_.capacity() * sizeof(Entry) +
+           (incons_.capacity() + expanded_.capacity()) * sizeof(std::uint32_t);
+  }
+  /// Above this many bytes of records, a new search starts from released pages, so that what a
+  /// long-lived context keeps is bounded by one search's reach, not by the map it drove across.
+  static constexpr std::size_t kKeptRecordBytes = std::size_t{32} << 20;
 
  private:
   struct Entry {
@@ -122,7 +131,7 @@ class AraStar {
     std::uint32_t closed;       // == iteration_ when closed in this iteration
     std::uint32_t incons_mark;  // INCONS membership / rebuild dedupe marker
   };
-  std::vector<Node> nodes_;
+  ZeroPagedArray<Node> nodes_;  // zero bytes: not seen in any search
   std::vector<std::uint32_t> incons_;
   std::vector<std::uint32_t> expanded_;  // every state expanded in this search (with repeats)
   std::vector<Entry> heap_;

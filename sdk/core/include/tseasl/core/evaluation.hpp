@@ -49,6 +49,8 @@ class CollisionChecker {
   [[nodiscard]] double turnSampleStep() const { return turn_step_; }
   [[nodiscard]] const CostMap& map() const { return *map_; }
   [[nodiscard]] const std::shared_ptr<const CostMap>& mapPtr() const { return map_; }
+  /// Exact up to distanceField().maxDistance() (at least surelyFreeDistance() of every shape the
+  /// checks use), +infinity beyond; tiles are computed when first read.
   [[nodiscard]] const DistanceField& distanceField() const { return distance_; }
   [[nodiscard]] const RobotModel& robot() const { return robot_; }
   [[nodiscard]] const UnknownCellPolicy& policy() const { return policy_; }
@@ -82,12 +84,14 @@ class CollisionChecker {
   RobotModel robot_;
   UnknownCellPolicy policy_;
   bool terrain_aware_ = false;
-  DistanceField distance_;
   Shape padded_;  ///< the footprint every check uses
   Shape body_;    ///< without its padding (the same as padded_ when there is none)
   double turn_step_ = 0.0;
   Shape padded_turning_;  ///< both grown to cover a turn's sweep between samples
   Shape body_turning_;
+  /// Exact up to the farthest distance a check compares with (the shapes' surely_free), computed
+  /// where the checks read it.
+  DistanceField distance_;
 };
 
 /// Checks the poses of a path in order, from where the robot is: a robot that starts inside its

@@ -7,9 +7,17 @@
 // values are exact octile distances (Moving AI's cost model).
 //
 // The search is lazy and resumable: value(c) expands only until c is settled, so a planner that
-// asks for the heuristic near the start pays only for that part of the grid.
+// asks for the heuristic near the start pays only for that part of the grid. The work of a search
+// follows what it expands, not the grid's area:
+//  - weights come from a function asked once per cell, when the search first reaches it;
+//  - the per-cell records live in zero pages (ZeroPagedArray) and are told apart between searches
+//    by a stamp, so reset() costs nothing per cell;
+//  - a reset that says the weights are unchanged keeps those already asked for.
+
+#include "tseasl/core/zero_paged.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -18,22 +26,38 @@ namespace tseasl {
 class GridDijkstra {
  public:
   static constexpr float kInfinity = std::numeric_limits<float>::infinity();
+  /// The weight of cell (i, j) of the grid: positive, +infinity for a blocked cell.
+  using WeightFunction = std::function<float(int i, int j)>;
 
   /// Starts a new search on a width x height grid with per-cell weights (cell length included:
-  /// pass metres-per-cell x seconds-per-metre to get seconds). Reuses memory between calls.
+  /// pass metres-per-cell x seconds-per-metre to get seconds).
   void reset(int width, int height, const std::vector<float>& weights, bool allow_corner_cutting = false);
+  /// The same with weights asked for when the search reaches a cell. `same_weights`: the function
+  /// gives what the last reset's gave (the same map), so the weights already asked for are kept.
+  void reset(int width, int height, WeightFunction weight, bool allow_corner_cutting, bool same_weights);
   /// Adds a source with value 0 (call after reset, before value()).
   void addSource(int i, int j);
   /// The exact cost from the nearest source to cell (i, j), expanding as needed; +infinity if
   /// unreachable or outside the grid. Accumulated in double precision (float drifts by more than
   /// Moving AI's tolerance over 1,000-cell paths).
   double value(int i, int j);
+  /// The weight of cell (i, j) (+infinity outside the grid).
+  float weight(int i, int j) {
+    if (i < 0 || j < 0 || i >= width_ || j >= height_) return kInfinity;
+    return weightAt(padded(i, j));
+  }
   /// Settles every reachable cell.
   void expandAll();
 
   [[nodiscard]] std::uint64_t expansions() const { return expansions_; }
   [[nodiscard]] int width() const { return width_; }
   [[nodiscard]] int height() const { return height_; }
+  /// Bytes of per-cell records and queue in memory.
+  [[nodiscard]] std::size_t scratchBytes() const {
+    return cells_.residentBytes() + heap_.capacity() * sizeof(Entry);
+  }
+  /// Above this many bytes of records, a reset starts from released pages (see AraStar's).
+  static constexpr std::size_t kKeptRecordBytes = std::size_t{32} << 20;
 
  private:
   struct Entry {
@@ -41,19 +65,37 @@ class GridDijkstra {
     std::uint32_t cell;
     bool operator>(const Entry& o) const { return key > o.key; }
   };
+  /// One record per padded cell: all zero means "weight not asked for, not reached".
+  struct Cell {
+    double g;             ///< valid when stamp >> 1 == epoch_
+    float w;              ///< 0: not asked for yet
+    std::uint32_t stamp;  ///< 2 epoch (reached) or 2 epoch + 1 (settled)
+  };
+  void startSearch(int width, int height, bool allow_corner_cutting, bool same_weights);
   void expandUntil(std::uint32_t target);
   void relax(std::uint32_t from, double g);
+  [[nodiscard]] float weightAt(std::uint32_t p) {
+    Cell& c = cells_[p];
+    if (c.w == 0.0F) c.w = askWeight(p);
+    return c.w;
+  }
+  [[nodiscard]] float askWeight(std::uint32_t p) const;
+  [[nodiscard]] bool settled(std::uint32_t p) const { return cells_[p].stamp == 2 * epoch_ + 1; }
+  [[nodiscard]] double g(std::uint32_t p) const {
+    return cells_[p].stamp >> 1 == epoch_ ? cells_[p].g : std::numeric_limits<double>::infinity();
+  }
 
-  // The grid is stored with a one-cell border of blocked cells, so relax() needs no bounds
+  // The grid is indexed with a one-cell border of blocked cells, so relax() needs no bounds
   // checks: padded index = (j + 1) * (width + 2) + (i + 1).
   [[nodiscard]] std::uint32_t padded(int i, int j) const {
     return static_cast<std::uint32_t>((j + 1) * (width_ + 2) + (i + 1));
   }
   int width_ = 0;
   int height_ = 0;
-  std::vector<float> weights_;
-  std::vector<double> g_;
-  std::vector<std::uint8_t> settled_;
+  WeightFunction weight_;
+  std::vector<float> owned_weights_;  ///< the vector reset's copy
+  ZeroPagedArray<Cell> cells_;
+  std::uint32_t epoch_ = 0;
   std::vector<Entry> heap_;
   std::uint64_t expansions_ = 0;
   bool corner_cutting_ = false;

@@ -64,6 +64,9 @@ class LatticeMapData {
   [[nodiscard]] const CollisionChecker& checker() const { return checker_; }
   [[nodiscard]] float invTerrainSpeed(std::uint8_t cell) const { return inv_speed_[cell]; }
   [[nodiscard]] float terrainSpeed(std::uint8_t cell) const { return speed_[cell]; }
+  /// Unique to this object among all built in the process: derived data (the heuristic's
+  /// weights) made from it stays valid while the generation is the same.
+  [[nodiscard]] std::uint64_t generation() const { return generation_; }
 
   /// True when motion `m` from cell (i, j) leaves the map or its swath touches a blocking cell: a
   /// distance-field test on the centre-line samples first (surely free or surely colliding),
@@ -82,6 +85,7 @@ class LatticeMapData {
   std::array<float, 256> speed_{};
   float surely_free_;
   float surely_colliding_;
+  std::uint64_t generation_;
 };
 
 /// The 2D time heuristic (ALGORITHMS.md section 2): 8-connected Dijkstra from every cell within
@@ -96,10 +100,12 @@ class TimeHeuristic {
   [[nodiscard]] bool hasSources() const { return sources_ > 0; }
   [[nodiscard]] std::uint64_t expansions() const { return dijkstra_.expansions(); }
   void expandAll() { dijkstra_.expandAll(); }
+  /// Bytes of the grid search's records in memory.
+  [[nodiscard]] std::size_t scratchBytes() const { return dijkstra_.scratchBytes(); }
 
  private:
   GridDijkstra dijkstra_;
-  std::vector<float> weights_;
+  std::uint64_t weights_of_ = 0;  ///< the LatticeMapData generation the grid's weights come from
   double scale_ = 1.0;
   int sources_ = 0;
 };
