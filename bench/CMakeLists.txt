@@ -41,3 +41,6 @@ add_dependencies(tseasl_skid_steer_bench tseasl_state_lattice tseasl_keasl)
 
 tseasl_add_benchmark(tseasl_terrain_bench SOURCES terrain_bench.cpp LIBS tseasl_plugin_host)
 add_dependencies(tseasl_terrain_bench tseasl_state_lattice tseasl_keasl)
+
+tseasl_add_server_benchmark(tseasl_map_size_bench map_size_bench.cpp)
+add_dependencies(tseasl_map_size_bench tseasl-sim)

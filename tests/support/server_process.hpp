@@ -32,22 +32,17 @@ class ServerProcess {
  public:
   /// Starts the server; `extra` are more command-line arguments. Fails the test if it does not
   /// come up within `timeout`.
+  /// `server`: the binary to run (another build's, for a benchmark's baseline; its own plugins).
   explicit ServerProcess(const std::filesystem::path& config, std::vector<std::string> extra = {},
-                         std::chrono::seconds timeout = std::chrono::seconds(60)) {
+                         std::chrono::seconds timeout = std::chrono::seconds(60),
+                         const std::filesystem::path& server = binary("tseasl-server")) {
     dir_ = scratchDir("server-" + std::to_string(counter()++));
     const auto port_file = dir_ / "port";
     log_ = dir_ / "server.log";
-    std::vector<std::string> args = {binary("tseasl-server").string(),
-                                     "--config",
-                                     config.string(),
-                                     "--listen",
-                                     "127.0.0.1:0",
-                                     "--port-file",
-                                     port_file.string(),
-                                     "--metrics-listen",
-                                     "off",
-                                     "--plugin-dir",
-                                     testPluginDir().string()};
+    std::vector<std::string> args = {
+        server.string(), "--config",     config.string(),         "--listen",
+        "127.0.0.1:0",   "--port-file",  port_file.string(),      "--metrics-listen",
+        "off",           "--plugin-dir", testPluginDir().string()};
     args.insert(args.end(), extra.begin(), extra.end());
     child_ = std::make_unique<ChildProcess>(args, std::map<std::string, std::string>{}, log_);
     const auto until = std::chrono::steady_clock::now() + timeout;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <random>
 
@@ -305,6 +306,108 @@ TEST(LatticeFrame, WorldAnchoredPointsStayPutWhenTheMapShiftsByWholeCells) {
   const auto [ci, cj] = fa.nearestPoint({-50, 1000});
   EXPECT_EQ(ci, 0);
   EXPECT_EQ(cj, fa.height - 1);
+}
+
+/// A patch of a random kind at a random place (or over the goal): freed, blocked, brush, unknown.
+void randomPatch(CostMap& map, std::mt19937& rng, bool at_goal, const CellIndex& goal) {
+  const int size = 4 + static_cast<int>(rng() % 26);
+  const int i0 = at_goal ? goal.i - size / 2 : static_cast<int>(rng() % static_cast<unsigned>(map.width()));
+  const int j0 = at_goal ? goal.j - size / 2 : static_cast<int>(rng() % static_cast<unsigned>(map.height()));
+  const unsigned kind = rng() % 4;
+  for (int j = j0; j < j0 + size; ++j) {
+    for (int i = i0; i < i0 + size; ++i) {
+      if (!map.inBounds(i, j)) continue;
+      const std::uint8_t v = kind == 0   ? cost::kFree
+                             : kind == 1 ? (rng() % 3 == 0 ? cost::kLethal : map.at(i, j))
+                             : kind == 2 ? static_cast<std::uint8_t>(rng() % 200)
+                                         : cost::kUnknown;
+      map.set(i, j, v);
+    }
+  }
+}
+
+TEST(TimeHeuristic, ARepairedSearchHasANewSearchsValuesCellByCell) {
+  const RobotModel robot = RobotModel::warthog();
+  std::mt19937 rng(21);
+  for (const auto policy : {UnknownCellPolicy{}, UnknownCellPolicy{UnknownCellPolicy::Kind::kLethal, 0}}) {
+    CostMap map = test::emptyMap(140, 100, 0.2);
+    for (int k = 0; k < 40; ++k) randomPatch(map, rng, false, {});
+    const Vec2 goal{22.0, 10.0};
+    const CellIndex goal_cell = map.worldToCell(goal.x(), goal.y());
+    for (int j = goal_cell.j - 8; j <= goal_cell.j + 8; ++j)
+      for (int i = goal_cell.i - 8; i <= goal_cell.i + 8; ++i) map.set(i, j, cost::kFree);
+    TimeHeuristic reused;
+    std::map<TimeHeuristic::LastReset, int> kinds;
+    std::size_t compared = 0;
+    for (int step = 0; step < 40; ++step) {
+      // Most steps patch somewhere (freeing, blocking, brush, unknown), some at the goal, some
+      // not at all.
+      if (step % 9 == 4) {
+        randomPatch(map, rng, true, goal_cell);
+      } else if (step % 7 != 3) {
+        for (int k = 0; k < 1 + static_cast<int>(rng() % 3); ++k) randomPatch(map, rng, false, {});
+      }
+      const auto shared = std::make_shared<const CostMap>(map);
+      const LatticeMapData data(shared, robot, policy);
+      reused.reset(data, goal, 1.0, 1.0);
+      if (step > 0) ++kinds[reused.lastReset()];
+      TimeHeuristic fresh;
+      fresh.setReuse(false);
+      fresh.reset(data, goal, 1.0, 1.0);
+      ASSERT_EQ(reused.hasSources(), fresh.hasSources());
+      if (!fresh.hasSources()) continue;
+      const auto same = [&](int i, int j) {
+        const double a = reused.at(i, j);
+        const double b = fresh.at(i, j);
+        if (std::isinf(b)) {
+          ASSERT_TRUE(std::isinf(a)) << "step " << step << " cell " << i << "," << j;
+        } else {
+          ASSERT_EQ(a, b) << "step " << step << " cell " << i << "," << j;  // bit for bit
+        }
+        ++compared;
+      };
+      if (step % 3 == 0) {
+        // Every cell (the reused search is then settled everywhere).
+        for (int j = 0; j < map.height(); ++j)
+          for (int i = 0; i < map.width(); ++i) same(i, j);
+      } else {
+        // A few cells, so the next step repairs a search that stopped part way.
+        const int n = step % 3 == 1 ? 5 : 300;
+        for (int k = 0; k < n; ++k) same(static_cast<int>(rng() % 140U), static_cast<int>(rng() % 100U));
+      }
+    }
+    // Every path was taken: repaired, kept (no change), new (a change at the goal).
+    EXPECT_GT(kinds[TimeHeuristic::LastReset::kRepaired], 10) << kinds[TimeHeuristic::LastReset::kNew];
+    EXPECT_GT(kinds[TimeHeuristic::LastReset::kKept], 0);
+    EXPECT_GT(kinds[TimeHeuristic::LastReset::kNew], 0);
+    EXPECT_GT(compared, 100000U);
+  }
+}
+
+TEST(TimeHeuristic, AnotherGoalOrGridStartsANewSearch) {
+  const RobotModel robot = RobotModel::warthog();
+  auto map = std::make_shared<const CostMap>(test::emptyMap(100, 100, 0.2));
+  const LatticeMapData data(map, robot, UnknownCellPolicy{});
+  TimeHeuristic h;
+  h.reset(data, {10.0, 10.0}, 1.0, 1.0);
+  EXPECT_EQ(h.lastReset(), TimeHeuristic::LastReset::kNew);
+  const double before = h.at(20, 20);
+  h.reset(data, {10.0, 10.0}, 1.0, 1.0);
+  EXPECT_EQ(h.lastReset(), TimeHeuristic::LastReset::kKept);
+  EXPECT_EQ(h.at(20, 20), before);
+  h.reset(data, {12.0, 10.0}, 1.0, 1.0);
+  EXPECT_EQ(h.lastReset(), TimeHeuristic::LastReset::kNew);
+  h.reset(data, {12.0, 10.0}, 1.5, 1.0);
+  EXPECT_EQ(h.lastReset(), TimeHeuristic::LastReset::kNew);
+  // The same cells on a grid shifted by one cell: other values, a new search.
+  auto shifted = std::make_shared<const CostMap>(test::emptyMap(100, 100, 0.2, 0.2, 0.0));
+  const LatticeMapData on_shifted(shifted, robot, UnknownCellPolicy{});
+  h.reset(on_shifted, {12.0, 10.0}, 1.5, 1.0);
+  EXPECT_EQ(h.lastReset(), TimeHeuristic::LastReset::kNew);
+  auto finer = std::make_shared<const CostMap>(test::emptyMap(100, 100, 0.1));
+  const LatticeMapData on_finer(finer, robot, UnknownCellPolicy{});
+  h.reset(on_finer, {5.0, 5.0}, 1.5, 1.0);
+  EXPECT_EQ(h.lastReset(), TimeHeuristic::LastReset::kNew);
 }
 
 TEST(LatticeSearch, AMotionsFreeCostBoundsItsCostOnAnyTerrain) {

@@ -1,6 +1,7 @@
 #include "tseasl/core/grid_dijkstra.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -38,6 +39,8 @@ void GridDijkstra::startSearch(int width, int height, bool allow_corner_cutting,
   }
   ++epoch_;
   heap_.clear();
+  order_.clear();
+  sources_.clear();
   expansions_ = 0;
 }
 
@@ -55,6 +58,7 @@ void GridDijkstra::addSource(int i, int j) {
   if (!std::isfinite(weightAt(c))) return;
   cells_[c].g = 0.0;
   cells_[c].stamp = 2 * epoch_;
+  sources_.push_back(c);
   heap_.push_back({0.0, c});
   std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
 }
@@ -80,6 +84,7 @@ void GridDijkstra::expandUntil(std::uint32_t target) {
     heap_.pop_back();
     if (settled(e.cell) || e.key > g(e.cell)) continue;
     cells_[e.cell].stamp = 2 * epoch_ + 1;
+    order_.push_back(e.cell);
     ++expansions_;
     relax(e.cell, e.key);
     if (e.cell == target) return;
@@ -120,6 +125,100 @@ void GridDijkstra::relax(std::uint32_t from, double g_from) {
   if (corner_cutting_ || (west && north)) visit(c - 1 + pw, w(c - 1 + pw), kDiag);
   if (corner_cutting_ || (east && south)) visit(c + 1 - pw, w(c + 1 - pw), kDiag);
   if (corner_cutting_ || (west && south)) visit(c - 1 - pw, w(c - 1 - pw), kDiag);
+}
+
+std::size_t GridDijkstra::updateWeights(WeightFunction weight,
+                                        const std::vector<std::uint32_t>& maybe_changed) {
+  owned_weights_.clear();
+  weight_ = std::move(weight);
+  // The least key in the queue bounds every unsettled cell's value from below.
+  double bound = std::numeric_limits<double>::infinity();
+  for (const Entry& e : heap_) {
+    if (!settled(e.cell) && e.key <= g(e.cell)) bound = std::min(bound, e.key);
+  }
+  const auto pw = static_cast<std::ptrdiff_t>(width_ + 2);
+  const std::array<std::ptrdiff_t, 8> around{1, -1, pw, -pw, 1 + pw, -1 + pw, 1 - pw, -1 - pw};
+  bool any = false;
+  for (const std::uint32_t p : maybe_changed) {
+    Cell& c = cells_[p];
+    // A weight never asked for was never part of a step: the search asks the new function later.
+    if (c.w == 0.0F) continue;
+    const float now = askWeight(p);
+    if (now == c.w) continue;
+    c.w = now;
+    any = true;
+    if (settled(p)) bound = std::min(bound, c.g);
+    for (const auto d : around) {
+      const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(p) + d);
+      if (settled(n)) bound = std::min(bound, cells_[n].g);
+    }
+  }
+  if (!any) return 0;
+  // A changed source: everything goes (the values are measured from it).
+  if (!(bound > 0.0)) {
+    const std::vector<std::uint32_t> sources = sources_;
+    const std::size_t unsettled = order_.size();
+    ++epoch_;
+    if (epoch_ >= 0x7ffffff0U) {
+      cells_.clear();
+      epoch_ = 1;
+    }
+    heap_.clear();
+    order_.clear();
+    sources_.clear();
+    const auto pwu = static_cast<std::uint32_t>(width_ + 2);
+    for (const auto p : sources) addSource(static_cast<int>(p % pwu) - 1, static_cast<int>(p / pwu) - 1);
+    return unsettled;
+  }
+  // Unsettle what lies at or beyond the bound; with the queue's cells, they are what the kept
+  // cells reach next.
+  std::vector<std::uint32_t> again;
+  while (!order_.empty() && !(cells_[order_.back()].g < bound)) {
+    again.push_back(order_.back());
+    order_.pop_back();
+  }
+  const std::size_t unsettled = again.size();
+  for (const Entry& e : heap_) {
+    if (!settled(e.cell)) again.push_back(e.cell);
+  }
+  heap_.clear();
+  for (const auto p : again) cells_[p].stamp = 0;
+  // Each one's value from its kept neighbours, as relax() would have given it.
+  constexpr double kDiag = std::numbers::sqrt2;
+  for (const auto p : again) {
+    if (cells_[p].stamp == 2 * epoch_) continue;  // listed twice
+    const float wp = weightAt(p);
+    if (!std::isfinite(wp)) continue;
+    double best = std::numeric_limits<double>::infinity();
+    const auto c = static_cast<std::ptrdiff_t>(p);
+    const auto step = [&](std::ptrdiff_t n, double length) {
+      const auto u = static_cast<std::uint32_t>(n);
+      if (!settled(u)) return;
+      best = std::min(
+          best, cells_[u].g + length * 0.5 * (static_cast<double>(cells_[u].w) + static_cast<double>(wp)));
+    };
+    const bool east = std::isfinite(weightAt(static_cast<std::uint32_t>(c + 1)));
+    const bool west = std::isfinite(weightAt(static_cast<std::uint32_t>(c - 1)));
+    const bool north = std::isfinite(weightAt(static_cast<std::uint32_t>(c + pw)));
+    const bool south = std::isfinite(weightAt(static_cast<std::uint32_t>(c - pw)));
+    step(c + 1, 1.0);
+    step(c - 1, 1.0);
+    step(c + pw, 1.0);
+    step(c - pw, 1.0);
+    // The diagonal from a neighbour n = p + d needs the cells p + d.x and p + d.y, the same two
+    // the step from n to p needs.
+    if (corner_cutting_ || (east && north)) step(c + 1 + pw, kDiag);
+    if (corner_cutting_ || (west && north)) step(c - 1 + pw, kDiag);
+    if (corner_cutting_ || (east && south)) step(c + 1 - pw, kDiag);
+    if (corner_cutting_ || (west && south)) step(c - 1 - pw, kDiag);
+    if (std::isfinite(best)) {
+      cells_[p].g = best;
+      cells_[p].stamp = 2 * epoch_;
+      heap_.push_back({best, p});
+    }
+  }
+  std::make_heap(heap_.begin(), heap_.end(), std::greater<>());
+  return unsettled;
 }
 
 }  // namespace tseasl

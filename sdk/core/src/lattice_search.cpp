@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstring>
 
 namespace tseasl {
 
@@ -97,34 +98,112 @@ bool LatticeMapData::footprintBlocked(const std::vector<CellIndex>& footprint, i
   return false;
 }
 
-void TimeHeuristic::reset(const LatticeMapData& data, const Vec2& goal, double goal_tolerance, double scale) {
+bool TimeHeuristic::Basis::sameAs(const Basis& o) const {
+  return grid.width == o.grid.width && grid.height == o.grid.height && grid.resolution == o.grid.resolution &&
+         grid.origin_x == o.grid.origin_x && grid.origin_y == o.grid.origin_y && goal == o.goal &&
+         tolerance == o.tolerance && scale == o.scale && blocked_below == o.blocked_below &&
+         inv_speed == o.inv_speed && blocking == o.blocking;
+}
+
+bool TimeHeuristic::changedCells(const CostMap& before, const CostMap& after,
+                                 std::vector<std::uint32_t>& out) const {
+  const int w = after.width();
+  const int h = after.height();
+  // A cell's weight reads the distance to blocking cells only against blocked_below.
+  const int reach = static_cast<int>(std::ceil(std::max(0.0, static_cast<double>(basis_.blocked_below)) /
+                                               after.resolution())) +
+                    1;
+  // Listed with repeats (the neighbourhoods overlap): beyond one per cell a new search is cheaper.
+  const std::size_t limit = after.cells().size();
+  const std::uint8_t* a = before.cells().data();
+  const std::uint8_t* b = after.cells().data();
+  for (int j = 0; j < h; ++j) {
+    const std::size_t row = static_cast<std::size_t>(j) * static_cast<std::size_t>(w);
+    if (std::memcmp(a + row, b + row, static_cast<std::size_t>(w)) == 0) continue;
+    for (int i = 0; i < w; ++i) {
+      const std::uint8_t x = a[row + static_cast<std::size_t>(i)];
+      const std::uint8_t y = b[row + static_cast<std::size_t>(i)];
+      if (x == y) continue;
+      if (basis_.blocking[x] == basis_.blocking[y]) {
+        out.push_back(dijkstra_.cellId(i, j));
+      } else {
+        for (int dj = std::max(0, j - reach); dj <= std::min(h - 1, j + reach); ++dj)
+          for (int di = std::max(0, i - reach); di <= std::min(w - 1, i + reach); ++di)
+            out.push_back(dijkstra_.cellId(di, dj));
+      }
+      if (out.size() > limit) return false;
+    }
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return true;
+}
+
+void TimeHeuristic::newSearch(const LatticeMapData& data, GridDijkstra::WeightFunction weight) {
   const CostMap& map = data.map();
-  const auto blocked_below = static_cast<float>(data.checker().surelyCollidingDistance());
-  const auto r = static_cast<float>(map.resolution());
-  // Weights asked for where the search goes (the distance field's tiles with them); kept from
-  // the last reset on the same map data.
-  auto weight = [&data, blocked_below, r](int i, int j) {
-    const CostMap& m = data.map();
-    return data.checker().distanceField().at(i, j) < blocked_below
-               ? std::numeric_limits<float>::infinity()
-               : r * data.invTerrainSpeed(m.cells()[m.index(i, j)]);
-  };
   // Corner cutting allowed: a continuous motion may pass diagonally between two blocked cells.
-  dijkstra_.reset(map.width(), map.height(), weight, true, weights_of_ == data.generation());
-  weights_of_ = data.generation();
-  scale_ = scale;
+  dijkstra_.reset(map.width(), map.height(), std::move(weight), true, weights_of_ == data.generation());
   sources_ = 0;
-  const int reach = static_cast<int>(std::ceil(goal_tolerance / map.resolution())) + 1;
-  const CellIndex g = map.worldToCell(goal.x(), goal.y());
+  const int reach = static_cast<int>(std::ceil(basis_.tolerance / map.resolution())) + 1;
+  const CellIndex g = map.worldToCell(basis_.goal.x(), basis_.goal.y());
   for (int j = g.j - reach; j <= g.j + reach; ++j) {
     for (int i = g.i - reach; i <= g.i + reach; ++i) {
       if (!map.inBounds(i, j) || !std::isfinite(dijkstra_.weight(i, j))) continue;
-      if ((map.cellCenter(i, j) - goal).norm() <= goal_tolerance) {
+      if ((map.cellCenter(i, j) - basis_.goal).norm() <= basis_.tolerance) {
         dijkstra_.addSource(i, j);
         ++sources_;
       }
     }
   }
+}
+
+void TimeHeuristic::reset(const LatticeMapData& data, const Vec2& goal, double goal_tolerance, double scale) {
+  const CostMap& map = data.map();
+  Basis basis;
+  basis.grid = map.info();
+  basis.goal = goal;
+  basis.tolerance = goal_tolerance;
+  basis.scale = scale;
+  basis.blocked_below = static_cast<float>(data.checker().surelyCollidingDistance());
+  for (std::size_t c = 0; c < 256; ++c) {
+    basis.inv_speed[c] = data.invTerrainSpeed(static_cast<std::uint8_t>(c));
+    basis.blocking[c] = data.checker().policy().effective(static_cast<std::uint8_t>(c)) == cost::kLethal;
+  }
+  const auto r = static_cast<float>(map.resolution());
+  // Weights asked for where the search goes (the distance field's tiles with them).
+  auto weight = [&data, blocked_below = basis.blocked_below, r](int i, int j) {
+    const CostMap& m = data.map();
+    return data.checker().distanceField().at(i, j) < blocked_below
+               ? std::numeric_limits<float>::infinity()
+               : r * data.invTerrainSpeed(m.cells()[m.index(i, j)]);
+  };
+  const bool same_basis = reuse_ && map_ != nullptr && basis.sameAs(basis_);
+  last_unsettled_ = 0;
+  scale_ = scale;
+  std::vector<std::uint32_t> changed;
+  if (same_basis && changedCells(*map_, map, changed)) {
+    // The goal region's cells are the sources: a change there means other sources.
+    const int reach = static_cast<int>(std::ceil(goal_tolerance / map.resolution())) + 2;
+    const CellIndex g = map.worldToCell(goal.x(), goal.y());
+    const bool at_goal = std::any_of(changed.begin(), changed.end(), [&](std::uint32_t p) {
+      const int pw = map.width() + 2;
+      const int i = static_cast<int>(p) % pw - 1;
+      const int j = static_cast<int>(p) / pw - 1;
+      return std::abs(i - g.i) <= reach && std::abs(j - g.j) <= reach;
+    });
+    if (!at_goal) {
+      last_unsettled_ = dijkstra_.updateWeights(weight, changed);
+      last_reset_ = changed.empty() ? LastReset::kKept : LastReset::kRepaired;
+      map_ = data.checker().mapPtr();
+      weights_of_ = data.generation();
+      return;
+    }
+  }
+  basis_ = basis;
+  newSearch(data, weight);
+  last_reset_ = LastReset::kNew;
+  map_ = data.checker().mapPtr();
+  weights_of_ = data.generation();
 }
 
 std::vector<std::size_t> motionsAlong(const LatticeFrame& frame, const MotionTable& motions,

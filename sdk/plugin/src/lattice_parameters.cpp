@@ -110,6 +110,14 @@ std::vector<ParameterDescription> latticeParameterDescriptions() {
        {},
        {},
        {}},
+      {"reuse_heuristic",
+       T::kBool,
+       true,
+       "continue the last plan's heuristic search when the goal and the grid are the same, repaired "
+       "where the map changed (the same values, hence the same plans; off: a new search every plan)",
+       {},
+       {},
+       {}},
   };
 }
 
@@ -140,6 +148,7 @@ LatticeSettings parseLatticeSettings(const ResolvedParameters& v, const RobotMod
   s.unknown.kind = *UnknownCellPolicy::parseKind(v.getString("unknown_policy"));
   s.unknown.cost = static_cast<std::uint8_t>(v.getInt("unknown_cost"));
   s.admissible_heuristic = v.getBool("admissible_heuristic");
+  s.reuse_heuristic = v.getBool("reuse_heuristic");
   s.precompute_resolution = v.getDouble("precompute_resolution");
   return s;
 }

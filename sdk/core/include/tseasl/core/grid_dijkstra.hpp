@@ -49,12 +49,25 @@ class GridDijkstra {
   /// Settles every reachable cell.
   void expandAll();
 
+  /// Continues this search on new weights: `weight` now gives the weights, and `maybe_changed`
+  /// holds every cell whose weight may differ from the last function's (more is allowed, less is
+  /// not). The search keeps each settled value no change can reach and searches again only
+  /// beyond: with K the least value a changed cell or one of its neighbours was settled at (or
+  /// the queue's least key, the lower bound of every unsettled cell), no path below K uses a
+  /// changed step, so every cell settled below K keeps its value, and the rest are unsettled and
+  /// reached again from those. The values are exactly a new search's (the same sums of the same
+  /// steps). Returns the cells unsettled (0 when the change reached nothing settled).
+  std::size_t updateWeights(WeightFunction weight, const std::vector<std::uint32_t>& maybe_changed);
+  /// The padded index updateWeights takes for cell (i, j).
+  [[nodiscard]] std::uint32_t cellId(int i, int j) const { return padded(i, j); }
+
   [[nodiscard]] std::uint64_t expansions() const { return expansions_; }
   [[nodiscard]] int width() const { return width_; }
   [[nodiscard]] int height() const { return height_; }
   /// Bytes of per-cell records and queue in memory.
   [[nodiscard]] std::size_t scratchBytes() const {
-    return cells_.residentBytes() + heap_.capacity() * sizeof(Entry);
+    return cells_.residentBytes() + heap_.capacity() * sizeof(Entry) +
+           (order_.capacity() + sources_.capacity()) * sizeof(std::uint32_t);
   }
   /// Above this many bytes of records, a reset starts from released pages (see AraStar's).
   static constexpr std::size_t kKeptRecordBytes = std::size_t{32} << 20;
@@ -97,6 +110,8 @@ class GridDijkstra {
   ZeroPagedArray<Cell> cells_;
   std::uint32_t epoch_ = 0;
   std::vector<Entry> heap_;
+  std::vector<std::uint32_t> order_;    ///< settled cells in the order settled (nondecreasing g)
+  std::vector<std::uint32_t> sources_;  ///< the cells addSource made sources
   std::uint64_t expansions_ = 0;
   bool corner_cutting_ = false;
 };

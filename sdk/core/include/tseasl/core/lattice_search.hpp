@@ -92,6 +92,12 @@ class LatticeMapData {
 /// the goal tolerance, a step costing its length over the terrain speed of the cells, cells
 /// where the robot's centre surely collides blocked. `scale` multiplies every value (use
 /// kOctileAdmissibleScale for an admissible heuristic against continuous motions).
+///
+/// Reuse across plans (on unless setReuse(false)): a reset towards the same goal on a map of the
+/// same grid continues the last search, repaired where the cells changed
+/// (GridDijkstra::updateWeights), instead of starting again; the values are a new search's, so
+/// the plans are too. A new goal, tolerance, scale, grid (size, resolution, origin), speed table or
+/// blocking rule, or a change within the goal region (its sources), starts a new search.
 class TimeHeuristic {
  public:
   void reset(const LatticeMapData& data, const Vec2& goal, double goal_tolerance, double scale);
@@ -102,10 +108,39 @@ class TimeHeuristic {
   void expandAll() { dijkstra_.expandAll(); }
   /// Bytes of the grid search's records in memory.
   [[nodiscard]] std::size_t scratchBytes() const { return dijkstra_.scratchBytes(); }
+  void setReuse(bool reuse) { reuse_ = reuse; }
+  /// How the last reset went: a new search, the last one kept as it was (same map), or repaired.
+  enum class LastReset { kNew, kKept, kRepaired };
+  [[nodiscard]] LastReset lastReset() const { return last_reset_; }
+  /// Cells the last repair unsettled (0 after a new search or a kept one).
+  [[nodiscard]] std::size_t lastUnsettled() const { return last_unsettled_; }
 
  private:
+  /// What the last search's values depend on besides the cells.
+  struct Basis {
+    GridInfo grid;
+    Vec2 goal = Vec2::Zero();
+    double tolerance = 0.0;
+    double scale = 0.0;
+    float blocked_below = 0.0F;
+    std::array<float, 256> inv_speed{};
+    std::array<bool, 256> blocking{};
+    [[nodiscard]] bool sameAs(const Basis& o) const;
+  };
+  /// The cells whose weight may differ between `before` and `after` (same grid): those whose value
+  /// changed, and those near enough to a cell whose blocking changed to see it in their distance;
+  /// false when there are too many for a repair to pay.
+  [[nodiscard]] bool changedCells(const CostMap& before, const CostMap& after,
+                                  std::vector<std::uint32_t>& out) const;
+  void newSearch(const LatticeMapData& data, GridDijkstra::WeightFunction weight);
+
   GridDijkstra dijkstra_;
-  std::uint64_t weights_of_ = 0;  ///< the LatticeMapData generation the grid's weights come from
+  std::uint64_t weights_of_ = 0;        ///< the LatticeMapData generation the grid's weights come from
+  std::shared_ptr<const CostMap> map_;  ///< the map of the last reset (for the next one's changes)
+  Basis basis_;
+  bool reuse_ = true;
+  LastReset last_reset_ = LastReset::kNew;
+  std::size_t last_unsettled_ = 0;
   double scale_ = 1.0;
   int sources_ = 0;
 };

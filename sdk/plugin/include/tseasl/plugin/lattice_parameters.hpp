@@ -24,6 +24,7 @@ struct LatticeSettings {
   double goal_heading_tolerance = 3.1416;
   UnknownCellPolicy unknown;
   bool admissible_heuristic = true;
+  bool reuse_heuristic = true;         ///< TimeHeuristic::setReuse
   double precompute_resolution = 0.2;  ///< 0: none
 
   /// The caller's stop condition tightened by the time budget and the expansion cap.

@@ -218,6 +218,7 @@ class LatticeContextBase : public SearchContext {
   /// INVALID_ARGUMENT when the goal region has no free cell.
   Status resetHeuristic(const PlanRequest& request, PlanResult& result) {
     const auto t0 = SteadyClock::now();
+    heuristic_.setReuse(settings_.reuse_heuristic);
     heuristic_.reset(*data_, request.goal.position(), settings_.goal_tolerance,
                      settings_.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
     result.heuristic_ms = msSince(t0);

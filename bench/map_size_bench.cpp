@@ -1,0 +1,185 @@
+// How a plan's cost grows with the map. Seeded forests of 100, 200 and 400 m (500 to 2000 cells a
+// side at 0.2 m, 2000 being the server's default max_map_cells), on each a short query (25 m)
+// and a long one (across the map, 80 to 380 m):
+//  - offline: the plugins loaded from their .so files, each plan on a new copy of the map (as a
+//    server cycle gets one), the median of three: time to the first solution, the whole plan, the
+//    heuristic's expansions;
+//  - closed loop: tseasl-server (default config) and one tseasl-sim robot driving across a world
+//    of that size, the median server cycle over the first cycles.
+// With --baseline_bin=DIR the closed loop also runs another build's tseasl-server and tseasl-sim
+// (e.g. the commit before a change) in the same run, interleaved, for a ratio on this noisy
+// machine.
+//
+//   tseasl_map_size_bench --benchmark_out=map_size.json --benchmark_out_format=json
+//   tseasl_map_size_bench --benchmark_filter=ClosedLoop --baseline_bin=../base/build/bin
+
+#include "bench_scenarios.hpp"
+#include "child_process.hpp"
+#include "server_load.hpp"
+#include "server_process.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace tseasl::bench {
+namespace {
+
+std::string g_baseline_bin;  // empty: no baseline
+int g_closed_loop_cycles = 12;
+
+constexpr double kShortQuery = 25.0;
+
+/// A forest of `size` metres a side with both queries' ends clear: they run west to east along
+/// the middle, from x = 10.
+std::shared_ptr<const CostMap> forestOf(double size) {
+  ForestOptions o;
+  o.width_m = size;
+  o.height_m = size;
+  o.tree_cover = 0.06;
+  o.seed = 7;
+  o.keep_clear = {{10.0, size / 2, 3.0}, {10.0 + kShortQuery, size / 2, 3.0}, {size - 10.0, size / 2, 3.0}};
+  return std::make_shared<const CostMap>(generateForest(o));
+}
+
+Query queryOf(double size, bool long_query) {
+  const double y = size / 2;
+  return {{10.0, y, 0.0}, {long_query ? size - 10.0 : 10.0 + kShortQuery, y, 0.0}};
+}
+
+Planner& planner(const std::string& type) {
+  static std::map<std::string, Planner> planners;
+  auto it = planners.find(type);
+  if (it == planners.end()) it = planners.emplace(type, loadPlanner(type)).first;
+  return it->second;
+}
+
+/// args: map side (m), long query (0/1), 0 state_lattice / 1 keasl.
+void BM_Offline(benchmark::State& state) {
+  const double size = static_cast<double>(state.range(0));
+  const bool long_query = state.range(1) != 0;
+  const std::string type = state.range(2) == 0 ? "state_lattice" : "keasl";
+  const auto map = forestOf(size);
+  const Query q = queryOf(size, long_query);
+  Planner& p = planner(type);
+  std::vector<double> first, whole;
+  plugin::PlanResult r;
+  for (auto _ : state) {
+    for (int k = 0; k < 3; ++k) {
+      r = planOnce(p, map, q);
+      first.push_back(r.first_solution_ms);
+      whole.push_back(r.planning_ms);
+    }
+  }
+  state.SetLabel(type + (long_query ? " long " : " short ") + std::to_string(static_cast<int>(size)) + " m");
+  state.counters["found"] = r.found ? 1.0 : 0.0;
+  state.counters["query_m"] = (q.goal.position() - q.start.position()).norm();
+  state.counters["first_solution_ms"] = median(first);
+  state.counters["planning_ms"] = median(whole);
+  state.counters["final_eps"] = r.final_eps;
+  state.counters["expansions"] = static_cast<double>(r.expansions);
+}
+
+/// The median server cycle (ms) and the cycles run of one tseasl-sim robot on a `size` m world,
+/// server and sim from `bin`.
+struct LoopFigures {
+  double median_cycle_ms = 0.0;
+  double median_plan_ms = 0.0;
+  int cycles = 0;
+};
+LoopFigures closedLoop(const std::filesystem::path& bin, double size, const std::string& profile) {
+  test::ServerProcess server(defaultConfig(), {"--log-level", "warn"}, std::chrono::seconds(60),
+                             bin / "tseasl-server");
+  if (!server.running()) throw std::runtime_error(server.startError());
+  const auto dir = test::scratchDir("map-size-bench");
+  const auto csv = dir / "cycles.csv";
+  test::ChildProcess sim({(bin / "tseasl-sim").string(), "--server", server.address(), "--profile", profile,
+                          "--size", std::to_string(size), "--seed", "3", "--max-cycles",
+                          std::to_string(g_closed_loop_cycles), "--csv", csv.string(), "--quiet"},
+                         {}, dir / "sim.log");
+  if (!sim.wait(std::chrono::minutes(10))) throw std::runtime_error("tseasl-sim did not finish");
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::stringstream h(line); std::getline(h, line, ',');) header.push_back(line);
+  const auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw std::runtime_error("cycles.csv has no column " + name);
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t cycle_col = column("cycle_ms");
+  const std::size_t plan_col = column("plan_ms");
+  std::vector<double> cycle_ms, plan_ms;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    for (std::stringstream row(line); std::getline(row, line, ',');) cells.push_back(line);
+    if (cells.size() <= std::max(cycle_col, plan_col)) continue;
+    cycle_ms.push_back(std::stod(cells[cycle_col]));
+    plan_ms.push_back(std::stod(cells[plan_col]));
+  }
+  std::filesystem::remove_all(dir);
+  return {median(cycle_ms), median(plan_ms), static_cast<int>(cycle_ms.size())};
+}
+
+/// args: world side (m); 0 the default profile (TSEASL over KEASL), 1 keasl_baseline (KEASL alone).
+void BM_ClosedLoop(benchmark::State& state) {
+  const double size = static_cast<double>(state.range(0));
+  const std::string profile = state.range(1) == 0 ? "default" : "keasl_baseline";
+  LoopFigures now, base;
+  try {
+    for (auto _ : state) {
+      if (!g_baseline_bin.empty()) base = closedLoop(g_baseline_bin, size, profile);
+      now = closedLoop(TSEASL_BIN_DIR, size, profile);
+    }
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  state.SetLabel(profile + " " + std::to_string(static_cast<int>(size)) + " m world");
+  state.counters["cycles"] = now.cycles;
+  state.counters["median_cycle_ms"] = now.median_cycle_ms;
+  state.counters["median_plan_ms"] = now.median_plan_ms;
+  if (!g_baseline_bin.empty()) {
+    state.counters["baseline_median_cycle_ms"] = base.median_cycle_ms;
+    state.counters["cycle_ratio_to_baseline"] = now.median_cycle_ms / std::max(1e-9, base.median_cycle_ms);
+  }
+}
+
+void offlineArgs(benchmark::internal::Benchmark* b) {
+  for (const int size : {100, 200, 400})
+    for (const int long_query : {0, 1})
+      for (const int type : {0, 1}) b->Args({size, long_query, type});
+}
+BENCHMARK(BM_Offline)->Apply(offlineArgs)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoop)
+    ->Args({100, 0})
+    ->Args({200, 0})
+    ->Args({400, 0})
+    ->Args({400, 1})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace tseasl::bench
+
+int main(int argc, char** argv) {
+  std::vector<char*> rest;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--baseline_bin=", 0) == 0) {
+      tseasl::bench::g_baseline_bin = a.substr(15);
+    } else if (a.rfind("--closed_loop_cycles=", 0) == 0) {
+      tseasl::bench::g_closed_loop_cycles = std::stoi(a.substr(21));
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  int n = static_cast<int>(rest.size());
+  benchmark::Initialize(&n, rest.data());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
