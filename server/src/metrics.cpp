@@ -8,6 +8,19 @@ Metrics::Metrics(const std::string& listen) : registry_(std::make_shared<prometh
                    .Help("Open Navigate sessions")
                    .Register(*registry_)
                    .Add({});
+  session_bytes_ = &prometheus::BuildGauge()
+                        .Name("tseasl_session_bytes")
+                        .Help(
+                            "Bytes the open sessions' planners keep between cycles (search records, "
+                            "distance fields, heuristics), as their last cycles reported")
+                        .Register(*registry_)
+                        .Add({});
+  heuristic_searches_ = &prometheus::BuildCounter()
+                             .Name("tseasl_heuristic_searches_total")
+                             .Help(
+                                 "Cycles by how their heuristic search began: new, kept (same map) or "
+                                 "repaired (the last one, where the map changed)")
+                             .Register(*registry_);
   cycles_ = &prometheus::BuildCounter()
                  .Name("tseasl_cycles_total")
                  .Help("Planning cycles answered")
@@ -53,6 +66,11 @@ Metrics::Metrics(const std::string& listen) : registry_(std::make_shared<prometh
     exposer_ = std::make_unique<prometheus::Exposer>(listen);
     exposer_->RegisterCollectable(registry_);
   }
+}
+
+void Metrics::heuristicSearch(const std::string& kind) {
+  if (kind != "new" && kind != "kept" && kind != "repaired") return;
+  incrementLabelled(*heuristic_searches_, {{"kind", kind}});
 }
 
 void Metrics::cycleDone(double latency_ms, const std::string& route) {

@@ -1,6 +1,7 @@
 #pragma once
-// The server's Prometheus metrics (prometheus-cpp): sessions, cycles, cycle latency, decisions by
-// route, errors by code, failed tasks. Served on `server.metrics_listen` when set.
+// The server's Prometheus metrics (prometheus-cpp): sessions and the memory their planners keep,
+// cycles, cycle latency, decisions by route, heuristic searches by kind, errors by code, failed
+// tasks. Served on `server.metrics_listen` when set.
 
 #include <prometheus/counter.h>
 #include <prometheus/exposer.h>
@@ -31,6 +32,10 @@ class Metrics {
   void limitRefused(const std::string& limit);
   /// A repair failed with an error (its status code's name), not for want of a way round.
   void repairFailed(const std::string& code);
+  /// How a cycle's heuristic search began ("new", "kept", "repaired"; others are not counted).
+  void heuristicSearch(const std::string& kind);
+  /// A session's planner now keeps `delta` bytes more (negative: fewer) between cycles.
+  void sessionBytes(double delta) { session_bytes_->Increment(delta); }
   /// An exception escaped a task on the worker pool (caught there).
   void taskFailed() { task_failures_->Increment(); }
   /// The address actually bound ("" when not served).
@@ -40,6 +45,8 @@ class Metrics {
   std::shared_ptr<prometheus::Registry> registry_;
   std::unique_ptr<prometheus::Exposer> exposer_;
   prometheus::Gauge* sessions_ = nullptr;
+  prometheus::Gauge* session_bytes_ = nullptr;
+  prometheus::Family<prometheus::Counter>* heuristic_searches_ = nullptr;
   prometheus::Counter* cycles_ = nullptr;
   prometheus::Counter* task_failures_ = nullptr;
   prometheus::Histogram* latency_ = nullptr;

@@ -245,6 +245,10 @@ void NavigateStream::runCycle(const CycleJob& job, std::uint32_t coalesced) {
                   route, c.decision().cost_now(), c.decision().cost_prev_updated(), c.decision().mhd(),
                   c.decision().plan_ms());
     service_.metrics().cycleDone(latency_ms, route);
+    service_.metrics().heuristicSearch(c.search().heuristic_search());
+    const auto bytes = static_cast<double>(c.search().context_bytes());
+    service_.metrics().sessionBytes(bytes - context_bytes_);
+    context_bytes_ = bytes;
     if (const auto& code = c.decision().repair_error_code(); !code.empty()) {
       service_.metrics().repairFailed(code);
       // A search space without a repair says so every cycle: worth a count, not a warning each time.
@@ -345,6 +349,8 @@ void NavigateStream::OnDone() {
     robot = robot_id_;
     had_session = session_ != nullptr;
     if (session_) cycles = session_->inputs.cycles();
+    service_.metrics().sessionBytes(-context_bytes_);
+    context_bytes_ = 0;
   }
   cancel_ = true;
   service_.streamDone(this, robot);

@@ -70,6 +70,7 @@ class NavigateStream final : public grpc::ServerBidiReactor<v1::ClientMessage, v
   std::uint64_t hello_sequence_ = 0;  ///< errors about the hello (its resume record) carry it
   std::unique_ptr<Session> session_;
   bool cycle_running_ = false;
+  double context_bytes_ = 0.0;  ///< what its planner reported keeping after the last cycle
   struct Pending {
     v1::CycleRequest request;
     std::uint64_t sequence = 0;

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 namespace tseasl::test {
@@ -263,6 +264,62 @@ TEST(SimClosedLoop, ARobotReachesItsGoalThroughTheServerAndRendersItsCycles) {
   for (const auto& e : std::filesystem::directory_iterator(dir / "png"))
     pngs += e.path().extension() == ".png";
   EXPECT_EQ(pngs, rows) << "one picture per cycle";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SimClosedLoop, ReusingTheHeuristicChangesNothingButTheTimings) {
+  // The stability experiment's configuration (searches cut by expansions, never by time, so a run
+  // is the same run anywhere), and the same with reuse_heuristic off in every search space.
+  const auto dir = scratchDir("sim-reuse");
+  const auto reuse_off = dir / "no-reuse.yaml";
+  {
+    std::ifstream in(sourceDir() / "bench/stability/experiment.yaml");
+    std::ofstream out(reuse_off);
+    int edited = 0;
+    for (std::string line; std::getline(in, line);) {
+      out << line << "\n";
+      if (line == "    plugin: keasl" || line == "    plugin: state_lattice") {
+        out << "    reuse_heuristic: false\n";
+        ++edited;
+      }
+    }
+    ASSERT_GT(edited, 0);
+  }
+  ServerProcess with_reuse(sourceDir() / "bench/stability/experiment.yaml");
+  ServerProcess without(reuse_off);
+  ASSERT_TRUE(with_reuse.running()) << with_reuse.startError();
+  ASSERT_TRUE(without.running()) << without.startError();
+  const auto drive = [&](const ServerProcess& server, const std::string& name, const std::string& profile,
+                         int seed) {
+    const auto csv = dir / (name + ".csv");
+    const auto out = run(binary("tseasl-sim").string() + " --server " + server.address() + " --profile " +
+                         profile + " --seed " + std::to_string(seed) +
+                         " --size 60 --max-cycles 45 --max-expansions 30000 --quiet --csv " + csv.string());
+    EXPECT_EQ(out.exit_code, 0) << out.output;
+    return readCsv(csv);
+  };
+  // The timings, the replica's id (another server), and how the heuristic began and what the
+  // planner keeps (which the reuse changes) are all that may differ.
+  const std::set<std::string> timings{"plan_ms",   "cycle_ms",     "round_trip_ms",
+                                      "server",    "heuristic",    "context_bytes"};
+  int cycles = 0;
+  int repaired_or_kept = 0;
+  for (const auto& [profile, seed] : std::vector<std::pair<std::string, int>>{{"tseasl_0.95", 4}, {"keasl_baseline", 8}}) {
+    const auto a = drive(with_reuse, "reuse-" + profile, profile, seed);
+    const auto b = drive(without, "fresh-" + profile, profile, seed);
+    ASSERT_EQ(a.size(), b.size()) << profile;
+    ASSERT_GT(a.size(), 10U) << profile;
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      for (const auto& [column, value] : a[k]) {
+        if (timings.count(column) != 0) continue;
+        ASSERT_EQ(value, b[k].at(column)) << profile << " cycle " << k + 1 << " column " << column;
+      }
+      ++cycles;
+      EXPECT_EQ(b[k].at("heuristic"), "new");
+      repaired_or_kept += a[k].at("heuristic") == "repaired" || a[k].at("heuristic") == "kept";
+    }
+  }
+  EXPECT_GT(repaired_or_kept, 20);
   std::filesystem::remove_all(dir);
 }
 

@@ -25,6 +25,8 @@ void toMessage(const plugin::PlanResult& plan, v1::SearchStats& out) {
   out.set_first_solution_ms(plan.first_solution_ms);
   out.set_planning_ms(plan.planning_ms);
   out.set_heuristic_ms(plan.heuristic_ms);
+  out.set_heuristic_search(plan.heuristic_search);
+  out.set_context_bytes(plan.context_bytes);
   for (const auto& s : plan.solutions) {
     auto* m = out.add_solutions();
     m->set_eps(epsToWire(s.eps));
@@ -77,6 +79,8 @@ plugin::PlanResult planResultFromMessage(const v1::PlanResponse& r) {
   out.first_solution_ms = s.first_solution_ms();
   out.planning_ms = s.planning_ms();
   out.heuristic_ms = s.heuristic_ms();
+  out.heuristic_search = s.heuristic_search();
+  out.context_bytes = s.context_bytes();
   for (const auto& sol : s.solutions()) {
     out.solutions.push_back({epsFromWire(sol.eps()), sol.cost(), sol.expansions(), sol.time_ms()});
   }

@@ -181,6 +181,8 @@ Runner addPlanCommand(CLI::App& app) {
       j["first_solution_ms"] = res.found ? nlohmann::json(res.first_solution_ms) : nlohmann::json(nullptr);
       j["planning_ms"] = res.planning_ms;
       j["heuristic_ms"] = res.heuristic_ms;
+      j["heuristic_search"] = res.heuristic_search;
+      j["context_bytes"] = res.context_bytes;
       j["expansions"] = res.expansions;
       j["collision_free"] = collision_free;
       const auto ifGround = [&](auto value) {

@@ -15,7 +15,7 @@ void writeCsvHeader(std::ostream& out) {
          "distance_to_prev,prev_collided,mhd,mhd_defined,plan_ms,cycle_ms,round_trip_ms,expansions,patch_"
          "cells,"
          "interventions,near_misses,recovery,recoveries,error,prev_blocked,side_change,planned_reverse_m,"
-         "planned_turns,server,resumed,lost\n";
+         "planned_turns,server,resumed,lost,heuristic,context_bytes\n";
 }
 
 void writeCsvRow(std::ostream& out, const CycleRecord& r) {
@@ -27,7 +27,7 @@ void writeCsvRow(std::ostream& out, const CycleRecord& r) {
       << r.patch_cells << ',' << r.interventions << ',' << r.near_misses << ',' << r.recovery << ','
       << r.recoveries << ',' << '"' << r.error << '"' << ',' << r.prev_blocked << ',' << r.side_change << ','
       << r.planned_reverse_m << ',' << r.planned_turns << ',' << r.server << ',' << (r.resumed ? 1 : 0) << ','
-      << (r.lost ? 1 : 0) << '\n';
+      << (r.lost ? 1 : 0) << ',' << r.heuristic << ',' << r.context_bytes << '\n';
 }
 
 void levelAround(CostMap& map, const Vec2& at, double flat_m, double blend_m) {

@@ -223,6 +223,8 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
       rec.plan_ms = d.plan_ms();
       rec.cycle_ms = r.cycle_ms();
       rec.expansions = r.search().expansions();
+      rec.heuristic = r.search().heuristic_search();
+      rec.context_bytes = r.search().context_bytes();
       // No path: it stops, steering along the trajectory it had, as its local planner would.
       published = api::fromMessage(r.selected());
       rec.planned_reverse_m = published.reverseLength();

@@ -953,6 +953,10 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     return traj;
   }
 
+  [[nodiscard]] std::size_t extraContextBytes() const override {
+    return nodes_.bytes() + (terrain_ ? terrain_->bytes() : 0);
+  }
+
   std::shared_ptr<const SharedKeasl> shared_;
   /// The ground's view for this map, built once per map object (its tiles are a pass over the
   /// map); holding the map keeps its address from being reused by the next one.

@@ -18,8 +18,9 @@ namespace tseasl::plugin {
 
 /// Bumped whenever an interface, a struct crossing the boundary, or the export scheme changes.
 inline constexpr std::uint32_t kAbiVersion =
-    5;  // 2: SearchContext::repair; 3: its detour; 4: skid-steer motions (TrajectoryPoint direction and
-        // omega, MotionFilter, cost, cannot); 5: ArbiterContext::resume
+    6;  // 2: SearchContext::repair; 3: its detour; 4: skid-steer motions (TrajectoryPoint direction and
+        // omega, MotionFilter, cost, cannot); 5: ArbiterContext::resume; 6: PlanResult's
+        // heuristic_search and context_bytes
 
 enum class PluginKind : std::uint32_t { kSearchSpace = 1, kArbiter = 2 };
 

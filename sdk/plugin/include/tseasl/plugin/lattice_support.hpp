@@ -222,6 +222,11 @@ class LatticeContextBase : public SearchContext {
     heuristic_.reset(*data_, request.goal.position(), settings_.goal_tolerance,
                      settings_.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
     result.heuristic_ms = msSince(t0);
+    switch (heuristic_.lastReset()) {
+      case TimeHeuristic::LastReset::kNew: result.heuristic_search = "new"; break;
+      case TimeHeuristic::LastReset::kKept: result.heuristic_search = "kept"; break;
+      case TimeHeuristic::LastReset::kRepaired: result.heuristic_search = "repaired"; break;
+    }
     return checkGoalRegion(heuristic_.hasSources(), request.goal, "plan");
   }
   /// ARA* over `graph` from `start` under the caller's stop condition (tightened by the
@@ -251,8 +256,12 @@ class LatticeContextBase : public SearchContext {
       collect(ara_.openStates(), result.open_nodes);
     }
     result.planning_ms = msSince(started_);
+    result.context_bytes = heuristic_.scratchBytes() + ara_.scratchBytes() +
+                           data_->checker().distanceField().residentBytes() + extraContextBytes();
     return Status::success();
   }
+  /// What a plugin's own per-context data holds in memory (added to PlanResult::context_bytes).
+  [[nodiscard]] virtual std::size_t extraContextBytes() const { return 0; }
   [[nodiscard]] static double msSince(SteadyClock::time_point t) {
     return std::chrono::duration<double, std::milli>(SteadyClock::now() - t).count();
   }

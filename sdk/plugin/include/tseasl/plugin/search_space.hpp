@@ -52,6 +52,12 @@ struct PlanResult {
   /// window that holds a cusp or a turn in place); empty otherwise.
   std::string cannot;
   double heuristic_ms = 0.0;       ///< heuristic work done during the plan
+  /// How the plan's heuristic search began: "new", "kept" (the last one, on the same map) or
+  /// "repaired" (the last one, where the map changed); empty for a search space without one.
+  std::string heuristic_search;
+  /// Bytes the context keeps in memory between plans after this one (its search records, distance
+  /// field, heuristic), for the server's per-session accounting.
+  std::uint64_t context_bytes = 0;
   double first_solution_ms = 0.0;  ///< from the start of plan() to the first solution
   double planning_ms = 0.0;        ///< the whole plan() call
   std::vector<Vec2> open_nodes;    ///< world positions, when requested
