@@ -123,6 +123,72 @@ TEST(GridDijkstra, WeightsAskedForLazilyGiveTheSameValuesAndOnlyWhereTheSearchWe
   EXPECT_DOUBLE_EQ(lazy.value(5, 5), 2.0 * full.value(5, 5));
 }
 
+TEST(GridDijkstra, UpdatedWeightsGiveANewSearchsValuesWithAndWithoutCornerCutting) {
+  std::mt19937 rng(17);
+  const int w = 90;
+  const int h = 70;
+  for (const bool corners : {false, true}) {
+    std::vector<float> weights(static_cast<std::size_t>(w * h));
+    for (auto& x : weights)
+      x = rng() % 8 == 0 ? GridDijkstra::kInfinity : 0.5F + static_cast<float>(rng() % 100) / 50.0F;
+    weights[static_cast<std::size_t>(10 * w + 10)] = 1.0F;
+    weights[static_cast<std::size_t>(60 * w + 80)] = 1.0F;
+    GridDijkstra updated;
+    const auto from = [&](const std::vector<float>& v) {
+      return [&v](int i, int j) { return v[static_cast<std::size_t>(j * w + i)]; };
+    };
+    std::vector<float> current = weights;
+    updated.reset(w, h, from(current), corners, false);
+    updated.addSource(10, 10);
+    updated.addSource(80, 60);  // two sources
+    std::size_t touched = 0;
+    for (int step = 0; step < 60; ++step) {
+      // Blocks of cells raised, lowered, blocked or opened, sometimes over a source.
+      std::vector<float> next = current;
+      std::vector<std::uint32_t> changed;
+      const int size = 1 + static_cast<int>(rng() % 8);
+      const int i0 = step % 10 == 7 ? 8 : static_cast<int>(rng() % static_cast<unsigned>(w - size));
+      const int j0 = step % 10 == 7 ? 8 : static_cast<int>(rng() % static_cast<unsigned>(h - size));
+      const unsigned kind = rng() % 4;
+      for (int j = j0; j < j0 + size; ++j) {
+        for (int i = i0; i < i0 + size; ++i) {
+          float& x = next[static_cast<std::size_t>(j * w + i)];
+          if ((i == 10 && j == 10) || (i == 80 && j == 60)) continue;  // the sources stay open
+          x = kind == 0   ? GridDijkstra::kInfinity
+              : kind == 1 ? 0.3F + static_cast<float>(rng() % 10) / 20.0F
+              : kind == 2 ? 2.0F + static_cast<float>(rng() % 10)
+                          : (std::isfinite(x) ? x * 0.5F : 1.0F);
+          changed.push_back(updated.cellId(i, j));
+        }
+      }
+      current = next;
+      touched += updated.updateWeights(from(current), changed);
+      GridDijkstra fresh;
+      fresh.reset(w, h, current, corners);
+      fresh.addSource(10, 10);
+      fresh.addSource(80, 60);
+      const auto same = [&](int i, int j) {
+        const double a = updated.value(i, j);
+        const double b = fresh.value(i, j);
+        if (std::isinf(b)) {
+          ASSERT_TRUE(std::isinf(a)) << "step " << step << " cell " << i << "," << j;
+        } else {
+          ASSERT_EQ(a, b) << "step " << step << " cell " << i << "," << j << " corners " << corners;
+        }
+      };
+      if (step % 4 == 0) {
+        for (int j = 0; j < h; ++j)
+          for (int i = 0; i < w; ++i) same(i, j);
+      } else {
+        for (int k = 0; k < (step % 4 == 1 ? 3 : 200); ++k)
+          same(static_cast<int>(rng() % static_cast<unsigned>(w)),
+               static_cast<int>(rng() % static_cast<unsigned>(h)));
+      }
+    }
+    EXPECT_GT(touched, 100U);  // the repairs had work to do
+  }
+}
+
 TEST(GridDijkstra, ASearchNearItsSourceOnAHugeGridKeepsLittleMemory) {
   // 4000 x 4000 cells: the records would take 256 MB written out; a query 20 cells away touches
   // a few pages of them.

@@ -39,8 +39,6 @@ void GridDijkstra::startSearch(int width, int height, bool allow_corner_cutting,
   }
   ++epoch_;
   heap_.clear();
-  order_.clear();
-  sources_.clear();
   expansions_ = 0;
 }
 
@@ -58,7 +56,6 @@ void GridDijkstra::addSource(int i, int j) {
   if (!std::isfinite(weightAt(c))) return;
   cells_[c].g = 0.0;
   cells_[c].stamp = 2 * epoch_;
-  sources_.push_back(c);
   heap_.push_back({0.0, c});
   std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
 }
@@ -69,8 +66,31 @@ double GridDijkstra::value(int i, int j) {
   const std::uint32_t c = padded(i, j);
   // A blocked cell is never settled: asking for it must not expand the whole grid.
   if (!std::isfinite(weightAt(c))) return kInf;
-  if (!settled(c)) expandUntil(c);
-  return settled(c) ? cells_[c].g : kInf;
+  // A value is final once it is settled and no queued key is below it (after a repair a settled
+  // cell may still be improved from a cell whose weight fell; without one the queue never holds a
+  // lower key).
+  while (true) {
+    dropStale();
+    if (settled(c) && (heap_.empty() || !(heap_.front().key < cells_[c].g))) return cells_[c].g;
+    if (heap_.empty()) return kInf;
+    expandFront();
+  }
+}
+
+void GridDijkstra::expandFront() {
+  std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+  const Entry e = heap_.back();
+  heap_.pop_back();
+  cells_[e.cell].stamp = 2 * epoch_ + 1;
+  ++expansions_;
+  relax(e.cell, e.key);
+}
+
+void GridDijkstra::dropStale() {
+  while (!heap_.empty() && (settled(heap_.front().cell) || heap_.front().key > g(heap_.front().cell))) {
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    heap_.pop_back();
+  }
 }
 
 void GridDijkstra::expandAll() {
@@ -84,7 +104,6 @@ void GridDijkstra::expandUntil(std::uint32_t target) {
     heap_.pop_back();
     if (settled(e.cell) || e.key > g(e.cell)) continue;
     cells_[e.cell].stamp = 2 * epoch_ + 1;
-    order_.push_back(e.cell);
     ++expansions_;
     relax(e.cell, e.key);
     if (e.cell == target) return;
@@ -99,8 +118,9 @@ void GridDijkstra::relax(std::uint32_t from, double g_from) {
   const auto w = [this](std::ptrdiff_t n) { return weightAt(static_cast<std::uint32_t>(n)); };
   auto visit = [&](std::ptrdiff_t n, float wn, double length) {
     const auto u = static_cast<std::uint32_t>(n);
-    if (settled(u) || !std::isfinite(wn)) return;
+    if (!std::isfinite(wn)) return;
     const double ng = g_from + length * 0.5 * (wf + static_cast<double>(wn));
+    // A settled cell is improved only after a repair (a weight fell); it is then searched again.
     if (ng < g(u)) {
       cells_[u].g = ng;
       cells_[u].stamp = 2 * epoch_;
@@ -127,18 +147,52 @@ void GridDijkstra::relax(std::uint32_t from, double g_from) {
   if (corner_cutting_ || (west && south)) visit(c - 1 - pw, w(c - 1 - pw), kDiag);
 }
 
+double GridDijkstra::support(std::uint32_t p) {
+  const float wp = weightAt(p);
+  if (!std::isfinite(wp)) return std::numeric_limits<double>::infinity();
+  const auto pw = static_cast<std::ptrdiff_t>(width_ + 2);
+  const auto c = static_cast<std::ptrdiff_t>(p);
+  double best = std::numeric_limits<double>::infinity();
+  const auto step = [&](std::ptrdiff_t n, double length) {
+    const auto u = static_cast<std::uint32_t>(n);
+    if (!settled(u)) return;
+    // As relax() sums it: the step from u to p.
+    best = std::min(
+        best, cells_[u].g + length * 0.5 * (static_cast<double>(cells_[u].w) + static_cast<double>(wp)));
+  };
+  const bool east = std::isfinite(weightAt(static_cast<std::uint32_t>(c + 1)));
+  const bool west = std::isfinite(weightAt(static_cast<std::uint32_t>(c - 1)));
+  const bool north = std::isfinite(weightAt(static_cast<std::uint32_t>(c + pw)));
+  const bool south = std::isfinite(weightAt(static_cast<std::uint32_t>(c - pw)));
+  constexpr double kDiag = std::numbers::sqrt2;
+  step(c + 1, 1.0);
+  step(c - 1, 1.0);
+  step(c + pw, 1.0);
+  step(c - pw, 1.0);
+  // The diagonal from a neighbour n = p + d needs the cells p + d.x and p + d.y, the same two the
+  // step from n to p needs.
+  if (corner_cutting_ || (east && north)) step(c + 1 + pw, kDiag);
+  if (corner_cutting_ || (west && north)) step(c - 1 + pw, kDiag);
+  if (corner_cutting_ || (east && south)) step(c + 1 - pw, kDiag);
+  if (corner_cutting_ || (west && south)) step(c - 1 - pw, kDiag);
+  return best;
+}
+
 std::size_t GridDijkstra::updateWeights(WeightFunction weight,
                                         const std::vector<std::uint32_t>& maybe_changed) {
   owned_weights_.clear();
   weight_ = std::move(weight);
-  // The least key in the queue bounds every unsettled cell's value from below.
-  double bound = std::numeric_limits<double>::infinity();
-  for (const Entry& e : heap_) {
-    if (!settled(e.cell) && e.key <= g(e.cell)) bound = std::min(bound, e.key);
-  }
   const auto pw = static_cast<std::ptrdiff_t>(width_ + 2);
   const std::array<std::ptrdiff_t, 8> around{1, -1, pw, -pw, 1 + pw, -1 + pw, 1 - pw, -1 - pw};
-  bool any = false;
+  const auto neighbour = [](std::uint32_t p, std::ptrdiff_t d) {
+    return static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(p) + d);
+  };
+  // The settled cells a changed weight may have reached: the changed cells and their neighbours
+  // (every step into them, and the diagonals their blocking allows or forbids), in order of value.
+  // Those not settled get their values again below (a cell opened next to settled ones is
+  // reached from them, as a new search would).
+  std::vector<Entry> candidates;
+  std::vector<std::uint32_t> again;
   for (const std::uint32_t p : maybe_changed) {
     Cell& c = cells_[p];
     // A weight never asked for was never part of a step: the search asks the new function later.
@@ -146,71 +200,66 @@ std::size_t GridDijkstra::updateWeights(WeightFunction weight,
     const float now = askWeight(p);
     if (now == c.w) continue;
     c.w = now;
-    any = true;
-    if (settled(p)) bound = std::min(bound, c.g);
+    (settled(p) ? candidates.push_back({c.g, p}) : again.push_back(p));
     for (const auto d : around) {
-      const auto n = static_cast<std::uint32_t>(static_cast<std::ptrdiff_t>(p) + d);
-      if (settled(n)) bound = std::min(bound, cells_[n].g);
+      const std::uint32_t n = neighbour(p, d);
+      (settled(n) ? candidates.push_back({cells_[n].g, n}) : again.push_back(n));
     }
   }
-  if (!any) return 0;
-  // A changed source: everything goes (the values are measured from it).
-  if (!(bound > 0.0)) {
-    const std::vector<std::uint32_t> sources = sources_;
-    const std::size_t unsettled = order_.size();
-    ++epoch_;
-    if (epoch_ >= 0x7ffffff0U) {
-      cells_.clear();
-      epoch_ = 1;
+  if (candidates.empty() && again.empty()) return 0;
+  // A queued cell that a fallen weight improved after it was settled still has settled cells
+  // above it whose values came from its old one (the search would improve them from its new one):
+  // its value is recomputed below and may rise, so those are candidates too.
+  for (const Entry& e : heap_) {
+    if (settled(e.cell) || e.key > g(e.cell)) continue;
+    for (const auto d : around) {
+      const std::uint32_t n = neighbour(e.cell, d);
+      if (settled(n) && cells_[n].g > e.key) candidates.push_back({cells_[n].g, n});
     }
-    heap_.clear();
-    order_.clear();
-    sources_.clear();
-    const auto pwu = static_cast<std::uint32_t>(width_ + 2);
-    for (const auto p : sources) addSource(static_cast<int>(p % pwu) - 1, static_cast<int>(p / pwu) - 1);
-    return unsettled;
   }
-  // Unsettle what lies at or beyond the bound; with the queue's cells, they are what the kept
-  // cells reach next.
-  std::vector<std::uint32_t> again;
-  while (!order_.empty() && !(cells_[order_.back()].g < bound)) {
-    again.push_back(order_.back());
-    order_.pop_back();
+  std::make_heap(candidates.begin(), candidates.end(), std::greater<>());
+  // Each candidate, lowest value first, keeps its value when a settled neighbour still gives it
+  // exactly (the same sum as before: those below it are decided already); a source keeps 0 while
+  // it is open. One that no longer is unsettles, and the settled cells above it that it may have
+  // given their values become candidates. One that a neighbour now gives less is improved: queued
+  // at the lower value, from where the search improves the cells above it (relax).
+  std::size_t touched = 0;
+  while (!candidates.empty()) {
+    std::pop_heap(candidates.begin(), candidates.end(), std::greater<>());
+    const Entry e = candidates.back();
+    candidates.pop_back();
+    if (!settled(e.cell) || cells_[e.cell].g != e.key) continue;  // decided already
+    Cell& c = cells_[e.cell];
+    const bool source = c.g == 0.0 && std::isfinite(c.w);
+    const double best = source ? 0.0 : support(e.cell);
+    if (best == c.g) continue;
+    ++touched;
+    if (best < c.g) {
+      c.g = best;
+      c.stamp = 2 * epoch_;
+      heap_.push_back({best, e.cell});
+      continue;
+    }
+    c.stamp = 0;
+    again.push_back(e.cell);
+    for (const auto d : around) {
+      const std::uint32_t n = neighbour(e.cell, d);
+      if (settled(n) && cells_[n].g > e.key) {
+        candidates.push_back({cells_[n].g, n});
+        std::push_heap(candidates.begin(), candidates.end(), std::greater<>());
+      }
+    }
   }
-  const std::size_t unsettled = again.size();
+  // The queue again: each cell not settled that had a value or lost one takes the least its
+  // settled neighbours give (a queued value may have come from a cell unsettled above).
   for (const Entry& e : heap_) {
     if (!settled(e.cell)) again.push_back(e.cell);
   }
   heap_.clear();
   for (const auto p : again) cells_[p].stamp = 0;
-  // Each one's value from its kept neighbours, as relax() would have given it.
-  constexpr double kDiag = std::numbers::sqrt2;
   for (const auto p : again) {
     if (cells_[p].stamp == 2 * epoch_) continue;  // listed twice
-    const float wp = weightAt(p);
-    if (!std::isfinite(wp)) continue;
-    double best = std::numeric_limits<double>::infinity();
-    const auto c = static_cast<std::ptrdiff_t>(p);
-    const auto step = [&](std::ptrdiff_t n, double length) {
-      const auto u = static_cast<std::uint32_t>(n);
-      if (!settled(u)) return;
-      best = std::min(
-          best, cells_[u].g + length * 0.5 * (static_cast<double>(cells_[u].w) + static_cast<double>(wp)));
-    };
-    const bool east = std::isfinite(weightAt(static_cast<std::uint32_t>(c + 1)));
-    const bool west = std::isfinite(weightAt(static_cast<std::uint32_t>(c - 1)));
-    const bool north = std::isfinite(weightAt(static_cast<std::uint32_t>(c + pw)));
-    const bool south = std::isfinite(weightAt(static_cast<std::uint32_t>(c - pw)));
-    step(c + 1, 1.0);
-    step(c - 1, 1.0);
-    step(c + pw, 1.0);
-    step(c - pw, 1.0);
-    // The diagonal from a neighbour n = p + d needs the cells p + d.x and p + d.y, the same two
-    // the step from n to p needs.
-    if (corner_cutting_ || (east && north)) step(c + 1 + pw, kDiag);
-    if (corner_cutting_ || (west && north)) step(c - 1 + pw, kDiag);
-    if (corner_cutting_ || (east && south)) step(c + 1 - pw, kDiag);
-    if (corner_cutting_ || (west && south)) step(c - 1 - pw, kDiag);
+    const double best = support(p);
     if (std::isfinite(best)) {
       cells_[p].g = best;
       cells_[p].stamp = 2 * epoch_;
@@ -218,7 +267,7 @@ std::size_t GridDijkstra::updateWeights(WeightFunction weight,
     }
   }
   std::make_heap(heap_.begin(), heap_.end(), std::greater<>());
-  return unsettled;
+  return touched;
 }
 
 }  // namespace tseasl

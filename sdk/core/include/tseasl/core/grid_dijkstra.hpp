@@ -51,12 +51,13 @@ class GridDijkstra {
 
   /// Continues this search on new weights: `weight` now gives the weights, and `maybe_changed`
   /// holds every cell whose weight may differ from the last function's (more is allowed, less is
-  /// not). The search keeps each settled value no change can reach and searches again only
-  /// beyond: with K the least value a changed cell or one of its neighbours was settled at (or
-  /// the queue's least key, the lower bound of every unsettled cell), no path below K uses a
-  /// changed step, so every cell settled below K keeps its value, and the rest are unsettled and
-  /// reached again from those. The values are exactly a new search's (the same sums of the same
-  /// steps). Returns the cells unsettled (0 when the change reached nothing settled).
+  /// not). Settled values that no changed weight reaches are kept: a settled cell near a change
+  /// keeps its value when a settled neighbour still gives it exactly; one that lost its support
+  /// is searched again, and so are the cells above it that it supported; one that a fallen weight
+  /// improves is queued at its new value, and the search improves the cells above it as it goes
+  /// (a value is final once no queued key is below it). The values are exactly a new search's
+  /// (the same sums of the same steps). Returns the settled cells changed (0: the change reached
+  /// nothing settled).
   std::size_t updateWeights(WeightFunction weight, const std::vector<std::uint32_t>& maybe_changed);
   /// The padded index updateWeights takes for cell (i, j).
   [[nodiscard]] std::uint32_t cellId(int i, int j) const { return padded(i, j); }
@@ -66,8 +67,7 @@ class GridDijkstra {
   [[nodiscard]] int height() const { return height_; }
   /// Bytes of per-cell records and queue in memory.
   [[nodiscard]] std::size_t scratchBytes() const {
-    return cells_.residentBytes() + heap_.capacity() * sizeof(Entry) +
-           (order_.capacity() + sources_.capacity()) * sizeof(std::uint32_t);
+    return cells_.residentBytes() + heap_.capacity() * sizeof(Entry);
   }
   /// Above this many bytes of records, a reset starts from released pages (see AraStar's).
   static constexpr std::size_t kKeptRecordBytes = std::size_t{32} << 20;
@@ -86,6 +86,12 @@ class GridDijkstra {
   };
   void startSearch(int width, int height, bool allow_corner_cutting, bool same_weights);
   void expandUntil(std::uint32_t target);
+  /// Drops the queue's front entries that are out of date (settled, or a lower value since).
+  void dropStale();
+  /// Settles the queue's front (not out of date) and relaxes from it.
+  void expandFront();
+  /// The least value a settled neighbour gives cell p with the current weights (+inf: none).
+  [[nodiscard]] double support(std::uint32_t p);
   void relax(std::uint32_t from, double g);
   [[nodiscard]] float weightAt(std::uint32_t p) {
     Cell& c = cells_[p];
@@ -110,8 +116,6 @@ class GridDijkstra {
   ZeroPagedArray<Cell> cells_;
   std::uint32_t epoch_ = 0;
   std::vector<Entry> heap_;
-  std::vector<std::uint32_t> order_;    ///< settled cells in the order settled (nondecreasing g)
-  std::vector<std::uint32_t> sources_;  ///< the cells addSource made sources
   std::uint64_t expansions_ = 0;
   bool corner_cutting_ = false;
 };
