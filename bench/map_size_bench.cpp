@@ -5,7 +5,9 @@
 //    server cycle gets one), the median of three: time to the first solution, the whole plan, the
 //    heuristic's expansions;
 //  - closed loop: tseasl-server (default config) and one tseasl-sim robot driving across a world
-//    of that size, the median server cycle over the first cycles.
+//    of that size, the median server cycle over the first cycles;
+//  - the stability experiment's closed loop (its configuration and expansion cap, 100 m forests):
+//    the median server cycle over whole runs.
 // With --baseline_bin=DIR the closed loop also runs another build's tseasl-server and tseasl-sim
 // (e.g. the commit before a change) in the same run, interleaved, for a ratio on this noisy
 // machine.
@@ -89,16 +91,28 @@ struct LoopFigures {
   double median_plan_ms = 0.0;
   int cycles = 0;
 };
-LoopFigures closedLoop(const std::filesystem::path& bin, double size, const std::string& profile) {
-  test::ServerProcess server(defaultConfig(), {"--log-level", "warn"}, std::chrono::seconds(60),
+/// How a closed-loop run is set up: the default configuration and its time budgets, or the
+/// stability experiment's (searches cut at an expansion cap, as tseasl_stability runs them).
+struct LoopSetup {
+  std::filesystem::path config = defaultConfig();
+  std::string profile = "default";
+  std::uint64_t max_expansions = 0;  ///< 0: none
+  int max_cycles = 0;                ///< 0: g_closed_loop_cycles
+};
+
+LoopFigures closedLoop(const std::filesystem::path& bin, double size, const LoopSetup& setup,
+                       std::uint64_t seed = 3) {
+  test::ServerProcess server(setup.config, {"--log-level", "warn"}, std::chrono::seconds(60),
                              bin / "tseasl-server");
   if (!server.running()) throw std::runtime_error(server.startError());
   const auto dir = test::scratchDir("map-size-bench");
   const auto csv = dir / "cycles.csv";
-  test::ChildProcess sim({(bin / "tseasl-sim").string(), "--server", server.address(), "--profile", profile,
-                          "--size", std::to_string(size), "--seed", "3", "--max-cycles",
-                          std::to_string(g_closed_loop_cycles), "--csv", csv.string(), "--quiet"},
-                         {}, dir / "sim.log");
+  const int cycles = setup.max_cycles > 0 ? setup.max_cycles : g_closed_loop_cycles;
+  test::ChildProcess sim(
+      {(bin / "tseasl-sim").string(), "--server", server.address(), "--profile", setup.profile, "--size",
+       std::to_string(size), "--seed", std::to_string(seed), "--max-cycles", std::to_string(cycles),
+       "--max-expansions", std::to_string(setup.max_expansions), "--csv", csv.string(), "--quiet"},
+      {}, dir / "sim.log");
   if (!sim.wait(std::chrono::minutes(10))) throw std::runtime_error("tseasl-sim did not finish");
   std::ifstream in(csv);
   std::string line;
@@ -127,24 +141,61 @@ LoopFigures closedLoop(const std::filesystem::path& bin, double size, const std:
 /// args: world side (m); 0 the default profile (TSEASL over KEASL), 1 keasl_baseline (KEASL alone).
 void BM_ClosedLoop(benchmark::State& state) {
   const double size = static_cast<double>(state.range(0));
-  const std::string profile = state.range(1) == 0 ? "default" : "keasl_baseline";
+  LoopSetup setup;
+  setup.profile = state.range(1) == 0 ? "default" : "keasl_baseline";
   LoopFigures now, base;
   try {
     for (auto _ : state) {
-      if (!g_baseline_bin.empty()) base = closedLoop(g_baseline_bin, size, profile);
-      now = closedLoop(TSEASL_BIN_DIR, size, profile);
+      if (!g_baseline_bin.empty()) base = closedLoop(g_baseline_bin, size, setup);
+      now = closedLoop(TSEASL_BIN_DIR, size, setup);
     }
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     return;
   }
-  state.SetLabel(profile + " " + std::to_string(static_cast<int>(size)) + " m world");
+  state.SetLabel(setup.profile + " " + std::to_string(static_cast<int>(size)) + " m world");
   state.counters["cycles"] = now.cycles;
   state.counters["median_cycle_ms"] = now.median_cycle_ms;
   state.counters["median_plan_ms"] = now.median_plan_ms;
   if (!g_baseline_bin.empty()) {
     state.counters["baseline_median_cycle_ms"] = base.median_cycle_ms;
     state.counters["cycle_ratio_to_baseline"] = now.median_cycle_ms / std::max(1e-9, base.median_cycle_ms);
+  }
+}
+
+/// The stability experiment's closed loop (100 m forests, TSEASL 0.95 over KEASL, the
+/// experiment's configuration and expansion cap), `worlds` runs to the goal: the median server
+/// cycle over all their cycles, and with --baseline_bin the baseline's on the same worlds.
+void BM_StabilityLoop(benchmark::State& state) {
+  const int worlds = static_cast<int>(state.range(0));
+  LoopSetup setup;
+  setup.config = std::filesystem::path(TSEASL_SOURCE_DIR) / "bench/stability/experiment.yaml";
+  setup.profile = "tseasl_0.95";
+  setup.max_expansions = 150000;
+  setup.max_cycles = 250;
+  std::vector<double> now, base;
+  int cycles = 0;
+  try {
+    for (auto _ : state) {
+      for (int w = 1; w <= worlds; ++w) {
+        // Interleaved: both builds see the machine in the same state.
+        if (!g_baseline_bin.empty())
+          base.push_back(closedLoop(g_baseline_bin, 100.0, setup, w).median_cycle_ms);
+        const LoopFigures f = closedLoop(TSEASL_BIN_DIR, 100.0, setup, w);
+        now.push_back(f.median_cycle_ms);
+        cycles += f.cycles;
+      }
+    }
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  state.SetLabel("stability experiment, " + std::to_string(worlds) + " worlds");
+  state.counters["cycles"] = cycles;
+  state.counters["median_of_world_medians_ms"] = median(now);
+  if (!g_baseline_bin.empty()) {
+    state.counters["baseline_median_of_world_medians_ms"] = median(base);
+    state.counters["ratio_to_baseline"] = median(now) / std::max(1e-9, median(base));
   }
 }
 
@@ -161,6 +212,7 @@ BENCHMARK(BM_ClosedLoop)
     ->Args({400, 1})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StabilityLoop)->Arg(6)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace tseasl::bench

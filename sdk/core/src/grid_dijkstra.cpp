@@ -39,6 +39,7 @@ void GridDijkstra::startSearch(int width, int height, bool allow_corner_cutting,
   }
   ++epoch_;
   heap_.clear();
+  max_settled_ = 0.0;
   expansions_ = 0;
 }
 
@@ -82,12 +83,13 @@ void GridDijkstra::expandFront() {
   const Entry e = heap_.back();
   heap_.pop_back();
   cells_[e.cell].stamp = 2 * epoch_ + 1;
+  max_settled_ = std::max(max_settled_, e.key);
   ++expansions_;
   relax(e.cell, e.key);
 }
 
 void GridDijkstra::dropStale() {
-  while (!heap_.empty() && (settled(heap_.front().cell) || heap_.front().key > g(heap_.front().cell))) {
+  while (!heap_.empty() && (settled(heap_.front().cell) || heap_.front().key != g(heap_.front().cell))) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
     heap_.pop_back();
   }
@@ -102,8 +104,9 @@ void GridDijkstra::expandUntil(std::uint32_t target) {
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
     const Entry e = heap_.back();
     heap_.pop_back();
-    if (settled(e.cell) || e.key > g(e.cell)) continue;
+    if (settled(e.cell) || e.key != g(e.cell)) continue;
     cells_[e.cell].stamp = 2 * epoch_ + 1;
+    max_settled_ = std::max(max_settled_, e.key);
     ++expansions_;
     relax(e.cell, e.key);
     if (e.cell == target) return;
@@ -124,8 +127,7 @@ void GridDijkstra::relax(std::uint32_t from, double g_from) {
     if (ng < g(u)) {
       cells_[u].g = ng;
       cells_[u].stamp = 2 * epoch_;
-      heap_.push_back({ng, u});
-      std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+      push(ng, u);
     }
   };
   const float we = w(c + 1);
@@ -211,7 +213,8 @@ std::size_t GridDijkstra::updateWeights(WeightFunction weight,
   // above it whose values came from its old one (the search would improve them from its new one):
   // its value is recomputed below and may rise, so those are candidates too.
   for (const Entry& e : heap_) {
-    if (settled(e.cell) || e.key > g(e.cell)) continue;
+    // Without an improvement every queued key is at least the highest settled value.
+    if (!(e.key < max_settled_) || settled(e.cell) || e.key != g(e.cell)) continue;
     for (const auto d : around) {
       const std::uint32_t n = neighbour(e.cell, d);
       if (settled(n) && cells_[n].g > e.key) candidates.push_back({cells_[n].g, n});
@@ -237,25 +240,26 @@ std::size_t GridDijkstra::updateWeights(WeightFunction weight,
     if (best < c.g) {
       c.g = best;
       c.stamp = 2 * epoch_;
-      heap_.push_back({best, e.cell});
+      push(best, e.cell);
       continue;
     }
     c.stamp = 0;
     again.push_back(e.cell);
     for (const auto d : around) {
       const std::uint32_t n = neighbour(e.cell, d);
-      if (settled(n) && cells_[n].g > e.key) {
-        candidates.push_back({cells_[n].g, n});
-        std::push_heap(candidates.begin(), candidates.end(), std::greater<>());
+      if (settled(n)) {
+        if (cells_[n].g > e.key) {
+          candidates.push_back({cells_[n].g, n});
+          std::push_heap(candidates.begin(), candidates.end(), std::greater<>());
+        }
+      } else {
+        again.push_back(n);  // its queued value may have come from this one
       }
     }
   }
-  // The queue again: each cell not settled that had a value or lost one takes the least its
-  // settled neighbours give (a queued value may have come from a cell unsettled above).
-  for (const Entry& e : heap_) {
-    if (!settled(e.cell)) again.push_back(e.cell);
-  }
-  heap_.clear();
+  // The cells not settled that lost a value or may have had it from one unsettled above take the
+  // least their settled neighbours give; the other queued values still hold. (A queue entry whose
+  // key is not its cell's value is out of date.)
   for (const auto p : again) cells_[p].stamp = 0;
   for (const auto p : again) {
     if (cells_[p].stamp == 2 * epoch_) continue;  // listed twice
@@ -263,10 +267,9 @@ std::size_t GridDijkstra::updateWeights(WeightFunction weight,
     if (std::isfinite(best)) {
       cells_[p].g = best;
       cells_[p].stamp = 2 * epoch_;
-      heap_.push_back({best, p});
+      push(best, p);
     }
   }
-  std::make_heap(heap_.begin(), heap_.end(), std::greater<>());
   return touched;
 }
 

@@ -16,6 +16,7 @@
 
 #include "tseasl/core/zero_paged.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -86,6 +87,10 @@ class GridDijkstra {
   };
   void startSearch(int width, int height, bool allow_corner_cutting, bool same_weights);
   void expandUntil(std::uint32_t target);
+  void push(double key, std::uint32_t cell) {
+    heap_.push_back({key, cell});
+    std::push_heap(heap_.begin(), heap_.end(), std::greater<>());
+  }
   /// Drops the queue's front entries that are out of date (settled, or a lower value since).
   void dropStale();
   /// Settles the queue's front (not out of date) and relaxes from it.
@@ -116,6 +121,7 @@ class GridDijkstra {
   ZeroPagedArray<Cell> cells_;
   std::uint32_t epoch_ = 0;
   std::vector<Entry> heap_;
+  double max_settled_ = 0.0;  ///< the highest value settled in this search (for updateWeights)
   std::uint64_t expansions_ = 0;
   bool corner_cutting_ = false;
 };
