@@ -1,9 +1,10 @@
 // How a plan's cost grows with the map. Seeded forests of 100, 200 and 400 m (500 to 2000 cells a
 // side at 0.2 m, 2000 being the server's default max_map_cells), on each a short query (25 m)
 // and a long one (across the map, 80 to 380 m):
-//  - offline: the plugins loaded from their .so files, each plan on a new copy of the map (as a
-//    server cycle gets one), the median of three: time to the first solution, the whole plan, the
-//    heuristic's expansions;
+//  - offline: the plugins loaded from their .so files, each plan by a new context on a new copy
+//    of the map (a new session's first plan), the median of three: time to the first solution,
+//    the whole plan, the expansions; and the same query again on another copy (the next cycle's,
+//    its heuristic kept);
 //  - closed loop: tseasl-server (default config) and one tseasl-sim robot driving across a world
 //    of that size, the median server cycle over the first cycles;
 //  - the stability experiment's closed loop (its configuration and expansion cap, 100 m forests):
@@ -66,13 +67,17 @@ void BM_Offline(benchmark::State& state) {
   const auto map = forestOf(size);
   const Query q = queryOf(size, long_query);
   Planner& p = planner(type);
-  std::vector<double> first, whole;
+  std::vector<double> first, whole, warm_first;
   plugin::PlanResult r;
   for (auto _ : state) {
     for (int k = 0; k < 3; ++k) {
+      // A new context, as a new session's first plan (nothing kept from an earlier one)...
+      p.context = host::makeContext(p.space);
       r = planOnce(p, map, q);
       first.push_back(r.first_solution_ms);
       whole.push_back(r.planning_ms);
+      // ...and the next cycle's: the same query on a new copy of the same map (its heuristic kept).
+      warm_first.push_back(planOnce(p, map, q).first_solution_ms);
     }
   }
   state.SetLabel(type + (long_query ? " long " : " short ") + std::to_string(static_cast<int>(size)) + " m");
@@ -80,6 +85,7 @@ void BM_Offline(benchmark::State& state) {
   state.counters["query_m"] = (q.goal.position() - q.start.position()).norm();
   state.counters["first_solution_ms"] = median(first);
   state.counters["planning_ms"] = median(whole);
+  state.counters["next_cycle_first_solution_ms"] = median(warm_first);
   state.counters["final_eps"] = r.final_eps;
   state.counters["expansions"] = static_cast<double>(r.expansions);
 }

@@ -8,21 +8,33 @@
 
 namespace tseasl {
 
+GridDijkstra::RowWeightFunction GridDijkstra::rowsOf(WeightFunction weight) {
+  return [weight = std::move(weight)](int i0, int j, int n, float* out) {
+    for (int k = 0; k < n; ++k) out[k] = weight(i0 + k, j);
+  };
+}
+
 void GridDijkstra::reset(int width, int height, const std::vector<float>& weights,
                          bool allow_corner_cutting) {
   owned_weights_ = weights;
   startSearch(width, height, allow_corner_cutting, false);
   // The vector's buffer, not `this`: it moves with the object.
-  weight_ = [w = owned_weights_.data(), row = static_cast<std::size_t>(width)](int i, int j) {
-    return w[static_cast<std::size_t>(j) * row + static_cast<std::size_t>(i)];
+  weights_ = [w = owned_weights_.data(), row = static_cast<std::size_t>(width)](int i0, int j, int n,
+                                                                                float* out) {
+    std::copy_n(w + static_cast<std::size_t>(j) * row + static_cast<std::size_t>(i0), n, out);
   };
 }
 
 void GridDijkstra::reset(int width, int height, WeightFunction weight, bool allow_corner_cutting,
                          bool same_weights) {
+  reset(width, height, rowsOf(std::move(weight)), allow_corner_cutting, same_weights);
+}
+
+void GridDijkstra::reset(int width, int height, RowWeightFunction weights, bool allow_corner_cutting,
+                         bool same_weights) {
   owned_weights_.clear();
   startSearch(width, height, allow_corner_cutting, same_weights);
-  weight_ = std::move(weight);
+  weights_ = std::move(weights);
 }
 
 void GridDijkstra::startSearch(int width, int height, bool allow_corner_cutting, bool same_weights) {
@@ -48,7 +60,27 @@ float GridDijkstra::askWeight(std::uint32_t p) const {
   const int i = static_cast<int>(p % pw) - 1;
   const int j = static_cast<int>(p / pw) - 1;
   if (i < 0 || j < 0 || i >= width_ || j >= height_) return kInfinity;
-  return weight_(i, j);
+  float w = 0.0F;
+  weights_(i, j, 1, &w);
+  return w;
+}
+
+void GridDijkstra::askRow(std::uint32_t p) {
+  const auto pw = static_cast<std::uint32_t>(width_ + 2);
+  const int i = static_cast<int>(p % pw) - 1;
+  const int j = static_cast<int>(p / pw) - 1;
+  if (i < 0 || j < 0 || i >= width_ || j >= height_) {
+    cells_[p].w = kInfinity;
+    return;
+  }
+  const int i0 = i - i % kWeightRow;
+  const int n = std::min(kWeightRow, width_ - i0);
+  std::array<float, kWeightRow> row{};
+  weights_(i0, j, n, row.data());
+  Cell* first = &cells_[padded(i0, j)];
+  for (int k = 0; k < n; ++k) {
+    if (first[k].w == 0.0F) first[k].w = row[static_cast<std::size_t>(k)];
+  }
 }
 
 void GridDijkstra::addSource(int i, int j) {
@@ -71,17 +103,20 @@ double GridDijkstra::value(int i, int j) {
   // cell may still be improved from a cell whose weight fell; without one the queue never holds a
   // lower key).
   while (true) {
-    dropStale();
-    if (settled(c) && (heap_.empty() || !(heap_.front().key < cells_[c].g))) return cells_[c].g;
+    if (settled(c)) {
+      dropStale();
+      if (heap_.empty() || !(heap_.front().key < cells_[c].g)) return cells_[c].g;
+    }
     if (heap_.empty()) return kInf;
-    expandFront();
+    std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
+    const Entry e = heap_.back();
+    heap_.pop_back();
+    if (settled(e.cell) || e.key != g(e.cell)) continue;
+    settle(e);
   }
 }
 
-void GridDijkstra::expandFront() {
-  std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
-  const Entry e = heap_.back();
-  heap_.pop_back();
+void GridDijkstra::settle(const Entry& e) {
   cells_[e.cell].stamp = 2 * epoch_ + 1;
   max_settled_ = std::max(max_settled_, e.key);
   ++expansions_;
@@ -105,10 +140,7 @@ void GridDijkstra::expandUntil(std::uint32_t target) {
     const Entry e = heap_.back();
     heap_.pop_back();
     if (settled(e.cell) || e.key != g(e.cell)) continue;
-    cells_[e.cell].stamp = 2 * epoch_ + 1;
-    max_settled_ = std::max(max_settled_, e.key);
-    ++expansions_;
-    relax(e.cell, e.key);
+    settle(e);
     if (e.cell == target) return;
   }
 }
@@ -182,8 +214,13 @@ double GridDijkstra::support(std::uint32_t p) {
 
 std::size_t GridDijkstra::updateWeights(WeightFunction weight,
                                         const std::vector<std::uint32_t>& maybe_changed) {
+  return updateWeights(rowsOf(std::move(weight)), maybe_changed);
+}
+
+std::size_t GridDijkstra::updateWeights(RowWeightFunction weights,
+                                        const std::vector<std::uint32_t>& maybe_changed) {
   owned_weights_.clear();
-  weight_ = std::move(weight);
+  weights_ = std::move(weights);
   const auto pw = static_cast<std::ptrdiff_t>(width_ + 2);
   const std::array<std::ptrdiff_t, 8> around{1, -1, pw, -pw, 1 + pw, -1 + pw, 1 - pw, -1 - pw};
   const auto neighbour = [](std::uint32_t p, std::ptrdiff_t d) {

@@ -139,7 +139,7 @@ bool TimeHeuristic::changedCells(const CostMap& before, const CostMap& after,
   return true;
 }
 
-void TimeHeuristic::newSearch(const LatticeMapData& data, GridDijkstra::WeightFunction weight) {
+void TimeHeuristic::newSearch(const LatticeMapData& data, GridDijkstra::RowWeightFunction weight) {
   const CostMap& map = data.map();
   // Corner cutting allowed: a continuous motion may pass diagonally between two blocked cells.
   dijkstra_.reset(map.width(), map.height(), std::move(weight), true, weights_of_ == data.generation());
@@ -170,12 +170,19 @@ void TimeHeuristic::reset(const LatticeMapData& data, const Vec2& goal, double g
     basis.blocking[c] = data.checker().policy().effective(static_cast<std::uint8_t>(c)) == cost::kLethal;
   }
   const auto r = static_cast<float>(map.resolution());
-  // Weights asked for where the search goes (the distance field's tiles with them).
-  auto weight = [&data, blocked_below = basis.blocked_below, r](int i, int j) {
+  // Weights asked for where the search goes, a row of a few cells at a time (the distance
+  // field's tiles with them).
+  auto weight = [&data, blocked_below = basis.blocked_below, r](int i0, int j, int n, float* out) {
     const CostMap& m = data.map();
-    return data.checker().distanceField().at(i, j) < blocked_below
-               ? std::numeric_limits<float>::infinity()
-               : r * data.invTerrainSpeed(m.cells()[m.index(i, j)]);
+    const DistanceField& df = data.checker().distanceField();
+    df.ensure(i0, j, i0 + n - 1, j);
+    const std::size_t at = m.index(i0, j);
+    const float* d = df.data() + at;
+    const std::uint8_t* cells = m.cells().data() + at;
+    for (int k = 0; k < n; ++k) {
+      out[k] =
+          d[k] < blocked_below ? std::numeric_limits<float>::infinity() : r * data.invTerrainSpeed(cells[k]);
+    }
   };
   const bool same_basis = reuse_ && map_ != nullptr && basis.sameAs(basis_);
   last_unsettled_ = 0;

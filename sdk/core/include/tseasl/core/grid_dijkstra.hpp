@@ -29,6 +29,11 @@ class GridDijkstra {
   static constexpr float kInfinity = std::numeric_limits<float>::infinity();
   /// The weight of cell (i, j) of the grid: positive, +infinity for a blocked cell.
   using WeightFunction = std::function<float(int i, int j)>;
+  /// The weights of cells (i0 .. i0 + n - 1, j) into out[0 .. n - 1]: one call per few cells
+  /// where the weights come from other per-cell data (the planner's heuristic).
+  using RowWeightFunction = std::function<void(int i0, int j, int n, float* out)>;
+  /// Cells whose weights one call of a RowWeightFunction gives (aligned on multiples of it).
+  static constexpr int kWeightRow = 16;
 
   /// Starts a new search on a width x height grid with per-cell weights (cell length included:
   /// pass metres-per-cell x seconds-per-metre to get seconds).
@@ -36,6 +41,7 @@ class GridDijkstra {
   /// The same with weights asked for when the search reaches a cell. `same_weights`: the function
   /// gives what the last reset's gave (the same map), so the weights already asked for are kept.
   void reset(int width, int height, WeightFunction weight, bool allow_corner_cutting, bool same_weights);
+  void reset(int width, int height, RowWeightFunction weights, bool allow_corner_cutting, bool same_weights);
   /// Adds a source with value 0 (call after reset, before value()).
   void addSource(int i, int j);
   /// The exact cost from the nearest source to cell (i, j), expanding as needed; +infinity if
@@ -60,6 +66,7 @@ class GridDijkstra {
   /// (the same sums of the same steps). Returns the settled cells changed (0: the change reached
   /// nothing settled).
   std::size_t updateWeights(WeightFunction weight, const std::vector<std::uint32_t>& maybe_changed);
+  std::size_t updateWeights(RowWeightFunction weights, const std::vector<std::uint32_t>& maybe_changed);
   /// The padded index updateWeights takes for cell (i, j).
   [[nodiscard]] std::uint32_t cellId(int i, int j) const { return padded(i, j); }
 
@@ -93,17 +100,21 @@ class GridDijkstra {
   }
   /// Drops the queue's front entries that are out of date (settled, or a lower value since).
   void dropStale();
-  /// Settles the queue's front (not out of date) and relaxes from it.
-  void expandFront();
+  /// Settles the cell of a queue entry that is not out of date, and relaxes from it.
+  void settle(const Entry& e);
   /// The least value a settled neighbour gives cell p with the current weights (+inf: none).
   [[nodiscard]] double support(std::uint32_t p);
   void relax(std::uint32_t from, double g);
   [[nodiscard]] float weightAt(std::uint32_t p) {
     Cell& c = cells_[p];
-    if (c.w == 0.0F) c.w = askWeight(p);
+    if (c.w == 0.0F) askRow(p);
     return c.w;
   }
+  /// The weight of cell p alone from the function (+inf on the border).
   [[nodiscard]] float askWeight(std::uint32_t p) const;
+  /// Asks for the weights of p's row of kWeightRow cells, keeping those asked for already.
+  void askRow(std::uint32_t p);
+  static RowWeightFunction rowsOf(WeightFunction weight);
   [[nodiscard]] bool settled(std::uint32_t p) const { return cells_[p].stamp == 2 * epoch_ + 1; }
   [[nodiscard]] double g(std::uint32_t p) const {
     return cells_[p].stamp >> 1 == epoch_ ? cells_[p].g : std::numeric_limits<double>::infinity();
@@ -116,7 +127,7 @@ class GridDijkstra {
   }
   int width_ = 0;
   int height_ = 0;
-  WeightFunction weight_;
+  RowWeightFunction weights_;
   std::vector<float> owned_weights_;  ///< the vector reset's copy
   ZeroPagedArray<Cell> cells_;
   std::uint32_t epoch_ = 0;

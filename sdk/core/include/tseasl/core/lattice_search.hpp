@@ -132,7 +132,7 @@ class TimeHeuristic {
   /// false when there are too many for a repair to pay.
   [[nodiscard]] bool changedCells(const CostMap& before, const CostMap& after,
                                   std::vector<std::uint32_t>& out) const;
-  void newSearch(const LatticeMapData& data, GridDijkstra::WeightFunction weight);
+  void newSearch(const LatticeMapData& data, GridDijkstra::RowWeightFunction weight);
 
   GridDijkstra dijkstra_;
   std::uint64_t weights_of_ = 0;        ///< the LatticeMapData generation the grid's weights come from
