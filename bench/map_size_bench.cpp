@@ -8,7 +8,8 @@
 //  - closed loop: tseasl-server (default config) and one tseasl-sim robot driving across a world
 //    of that size, the median server cycle over the first cycles;
 //  - the stability experiment's closed loop (its configuration and expansion cap, 100 m forests):
-//    the median server cycle over whole runs.
+//    the median server cycle over whole runs;
+//  - the memory one session costs on a 500 x 500 and a 2000 x 2000 map.
 // With --baseline_bin=DIR the closed loop also runs another build's tseasl-server and tseasl-sim
 // (e.g. the commit before a change) in the same run, interleaved, for a ratio on this noisy
 // machine.
@@ -205,6 +206,63 @@ void BM_StabilityLoop(benchmark::State& state) {
   }
 }
 
+/// What one session costs the server in memory on a map of `side` metres (arg, at 0.2 m), with
+/// the goal across the map and 10 cycles (each with a patch and a move): the bytes its
+/// planner says it keeps (SearchStats.context_bytes, the server's tseasl_session_bytes) and the
+/// server's resident memory growth, which also holds the session's map and its copies.
+void BM_SessionMemory(benchmark::State& state) {
+  using namespace std::chrono_literals;
+  const double side = static_cast<double>(state.range(0));
+  ForestOptions o;
+  o.width_m = side;
+  o.height_m = side;
+  o.tree_cover = 0.06;
+  o.seed = 5;
+  o.keep_clear = {{5.0, side / 2, 3.0}, {side - 5.0, side / 2, 3.0}};
+  const CostMap map = generateForest(o);
+  test::ServerProcess server(defaultConfig(), {"--log-level", "warn"});
+  if (!server.running()) {
+    state.SkipWithError(server.startError().c_str());
+    return;
+  }
+  std::this_thread::sleep_for(300ms);
+  const double rss_before = static_cast<double>(server.residentBytes());
+  client::Client c(server.address());
+  double context_bytes = 0.0, rss_peak = rss_before;
+  for (auto _ : state) {
+    auto s = c.navigate("memory", "default");
+    RobotState robot{{5.0, side / 2, 0.0}, 0.0};
+    if (auto st = s->sendMap(map); !st.ok()) {
+      state.SkipWithError(("cannot send the map: " + st.toString()).c_str());
+      return;
+    }
+    if (!s->sendState(robot).ok() || !s->sendGoal({side - 5.0, side / 2, 0.0}, 1).ok()) {
+      state.SkipWithError("cannot send the state and goal");
+      return;
+    }
+    for (int k = 0; k < 10; ++k) {
+      if (!s->sendPatch(patchFor(map, k)).ok() || !s->sendState(robot).ok()) break;
+      // The plugin's own budget: a first cycle with the goal 390 m away takes longer than 150 ms.
+      auto out = s->cycle(client::CycleOptions{}, 60s);
+      if (!out.ok()) {
+        state.SkipWithError(("cycle failed: " + out.status.toString()).c_str());
+        return;
+      }
+      context_bytes = std::max(context_bytes, static_cast<double>(out.result.search().context_bytes()));
+      rss_peak = std::max(rss_peak, static_cast<double>(server.residentBytes()));
+      const auto& t = out.result.selected();
+      for (const auto& q : t.points()) {
+        if (q.t() > 1.0) break;
+        robot = {{q.x(), q.y(), q.yaw()}, q.v()};
+      }
+    }
+    (void)s->close();
+  }
+  state.SetLabel(std::to_string(map.width()) + " x " + std::to_string(map.height()) + " cells");
+  state.counters["planner_context_mb"] = context_bytes / 1e6;
+  state.counters["server_rss_growth_mb"] = (rss_peak - rss_before) / 1e6;
+}
+
 void offlineArgs(benchmark::internal::Benchmark* b) {
   for (const int size : {100, 200, 400})
     for (const int long_query : {0, 1})
@@ -219,6 +277,7 @@ BENCHMARK(BM_ClosedLoop)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StabilityLoop)->Arg(6)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SessionMemory)->Arg(100)->Arg(400)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace tseasl::bench
