@@ -137,9 +137,11 @@ inline Planner loadPlanner(const std::string& type, const plugin::ParameterMap& 
   return p;
 }
 
-/// One plan on a new copy of the map, as the server hands a context a new map every cycle: the
-/// distance field and the heuristic are part of the measured time.
+/// One plan by a new context on a new copy of the map, as a new session's first plan: the
+/// distance field and the heuristic are part of the measured time (a context that planned
+/// towards the same goal before would continue its heuristic search).
 inline plugin::PlanResult planOnce(Planner& p, const std::shared_ptr<const CostMap>& base, const Query& q) {
+  p.context = host::makeContext(p.space);
   auto map = std::make_shared<const CostMap>(*base);
   plugin::PlanResult r;
   if (auto st = p.context->plan({map, {q.start, 0.0}, q.goal, false, {}}, {}, r); !st.ok()) {

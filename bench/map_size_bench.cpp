@@ -72,13 +72,17 @@ void BM_Offline(benchmark::State& state) {
   plugin::PlanResult r;
   for (auto _ : state) {
     for (int k = 0; k < 3; ++k) {
-      // A new context, as a new session's first plan (nothing kept from an earlier one)...
-      p.context = host::makeContext(p.space);
+      // A new session's first plan (planOnce: a new context)...
       r = planOnce(p, map, q);
       first.push_back(r.first_solution_ms);
       whole.push_back(r.planning_ms);
-      // ...and the next cycle's: the same query on a new copy of the same map (its heuristic kept).
-      warm_first.push_back(planOnce(p, map, q).first_solution_ms);
+      // ...and its next cycle's: the same query on a new copy of the same map (its heuristic kept).
+      plugin::PlanResult next;
+      if (auto st = p.context->plan(
+              {std::make_shared<const CostMap>(*map), {q.start, 0.0}, q.goal, false, {}}, {}, next);
+          !st.ok())
+        throw std::runtime_error(st.toString());
+      warm_first.push_back(next.first_solution_ms);
     }
   }
   state.SetLabel(type + (long_query ? " long " : " short ") + std::to_string(static_cast<int>(size)) + " m");
