@@ -224,12 +224,9 @@ void BM_SessionMemory(benchmark::State& state) {
   o.seed = 5;
   o.keep_clear = {{5.0, side / 2, 3.0}, {side - 5.0, side / 2, 3.0}};
   const CostMap map = generateForest(o);
-  test::ServerProcess server(defaultConfig(), {"--log-level", "warn"});
-  if (!server.running()) {
-    state.SkipWithError(server.startError().c_str());
-    return;
-  }
-  std::this_thread::sleep_for(300ms);
+  const auto server_process = startDefaultServer(state);
+  if (!server_process) return;
+  const test::ServerProcess& server = *server_process;
   const double rss_before = static_cast<double>(server.residentBytes());
   client::Client c(server.address());
   double context_bytes = 0.0, rss_peak = rss_before;
@@ -287,20 +284,15 @@ BENCHMARK(BM_SessionMemory)->Arg(100)->Arg(400)->Iterations(1)->Unit(benchmark::
 }  // namespace tseasl::bench
 
 int main(int argc, char** argv) {
-  std::vector<char*> rest;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
+  return tseasl::bench::benchmarkMain(argc, argv, [](const std::string& a) {
     if (a.rfind("--baseline_bin=", 0) == 0) {
       tseasl::bench::g_baseline_bin = a.substr(15);
-    } else if (a.rfind("--closed_loop_cycles=", 0) == 0) {
-      tseasl::bench::g_closed_loop_cycles = std::stoi(a.substr(21));
-    } else {
-      rest.push_back(argv[i]);
+      return true;
     }
-  }
-  int n = static_cast<int>(rest.size());
-  benchmark::Initialize(&n, rest.data());
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+    if (a.rfind("--closed_loop_cycles=", 0) == 0) {
+      tseasl::bench::g_closed_loop_cycles = std::stoi(a.substr(21));
+      return true;
+    }
+    return false;
+  });
 }

@@ -177,12 +177,9 @@ void BM_Load(benchmark::State& state) {
   const double deadline_ms = static_cast<double>(state.range(1));
   std::vector<CostMap> maps;
   for (int r = 0; r < robots; ++r) maps.push_back(forest500(1000 + static_cast<std::uint64_t>(r)));
-  test::ServerProcess server(defaultConfig(), {"--log-level", "warn"});
-  if (!server.running()) {
-    state.SkipWithError(server.startError().c_str());
-    return;
-  }
-  std::this_thread::sleep_for(300ms);
+  const auto server_process = startDefaultServer(state);
+  if (!server_process) return;
+  const test::ServerProcess& server = *server_process;
   const double rss_before = static_cast<double>(server.residentBytes());
   client::Client c(server.address());
   std::atomic<double> rss_peak{rss_before};

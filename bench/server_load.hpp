@@ -2,6 +2,7 @@
 // What the benchmarks that drive real servers share: the 500 x 500 forests, the cycle's patch, and
 // robots at 1 Hz (each on its own forest, driving along what it is sent) with their latencies.
 
+#include "server_process.hpp"
 #include "tseasl/client/client.hpp"
 #include "tseasl/core/forest.hpp"
 
@@ -142,22 +143,40 @@ inline LoadFigures driveRobots(client::Client& c, const std::vector<CostMap>& ma
   return f;
 }
 
-/// A benchmark's main: `--load_seconds=S` sets `load_seconds`, the rest goes to Google Benchmark.
-inline int benchmarkMain(int argc, char** argv, double& load_seconds) {
+/// A benchmark's main: each argument `own` takes (returns true for) is the benchmark's own, the
+/// rest goes to Google Benchmark.
+inline int benchmarkMain(int argc, char** argv, const std::function<bool(const std::string&)>& own) {
   std::vector<char*> rest;
   for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a.rfind("--load_seconds=", 0) == 0) {
-      load_seconds = std::stod(a.substr(15));
-    } else {
-      rest.push_back(argv[i]);
-    }
+    if (i == 0 || !own(argv[i])) rest.push_back(argv[i]);
   }
   int n = static_cast<int>(rest.size());
   benchmark::Initialize(&n, rest.data());
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;
+}
+
+/// The same with `--load_seconds=S`, which sets `load_seconds`.
+inline int benchmarkMain(int argc, char** argv, double& load_seconds) {
+  return benchmarkMain(argc, argv, [&](const std::string& a) {
+    if (a.rfind("--load_seconds=", 0) != 0) return false;
+    load_seconds = std::stod(a.substr(15));
+    return true;
+  });
+}
+
+/// A server with the default configuration, settled (so that its resident memory can be taken as
+/// the baseline), or null with the benchmark's error set.
+inline std::unique_ptr<test::ServerProcess> startDefaultServer(benchmark::State& state) {
+  auto server =
+      std::make_unique<test::ServerProcess>(defaultConfig(), std::vector<std::string>{"--log-level", "warn"});
+  if (!server->running()) {
+    state.SkipWithError(server->startError().c_str());
+    return nullptr;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  return server;
 }
 
 }  // namespace tseasl::bench

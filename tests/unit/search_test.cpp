@@ -35,32 +35,49 @@ TEST(GridDijkstra, OctileDistancesWithoutCornerCutting) {
   EXPECT_NEAR(d.value(1, 1), std::numbers::sqrt2, 1e-6);
 }
 
+/// Random weights on a w x h grid: blocked with probability 1 / block_one_in, else 0.5 to 2.5;
+/// cell 0 open.
+std::vector<float> randomWeights(std::mt19937& rng, int w, int h, unsigned block_one_in) {
+  std::vector<float> weights(static_cast<std::size_t>(w * h));
+  for (auto& x : weights)
+    x = rng() % block_one_in == 0 ? GridDijkstra::kInfinity : 0.5F + static_cast<float>(rng() % 100) / 50.0F;
+  weights[0] = 1.0F;
+  return weights;
+}
+
+/// A search from cell 0 settled everywhere.
+void expandFromCorner(GridDijkstra& full, int w, int h, const std::vector<float>& weights, bool corners) {
+  full.reset(w, h, weights, corners);
+  full.addSource(0, 0);
+  full.expandAll();
+}
+
+/// `samples` random cells have the same value in both searches.
+void expectSameValues(GridDijkstra& got, GridDijkstra& want, std::mt19937& rng, int samples) {
+  for (int k = 0; k < samples; ++k) {
+    const int i = static_cast<int>(rng() % static_cast<unsigned>(want.width()));
+    const int j = static_cast<int>(rng() % static_cast<unsigned>(want.height()));
+    const double a = got.value(i, j);
+    const double b = want.value(i, j);
+    if (std::isinf(b)) {
+      EXPECT_TRUE(std::isinf(a)) << i << "," << j;
+    } else {
+      EXPECT_DOUBLE_EQ(a, b) << i << "," << j;
+    }
+  }
+}
+
 TEST(GridDijkstra, LazyValuesEqualTheFullExpansion) {
   std::mt19937 rng(5);
   const int w = 60;
   const int h = 40;
-  std::vector<float> weights(static_cast<std::size_t>(w * h));
-  for (auto& x : weights)
-    x = rng() % 7 == 0 ? GridDijkstra::kInfinity : 0.5F + static_cast<float>(rng() % 100) / 50.0F;
-  weights[0] = 1.0F;
+  const std::vector<float> weights = randomWeights(rng, w, h, 7);
   GridDijkstra full;
-  full.reset(w, h, weights);
-  full.addSource(0, 0);
-  full.expandAll();
+  expandFromCorner(full, w, h, weights, false);
   GridDijkstra lazy;
   lazy.reset(w, h, weights);
   lazy.addSource(0, 0);
-  for (int k = 0; k < 300; ++k) {
-    const int i = static_cast<int>(rng() % w);
-    const int j = static_cast<int>(rng() % h);
-    const double a = lazy.value(i, j);
-    const double b = full.value(i, j);
-    if (std::isinf(b)) {
-      EXPECT_TRUE(std::isinf(a));
-    } else {
-      EXPECT_DOUBLE_EQ(a, b);
-    }
-  }
+  expectSameValues(lazy, full, rng, 300);
 }
 
 TEST(GridDijkstra, ABlockedCellIsAnsweredWithoutExpandingTheGrid) {
@@ -78,14 +95,9 @@ TEST(GridDijkstra, WeightsAskedForLazilyGiveTheSameValuesAndOnlyWhereTheSearchWe
   std::mt19937 rng(9);
   const int w = 400;
   const int h = 300;
-  std::vector<float> weights(static_cast<std::size_t>(w * h));
-  for (auto& x : weights)
-    x = rng() % 9 == 0 ? GridDijkstra::kInfinity : 0.5F + static_cast<float>(rng() % 100) / 50.0F;
-  weights[0] = 1.0F;
+  const std::vector<float> weights = randomWeights(rng, w, h, 9);
   GridDijkstra full;
-  full.reset(w, h, weights, true);
-  full.addSource(0, 0);
-  full.expandAll();
+  expandFromCorner(full, w, h, weights, true);
   std::size_t asked = 0;
   const auto weight = [&](int i, int j) {
     ++asked;
@@ -97,17 +109,7 @@ TEST(GridDijkstra, WeightsAskedForLazilyGiveTheSameValuesAndOnlyWhereTheSearchWe
   // A query near the source asks for the weights of that corner only.
   (void)lazy.value(5, 5);
   EXPECT_LT(asked, 2000U);
-  for (int k = 0; k < 300; ++k) {
-    const int i = static_cast<int>(rng() % w);
-    const int j = static_cast<int>(rng() % h);
-    const double a = lazy.value(i, j);
-    const double b = full.value(i, j);
-    if (std::isinf(b)) {
-      EXPECT_TRUE(std::isinf(a)) << i << "," << j;
-    } else {
-      EXPECT_DOUBLE_EQ(a, b) << i << "," << j;
-    }
-  }
+  expectSameValues(lazy, full, rng, 300);
   // A new search with the same weights asks for none of those again and gives the same values.
   const std::size_t before = asked;
   lazy.reset(w, h, weight, true, true);
