@@ -164,6 +164,34 @@ TEST_P(SearchSpaceConformance, ImmediateCancelAndTinyDeadlineReturnPromptly) {
   EXPECT_TRUE(ok.found);
 }
 
+TEST_P(SearchSpaceConformance, ADeadlineStopsAPlanWhoseHeuristicMustCrossAHugeMap) {
+  // 2000 x 2000 cells, the goal 380 m away: the heuristic's first search alone takes longer than
+  // the deadline; it answers lower bounds once the deadline has passed, so the plan stops near it.
+  ForestOptions o;
+  o.width_m = 400.0;
+  o.height_m = 400.0;
+  o.tree_cover = 0.05;
+  o.seed = 3;
+  o.keep_clear = {{10.0, 200.0, 3.0}, {390.0, 200.0, 3.0}};
+  auto map = std::make_shared<const CostMap>(generateForest(o));
+  auto ctx = host::makeContext(configured({{"time_budget_ms", 600000.0}}));
+  PlanRequest req{map, {{10.0, 200.0, 0.0}, 0.0}, {390.0, 200.0, 0.0}, false, {}};
+  PlanResult r;
+  ASSERT_TRUE(ctx->plan(req, StopCondition::after(std::chrono::milliseconds(50)), r).ok());
+  EXPECT_EQ(r.stop, StopReason::kDeadline);
+  EXPECT_FALSE(r.no_path);
+  // Generous (sanitizer builds, a shared machine): without the interruption the heuristic's
+  // search runs for about a second here.
+  EXPECT_LT(r.planning_ms, 400.0);
+  // The same context then finds a path for the same query, from the heuristic search it kept.
+  PlanResult next;
+  StopCondition first_solution;
+  first_solution.max_expansions = 2000;
+  ASSERT_TRUE(ctx->plan(req, first_solution, next).ok());
+  EXPECT_EQ(next.heuristic_search, "kept");
+  EXPECT_TRUE(next.found);
+}
+
 TEST_P(SearchSpaceConformance, LoadUnloadReload) {
   auto map = testForest(7);
   PlanRequest req{map, {{5.0, 5.0, 0.0}, 0.0}, {52.0, 50.0, 0.0}, false, {}};

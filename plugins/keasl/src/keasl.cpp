@@ -838,7 +838,7 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     const auto [start_lx, start_ly] = frame.nearestPoint(start_cell);
     const std::uint32_t lattice_start = frame.id(start_lx, start_ly, start_heading);
     const CellIndex start_node = frame.cell(lattice_start);
-    if (auto st = resetHeuristic(request, result); !st.ok()) return st;
+    if (auto st = resetHeuristic(request, result, caller_stop); !st.ok()) return st;
     nodes_.prepare(KeaslGraph::stateCount(frame, lib), frame.numStates());
     const TerrainView& terrain = terrainOf(data());
     StartEdges::Context sc;
@@ -893,7 +893,7 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
       if (graph.isVirtual(s)) return std::nullopt;
       return worldOf(graph, map, s);
     };
-    return searchAndAccept(graph, start, request, caller_stop, assemble, position, result);
+    return searchAndAccept(graph, start, request, assemble, position, result);
   }
 
   [[nodiscard]] static Vec2 worldOf(const KeaslGraph& graph, const CostMap& map, std::uint32_t s) {

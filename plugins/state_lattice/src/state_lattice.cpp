@@ -60,7 +60,7 @@ class StateLatticeContext final : public LatticeContextBase<MotionTable> {
     }
     const MotionTable& motions = *tables_;
     const LatticeFrame frame = LatticeFrame::anchoredAt(map, motions.cellsPerLatticeStep(), start_cell);
-    if (auto st = resetHeuristic(request, result); !st.ok()) return st;
+    if (auto st = resetHeuristic(request, result, caller_stop); !st.ok()) return st;
     PlainLatticeGraph graph(frame, data(), motions, heuristic_, shared_->settings.goalRegion(request.goal),
                             request.motions);
     const std::uint32_t start = frame.id((start_cell.i - frame.origin_i) / frame.step,
@@ -76,7 +76,7 @@ class StateLatticeContext final : public LatticeContextBase<MotionTable> {
       const CellIndex c = frame.cell(s);
       return map.cellCenter(c.i, c.j);
     };
-    return searchAndAccept(graph, start, request, caller_stop, assemble, position, result);
+    return searchAndAccept(graph, start, request, assemble, position, result);
   }
 
   std::shared_ptr<const SharedLattice> shared_;

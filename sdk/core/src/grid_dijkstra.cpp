@@ -102,12 +102,18 @@ double GridDijkstra::value(int i, int j) {
   // A value is final once it is settled and no queued key is below it (after a repair a settled
   // cell may still be improved from a cell whose weight fell; without one the queue never holds a
   // lower key).
-  while (true) {
+  for (std::uint64_t settles = 1;; ++settles) {
     if (settled(c)) {
       dropStale();
       if (heap_.empty() || !(heap_.front().key < cells_[c].g)) return cells_[c].g;
     }
     if (heap_.empty()) return kInf;
+    if (settles % kInterruptEvery == 0 && interrupted_ && interrupted_()) {
+      // Every path to an unsettled cell, and every improvement of a settled one, passes through a
+      // queued cell.
+      dropStale();
+      return heap_.empty() ? (settled(c) ? cells_[c].g : kInf) : heap_.front().key;
+    }
     std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
     const Entry e = heap_.back();
     heap_.pop_back();

@@ -55,6 +55,11 @@ class GridDijkstra {
   }
   /// Settles every reachable cell.
   void expandAll();
+  /// Asked every kInterruptEvery cells value() settles: when it says stop, value() answers the
+  /// least key it has queued instead, a lower bound of the cell's value (a search that must stop
+  /// by a deadline gets an admissible answer at once). Empty: never.
+  void setInterrupt(std::function<bool()> interrupted) { interrupted_ = std::move(interrupted); }
+  static constexpr std::uint64_t kInterruptEvery = 1024;
 
   /// Continues this search on new weights: `weight` now gives the weights, and `maybe_changed`
   /// holds every cell whose weight may differ from the last function's (more is allowed, less is
@@ -128,6 +133,7 @@ class GridDijkstra {
   int width_ = 0;
   int height_ = 0;
   RowWeightFunction weights_;
+  std::function<bool()> interrupted_;
   std::vector<float> owned_weights_;  ///< the vector reset's copy
   ZeroPagedArray<Cell> cells_;
   std::uint32_t epoch_ = 0;

@@ -9,6 +9,7 @@
 #include "tseasl/core/grid_dijkstra.hpp"
 #include "tseasl/core/lattice.hpp"
 #include "tseasl/core/robot_model.hpp"
+#include "tseasl/core/stop_condition.hpp"
 
 #include <array>
 #include <cstdint>
@@ -109,6 +110,21 @@ class TimeHeuristic {
   /// Bytes of the grid search's records in memory.
   [[nodiscard]] std::size_t scratchBytes() const { return dijkstra_.scratchBytes(); }
   void setReuse(bool reuse) { reuse_ = reuse; }
+  /// While set, at() stops searching once `stop`'s deadline has passed or it is cancelled and
+  /// answers a lower bound instead (GridDijkstra::setInterrupt): the plan's search then stops on
+  /// time instead of waiting for a heuristic search across a large map. An expansion cap does not
+  /// interrupt it (experiments capped by expansions stay independent of the machine's speed).
+  /// nullptr: never.
+  void setStop(const StopCondition* stop) {
+    if (stop == nullptr) {
+      dijkstra_.setInterrupt({});
+      return;
+    }
+    dijkstra_.setInterrupt([stop] {
+      const StopReason r = stop->check(0, true);
+      return r == StopReason::kDeadline || r == StopReason::kCancelled;
+    });
+  }
   /// How the last reset went: a new search, the last one kept as it was (same map), or repaired.
   enum class LastReset { kNew, kKept, kRepaired };
   [[nodiscard]] LastReset lastReset() const { return last_reset_; }

@@ -215,8 +215,13 @@ class LatticeContextBase : public SearchContext {
     return checkStartAndGoalFree(mapData(request.map).checker(), request, "plan");
   }
   /// The time heuristic towards the request's goal (its time in result.heuristic_ms);
-  /// INVALID_ARGUMENT when the goal region has no free cell.
-  Status resetHeuristic(const PlanRequest& request, PlanResult& result) {
+  /// INVALID_ARGUMENT when the goal region has no free cell. From here on the plan's stop
+  /// condition (the caller's, tightened by the settings) holds for the heuristic's searches and
+  /// for the search (searchAndAccept): a heuristic that would have to search across a large map
+  /// answers lower bounds once it has passed (TimeHeuristic::setStop).
+  Status resetHeuristic(const PlanRequest& request, PlanResult& result, const StopCondition& caller_stop) {
+    plan_stop_ = settings_.stopFor(caller_stop);
+    heuristic_.setStop(&plan_stop_);
     const auto t0 = SteadyClock::now();
     heuristic_.setReuse(settings_.reuse_heuristic);
     heuristic_.reset(*data_, request.goal.position(), settings_.goal_tolerance,
@@ -234,11 +239,15 @@ class LatticeContextBase : public SearchContext {
   /// checked (acceptSearchPath); the open and closed states by `position(state)` (which returns
   /// nullopt for states that have none, such as a virtual start) when the request asks.
   template <class Graph, class Assemble, class Position>
-  Status searchAndAccept(Graph& graph, std::uint32_t start, const PlanRequest& request,
-                         const StopCondition& caller_stop, Assemble&& assemble, Position&& position,
-                         PlanResult& result) {
+  Status searchAndAccept(Graph& graph, std::uint32_t start, const PlanRequest& request, Assemble&& assemble,
+                         Position&& position, PlanResult& result) {
     const double setup_ms = msSince(started_);
-    const SearchResult search = ara_.search(graph, start, settings_.search, settings_.stopFor(caller_stop));
+    // The heuristic stops with the search, and after it not at all.
+    struct StopWith {
+      TimeHeuristic& heuristic;
+      ~StopWith() { heuristic.setStop(nullptr); }
+    } stop_with{heuristic_};
+    const SearchResult search = ara_.search(graph, start, settings_.search, plan_stop_);
     recordSearch(search, setup_ms, result);
     if (search.found) {
       const Trajectory path = assemble(search.path);
@@ -283,6 +292,7 @@ class LatticeContextBase : public SearchContext {
   std::unique_ptr<LatticeMapData> data_;
   AraStar ara_;
   SteadyClock::time_point started_;
+  StopCondition plan_stop_;  ///< the plan's, from resetHeuristic on
 };
 
 }  // namespace tseasl::plugin
