@@ -300,11 +300,12 @@ TEST(SimClosedLoop, ReusingTheHeuristicChangesNothingButTheTimings) {
   };
   // The timings, the replica's id (another server), and how the heuristic began and what the
   // planner keeps (which the reuse changes) are all that may differ.
-  const std::set<std::string> timings{"plan_ms",   "cycle_ms",     "round_trip_ms",
-                                      "server",    "heuristic",    "context_bytes"};
+  const std::set<std::string> timings{"plan_ms", "cycle_ms",  "round_trip_ms",
+                                      "server",  "heuristic", "context_bytes"};
   int cycles = 0;
   int repaired_or_kept = 0;
-  for (const auto& [profile, seed] : std::vector<std::pair<std::string, int>>{{"tseasl_0.95", 4}, {"keasl_baseline", 8}}) {
+  for (const auto& [profile, seed] :
+       std::vector<std::pair<std::string, int>>{{"tseasl_0.95", 4}, {"keasl_baseline", 8}}) {
     const auto a = drive(with_reuse, "reuse-" + profile, profile, seed);
     const auto b = drive(without, "fresh-" + profile, profile, seed);
     ASSERT_EQ(a.size(), b.size()) << profile;

@@ -68,9 +68,7 @@ class TerrainView {
   TerrainView(const CostMap& map, const RobotModel& robot, bool active);
   [[nodiscard]] bool active() const { return active_; }
   /// Bytes of its per-cell tables.
-  [[nodiscard]] std::size_t bytes() const {
-    return patches_.capacity() * sizeof(Float4) + steep_.capacity();
-  }
+  [[nodiscard]] std::size_t bytes() const { return patches_.capacity() * sizeof(Float4) + steep_.capacity(); }
 
   /// What the ground allows at one pose.
   struct Limits {

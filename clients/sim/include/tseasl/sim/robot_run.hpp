@@ -79,7 +79,7 @@ struct CycleRecord {
   double cycle_ms = 0.0;
   double round_trip_ms = 0.0;
   std::uint64_t expansions = 0;
-  std::string heuristic;           ///< how the plan's heuristic search began (new, kept, repaired)
+  std::string heuristic;            ///< how the plan's heuristic search began (new, kept, repaired)
   std::uint64_t context_bytes = 0;  ///< what the server's planner keeps for this session
   int patch_cells = 0;
   int interventions = 0;  ///< so far in the run

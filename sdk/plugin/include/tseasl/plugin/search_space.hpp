@@ -38,7 +38,7 @@ struct PlanRequest {
 
 struct PlanResult {
   bool found = false;
-  Trajectory trajectory;                 ///< timed with the full velocity profile, start speed to rest
+  Trajectory trajectory;  ///< timed with the full velocity profile, start speed to rest
   /// The comparison cost (s): the duration of `trajectory`, its reverse time weighted by the
   /// robot's reverse.cost_factor.
   double cost = 0.0;
@@ -47,11 +47,11 @@ struct PlanResult {
   StopReason stop = StopReason::kNone;   ///< why the search ended early, kNone if it completed
   bool no_path = false;                  ///< the search space was exhausted without a path
   std::uint64_t expansions = 0;
-  bool via_detour = false;         ///< repair(): the request's detour joined back to the reference
+  bool via_detour = false;  ///< repair(): the request's detour joined back to the reference
   /// repair(): what it cannot do when it found nothing for another reason than the search (a
   /// window that holds a cusp or a turn in place); empty otherwise.
   std::string cannot;
-  double heuristic_ms = 0.0;       ///< heuristic work done during the plan
+  double heuristic_ms = 0.0;  ///< heuristic work done during the plan
   /// How the plan's heuristic search began: "new", "kept" (the last one, on the same map) or
   /// "repaired" (the last one, where the map changed); empty for a search space without one.
   std::string heuristic_search;
