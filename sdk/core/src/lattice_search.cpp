@@ -185,7 +185,6 @@ void TimeHeuristic::reset(const LatticeMapData& data, const Vec2& goal, double g
     }
   };
   const bool same_basis = reuse_ && map_ != nullptr && basis.sameAs(basis_);
-  last_unsettled_ = 0;
   scale_ = scale;
   std::vector<std::uint32_t> changed;
   if (same_basis && changedCells(*map_, map, changed)) {
@@ -199,7 +198,7 @@ void TimeHeuristic::reset(const LatticeMapData& data, const Vec2& goal, double g
       return std::abs(i - g.i) <= reach && std::abs(j - g.j) <= reach;
     });
     if (!at_goal) {
-      last_unsettled_ = dijkstra_.updateWeights(weight, changed);
+      dijkstra_.updateWeights(weight, changed);
       last_reset_ = changed.empty() ? LastReset::kKept : LastReset::kRepaired;
       map_ = data.checker().mapPtr();
       weights_of_ = data.generation();

@@ -128,8 +128,6 @@ class TimeHeuristic {
   /// How the last reset went: a new search, the last one kept as it was (same map), or repaired.
   enum class LastReset { kNew, kKept, kRepaired };
   [[nodiscard]] LastReset lastReset() const { return last_reset_; }
-  /// Cells the last repair unsettled (0 after a new search or a kept one).
-  [[nodiscard]] std::size_t lastUnsettled() const { return last_unsettled_; }
 
  private:
   /// What the last search's values depend on besides the cells.
@@ -156,7 +154,6 @@ class TimeHeuristic {
   Basis basis_;
   bool reuse_ = true;
   LastReset last_reset_ = LastReset::kNew;
-  std::size_t last_unsettled_ = 0;
   double scale_ = 1.0;
   int sources_ = 0;
 };
