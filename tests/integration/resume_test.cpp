@@ -128,6 +128,23 @@ TEST_F(Resume, ADrainingServerSendsItsRobotsToAnotherReplicaWithoutLosingACycle)
   EXPECT_EQ(exit_code.get(), 0);
 }
 
+TEST_F(Resume, CyclesSentBackToBackWhileTheServerDrainsAllGetAnAnswer) {
+  // The drain ends the stream right after the running cycle's answer, while the client may
+  // already write the next request: that write fails a few milliseconds before the client's
+  // reader has the stream's status. The cycle must resume then, not fail and leave the robot a
+  // period without an answer. (A race: without the wait for the status this failed about one
+  // run in five here.)
+  sendWorld(*s, smallForest(5), smallForestStart(), smallForestGoal());
+  const RobotState state = drive(*s, smallForestStart(), 1);
+  auto exit_code = std::async(std::launch::async, [this] { return a.terminate(); });
+  for (int cycle = 1; s->resumes() == 0 && cycle <= 400; ++cycle) {
+    auto out = s->cycleWith(nullptr, state);
+    ASSERT_TRUE(out.ok()) << "cycle " << cycle << ": " << out.status.toString();
+  }
+  EXPECT_EQ(s->resumes(), 1U) << "the session moved to b";
+  EXPECT_EQ(exit_code.get(), 0);
+}
+
 TEST(ResumeOnePort, AClientReconnectsWithinItsBackoffOnceItsServerIsBack) {
   const int port = freePort();
   const std::vector<std::string> same_port = {"--listen", "127.0.0.1:" + std::to_string(port)};

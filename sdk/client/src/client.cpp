@@ -252,10 +252,26 @@ std::uint64_t Session::requestCycle(const CycleOptions& options) {
   return m.sequence();
 }
 
-CycleOutcome Session::endedOutcome() {
+CycleOutcome Session::endedOutcome(std::chrono::milliseconds timeout) {
   CycleOutcome out;
   out.status = {grpc::StatusCode::UNAVAILABLE, {}, "the stream has ended"};
-  if (auto end = ended()) out.status.message += ": " + end->toString();
+  bool closed_by_us = false;
+  {
+    std::lock_guard write_lock(write_mutex_);  // the lock order of write(): write_mutex_, mutex_
+    closed_by_us = writes_done_;
+  }
+  std::unique_lock lock(mutex_);
+  if (!closed_by_us && !changed_.wait_for(lock, std::min(timeout, options_.resume.attempt_timeout),
+                                          [this] { return ended_.has_value(); })) {
+    // A stream that fails writes and never reports why: broken all the same (open() cancels its
+    // reader before the next stream).
+    ended_ =
+        CallStatus{grpc::StatusCode::UNAVAILABLE,
+                   {},
+                   "a write failed and the stream reported no status within " +
+                       std::to_string(std::min(timeout, options_.resume.attempt_timeout).count()) + " ms"};
+  }
+  if (ended_) out.status.message += ": " + ended_->toString();
   return out;
 }
 
@@ -288,7 +304,7 @@ CycleOutcome Session::cycleWith(const MapPatch* patch, const RobotState& state, 
     api::toMessage(state, *m.mutable_cycle()->mutable_state());
     const CallStatus sent = write(m);
     remember();
-    CycleOutcome out = sent.ok() ? waitFor(m.sequence(), timeout) : endedOutcome();
+    CycleOutcome out = sent.ok() ? waitFor(m.sequence(), timeout) : endedOutcome(timeout);
     out.retried = attempt > 0;
     if (out.ok() || attempt > 0 || !endedResumably()) return out;
     // The stream ended before the answer: once more on the resumed stream, whose map already
@@ -301,7 +317,7 @@ CycleOutcome Session::cycle(const CycleOptions& options, std::chrono::millisecon
   for (int attempt = 0;; ++attempt) {
     if (auto st = resumeIfEnded(); !st.ok()) return {st, {}, {}, attempt > 0};
     const std::uint64_t seq = requestCycle(options);
-    CycleOutcome out = seq == 0 ? endedOutcome() : waitFor(seq, timeout);
+    CycleOutcome out = seq == 0 ? endedOutcome(timeout) : waitFor(seq, timeout);
     out.retried = attempt > 0;
     if (out.ok() || attempt > 0 || !endedResumably()) return out;
   }

@@ -193,7 +193,12 @@ class Session {
   static void fillCycleRequest(const CycleOptions& options, v1::CycleRequest& request);
   /// Keeps the client's copy of the map (resent on reconnect) as the server's; mutex_ held.
   void rememberPatchLocked(const MapPatch& patch);
-  CycleOutcome endedOutcome();
+  /// The outcome of a cycle whose request could not be written: the stream broke. gRPC fails the
+  /// write a few milliseconds before the reader has the stream's status, so this waits for that
+  /// status (at most `timeout` and the policy's attempt_timeout; without one by then the stream
+  /// counts as ended, UNAVAILABLE), and auto_resume can resume in the same cycle instead of
+  /// leaving the robot a period without an answer.
+  CycleOutcome endedOutcome(std::chrono::milliseconds timeout);
 
   std::shared_ptr<const std::vector<Endpoint>> endpoints_;
   std::size_t endpoint_ = 0;   ///< the one the stream is (or was last) open to
