@@ -117,14 +117,28 @@ class Fleet : public ::testing::Test {
     ASSERT_FALSE(rows.empty());
     std::map<std::string, int> lost, resumed, interventions, cycles;
     std::map<std::string, std::string> last_server;
+    std::map<std::string, bool> last_answered;
     int resumed_kept = 0, resumed_unchanged = 0;
     for (const auto& row : rows) {
       const std::string& robot = row.at("robot");
       ++cycles[robot];
-      lost[robot] += row.at("lost") == "1" ? 1 : 0;
+      // Every cycle is answered, late (lost) at worst: none fails because its stream broke.
+      EXPECT_NE(row.at("route"), "error") << robot << " cycle " << row.at("cycle") << ": " << row.at("error");
+      if (row.at("lost") == "1") {
+        ++lost[robot];
+        // What a lost cycle looked like, for the failure's reader.
+        std::cout << "lost: " << robot << " cycle " << row.at("cycle") << " on " << row.at("server")
+                  << " (before " << last_server[robot] << "), route " << row.at("route") << ", round trip "
+                  << row.at("round_trip_ms") << " ms, cycle " << row.at("cycle_ms") << " ms, plan "
+                  << row.at("plan_ms") << " ms, heuristic " << row.at("heuristic") << ", resumed "
+                  << row.at("resumed") << ", error '" << row.at("error") << "'\n";
+      }
       interventions[robot] = std::stoi(row.at("interventions"));
       const std::string before = last_server[robot];
       last_server[robot] = row.at("server");
+      // The map the robot's trajectory was planned on: the last answered cycle's.
+      const bool planned_on_last_patch = last_answered[robot];
+      last_answered[robot] = row.at("route") != "lost" && row.at("route") != "error";
       if (row.at("resumed") != "1") continue;
       ++resumed[robot];
       SCOPED_TRACE(robot + " cycle " + row.at("cycle"));
@@ -133,10 +147,18 @@ class Fleet : public ::testing::Test {
       // The first cycle on the new replica arbitrates against what the robot follows.
       EXPECT_NE(row.at("route"), "first_cycle");
       EXPECT_EQ(row.at("mhd_defined"), "1");
-      if (row.at("patch_cells") == "0") {
+      if (row.at("patch_cells") == "0" && planned_on_last_patch) {
         ++resumed_unchanged;
-        EXPECT_EQ(row.at("route"), "previous_kept") << "an unchanged map keeps the guidance";
-        EXPECT_EQ(std::stod(row.at("mhd")), 0.0);
+        // On an unchanged map nothing collides with the guidance: it is kept, or replaced only
+        // by a plan cheaper by the arbiter's factor (as the old replica would have done).
+        EXPECT_EQ(row.at("prev_collided"), "0") << "nothing new to collide with";
+        if (row.at("route") != "previous_kept") {
+          EXPECT_EQ(row.at("route"), "new_cheaper");
+          EXPECT_LT(std::stod(row.at("cost_now")),
+                    std::stod(row.at("alpha")) * std::stod(row.at("cost_prev_updated")));
+        } else {
+          EXPECT_EQ(std::stod(row.at("mhd")), 0.0);
+        }
       }
       resumed_kept += row.at("route") == "previous_kept" && std::stod(row.at("mhd")) == 0.0 ? 1 : 0;
     }
@@ -186,7 +208,11 @@ TEST_F(Fleet, ARollingRestartLosesAtMostOneCyclePerRobot) {
     ASSERT_TRUE(code.has_value()) << "replica " << k + 1 << " did not drain";
     EXPECT_EQ(*code, 0);
     startReplica(k);
-    ASSERT_TRUE(waitForCycles(kRobots * 2, 60s)) << logs();
+    // The documented procedure (README, "Running a fleet"): the next replica drains only once
+    // the balancer takes streams to this one again, fail_timeout after nginx last found it down.
+    // Without that wait, draining the next replica can leave nginx no live upstream at all.
+    std::this_thread::sleep_for(nginx_->failTimeout());
+    ASSERT_TRUE(waitForCycles(kRobots, 60s)) << "the robots finished before the restarts did\n" << logs();
   }
   checkRun(1, {});
   EXPECT_GE(resumed_total_, kRobots / kReplicas) << "the drained replicas' robots moved";
