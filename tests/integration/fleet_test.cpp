@@ -1,7 +1,7 @@
 // A fleet on loopback: three tseasl-server replicas behind nginx (deploy/nginx/tseasl.conf with
-// its ports rewritten), twelve simulated robots (tseasl-sim) driving through forests through the
-// balancer. One replica is killed mid-run; then the replicas restart one after the other. Every
-// process is real, bounded in time, and stopped by the test on every path.
+// its ports rewritten), twelve simulated robots (tseasl-sim, paced at 1 Hz) driving through
+// forests through the balancer. One replica is killed mid-run; then the replicas restart one
+// after the other. Every process is real, bounded in time, and stopped by the test on every path.
 
 #include "integration_support.hpp"
 #include "net.hpp"
@@ -60,10 +60,10 @@ class Fleet : public ::testing::Test {
 
   void startSim(double size, std::uint64_t seed) {
     sim_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{binary("tseasl-sim").string(), "--server",
-                                 "127.0.0.1:" + std::to_string(nginx_port_), "--robots",
-                                 std::to_string(kRobots), "--size", std::to_string(size), "--seed",
-                                 std::to_string(seed), "--csv", (dir_ / "cycles.csv").string(), "--quiet"},
+        std::vector<std::string>{
+            binary("tseasl-sim").string(), "--server", "127.0.0.1:" + std::to_string(nginx_port_), "--robots",
+            std::to_string(kRobots), "--size", std::to_string(size), "--seed", std::to_string(seed), "--csv",
+            (dir_ / "cycles.csv").string(), "--quiet", "--real-time"},
         std::map<std::string, std::string>{}, dir_ / "sim.log");
   }
 
@@ -143,7 +143,11 @@ class Fleet : public ::testing::Test {
       ++resumed[robot];
       SCOPED_TRACE(robot + " cycle " + row.at("cycle"));
       EXPECT_TRUE(moved_from.contains(before) || moved_from.empty()) << "resumed off " << before;
-      EXPECT_NE(row.at("server"), before) << "on another replica";
+      // A killed replica stays away; a restarted one may take its own robots back (paced robots
+      // ask for their next cycle after it has restarted).
+      if (!moved_from.empty()) {
+        EXPECT_NE(row.at("server"), before) << "on another replica";
+      }
       // The first cycle on the new replica arbitrates against what the robot follows.
       EXPECT_NE(row.at("route"), "first_cycle");
       EXPECT_EQ(row.at("mhd_defined"), "1");
@@ -162,6 +166,10 @@ class Fleet : public ::testing::Test {
       }
       resumed_kept += row.at("route") == "previous_kept" && std::stod(row.at("mhd")) == 0.0 ? 1 : 0;
     }
+    // One replica at a time is down, so the balancer always has a live one to send a stream to.
+    // (With max_fails=1 nginx said "no live upstreams" for seconds in a rolling restart: it
+    // clears a failure only when a stream on the replica completes, at its mission's end.)
+    EXPECT_EQ(nginx_->log().find("no live upstreams"), std::string::npos) << nginx_->log();
     int total_resumed = 0;
     for (const auto& [robot, n] : cycles) {
       SCOPED_TRACE(robot);
@@ -208,10 +216,8 @@ TEST_F(Fleet, ARollingRestartLosesAtMostOneCyclePerRobot) {
     ASSERT_TRUE(code.has_value()) << "replica " << k + 1 << " did not drain";
     EXPECT_EQ(*code, 0);
     startReplica(k);
-    // The documented procedure (README, "Running a fleet"): the next replica drains only once
-    // the balancer takes streams to this one again, fail_timeout after nginx last found it down.
-    // Without that wait, draining the next replica can leave nginx no live upstream at all.
-    std::this_thread::sleep_for(nginx_->failTimeout());
+    // The documented procedure (README, "Running a fleet"): the next replica drains once this
+    // one serves again; nginx sends it streams at once.
     ASSERT_TRUE(waitForCycles(kRobots, 60s)) << "the robots finished before the restarts did\n" << logs();
   }
   checkRun(1, {});

@@ -23,13 +23,10 @@ class NginxProcess {
     std::ifstream in(std::filesystem::path(TSEASL_SOURCE_DIR) / "deploy/nginx/tseasl.conf");
     std::string site{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
     // The shipped upstream lists 127.0.0.1:50051..50053; these replicas instead, with the
-    // shipped parameters (max_fails, fail_timeout).
+    // shipped parameters (max_fails).
     std::smatch shipped;
     if (std::regex_search(site, shipped, std::regex("server 127\\.0\\.0\\.1:5005[1-9]([^;]*);"))) {
       server_parameters_ = shipped[1].str();
-    }
-    if (std::smatch t; std::regex_search(server_parameters_, t, std::regex("fail_timeout=([0-9]+)s"))) {
-      fail_timeout_ = std::chrono::seconds(std::stoi(t[1].str()));
     }
     std::string servers;
     for (const int port : replica_ports) {
@@ -62,9 +59,6 @@ class NginxProcess {
 
   [[nodiscard]] bool running() const { return running_; }
   [[nodiscard]] std::string address() const { return "127.0.0.1:" + std::to_string(port_); }
-  /// How long nginx skips a replica it found down (the shipped `fail_timeout`; 10 s, nginx's
-  /// default, when the file names none).
-  [[nodiscard]] std::chrono::seconds failTimeout() const { return fail_timeout_; }
   [[nodiscard]] std::string log() const {
     std::ifstream a(dir_ / "nginx.out"), b(dir_ / "error.log");
     return std::string{std::istreambuf_iterator<char>(a), std::istreambuf_iterator<char>()} +
@@ -75,7 +69,6 @@ class NginxProcess {
   std::filesystem::path dir_;
   int port_ = 0;
   std::string server_parameters_;
-  std::chrono::seconds fail_timeout_{10};
   bool running_ = false;
   std::unique_ptr<ChildProcess> child_;
 };

@@ -79,6 +79,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--cycle-period", o.run.cycle_period_s, "Simulated seconds per planning cycle")
       ->capture_default_str();
+  app.add_flag("--real-time", o.run.real_time,
+               "Pace each robot's cycles at one per cycle period of wall time, as a robot does (default: "
+               "back to back, as fast as the server answers)");
   app.add_option("--max-cycles", o.run.max_cycles, "Give up after this many cycles")->capture_default_str();
   app.add_option("--max-expansions", o.run.max_expansions, "Expansion cap per cycle (0: none)");
   app.add_option("--deadline-ms", o.run.deadline_ms,

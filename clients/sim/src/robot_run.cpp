@@ -5,8 +5,10 @@
 #include "tseasl/core/render.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <thread>
 
 namespace tseasl::sim {
 
@@ -165,7 +167,15 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
   RobotState last_safe =
       start;  // where the safety driver puts the robot when its trajectory offers no safe pose
   const int steps = std::max(1, static_cast<int>(std::lround(o.cycle_period_s / o.step_s)));
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(o.cycle_period_s));
+  auto next_request = std::chrono::steady_clock::now();
   for (int cycle = 1; cycle <= o.max_cycles; ++cycle) {
+    if (o.real_time) {
+      // A robot late by more than a period asks at once and does not make up for it later.
+      std::this_thread::sleep_until(next_request);
+      next_request = std::max(next_request + period, std::chrono::steady_clock::now());
+    }
     CycleRecord rec;
     rec.robot_id = o.robot_id;
     rec.profile = o.profile;

@@ -20,6 +20,9 @@ struct RunOptions {
   std::string profile = "default";
   double cycle_period_s = 1.0;
   double step_s = 0.05;
+  /// Request cycles at most once per cycle_period_s of wall time, as a real robot does, instead
+  /// of back to back (the simulated time still advances a period per cycle).
+  bool real_time = false;
   int max_cycles = 400;
   double goal_tolerance_m = 1.5;
   std::uint64_t max_expansions = 0;  ///< per cycle; 0 = none (the experiment sets a cap)
