@@ -6,10 +6,12 @@
 
 #include "bench_scenarios.hpp"
 #include "tseasl/core/lattice_search.hpp"
+#include "tseasl/core/spiral.hpp"
 #include "tseasl/host/plugin_loader.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <thread>
 
 namespace tseasl::bench {
@@ -49,6 +51,34 @@ void BM_MotionTableBuild(benchmark::State& state) {
   state.counters["swath_cells"] = static_cast<double>(cells);
 }
 BENCHMARK(BM_MotionTableBuild)->Unit(benchmark::kMillisecond);
+
+/// Solving cubic spirals as KEASL's exact start does every plan (its online edges): from a pose
+/// off the lattice to the end of every primitive of the nearest heading.
+void BM_SolveSpiral(benchmark::State& state) {
+  const ControlSet cs = ControlSet::generate({});
+  std::vector<Pose2> ends;
+  for (const auto& p : cs.forHeading(0)) {
+    if (p.direction == Direction::kForward)
+      ends.push_back(p.sample(32, cs.options().lattice_spacing).back().pose);
+  }
+  std::size_t solved = 0;
+  std::size_t k = 0;
+  for (auto _ : state) {
+    // A start up to a few centimetres and degrees off the lattice point, different each time.
+    const double t = 0.37 * static_cast<double>(k++);
+    const double dx = 0.1 * std::sin(t), dy = 0.1 * std::cos(1.3 * t), dyaw = 0.05 * std::sin(0.7 * t);
+    for (const Pose2& e : ends) {
+      const auto sp = solveSpiral(e.x - dx, e.y - dy, e.yaw - dyaw);
+      solved += sp ? 1 : 0;
+      benchmark::DoNotOptimize(sp);
+    }
+  }
+  state.counters["spirals_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * ends.size()), benchmark::Counter::kIsRate);
+  state.counters["solved_share"] = static_cast<double>(solved) / static_cast<double>(std::max<std::size_t>(
+                                                                     1, state.iterations() * ends.size()));
+}
+BENCHMARK(BM_SolveSpiral)->Unit(benchmark::kMicrosecond);
 
 /// The heuristic's own Dijkstra over the whole 500 x 500 grid (setup + full expansion).
 void BM_HeuristicFullDijkstra(benchmark::State& state) {

@@ -16,6 +16,14 @@ Coefficients coefficients(const CubicSpiral& sp) {
           9.0 * (2.0 * sp.k0 - 5.0 * sp.p1 + 4.0 * sp.p2 - sp.kf) / (2.0 * s * s),
           -9.0 * (sp.k0 - 3.0 * sp.p1 + 3.0 * sp.p2 - sp.kf) / (2.0 * s * s * s)};
 }
+/// theta(s) = s (a + s (b / 2 + s (c / 3 + s d / 4))) with the divisions done once: the same
+/// operations on the same values as CubicSpiral::heading, so the same bits, for the integrations
+/// that evaluate it many times on one spiral.
+struct HeadingPolynomial {
+  double a, b2, c3, d4;
+  explicit HeadingPolynomial(const Coefficients& k) : a(k.a), b2(k.b / 2.0), c3(k.c / 3.0), d4(k.d / 4.0) {}
+  [[nodiscard]] double operator()(double s) const { return s * (a + s * (b2 + s * (c3 + s * d4))); }
+};
 }  // namespace
 
 double CubicSpiral::curvature(double s) const {
@@ -32,11 +40,12 @@ Pose2 CubicSpiral::pose(double s, int steps) const {
   // Composite Simpson's rule over [0, s] for x = int cos(theta), y = int sin(theta).
   const int n = steps + (steps % 2);
   const double h = s / n;
+  const HeadingPolynomial theta(coefficients(*this));
   double x = 0.0;
   double y = 0.0;
   for (int k = 0; k <= n; ++k) {
     const double w = (k == 0 || k == n) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
-    const double th = heading(k * h);
+    const double th = theta(k * h);
     x += w * std::cos(th);
     y += w * std::sin(th);
   }
@@ -51,6 +60,7 @@ std::vector<CubicSpiral::Sample> CubicSpiral::sample(int count) const {
   double y = 0.0;
   out.push_back({{0.0, 0.0, heading(0.0)}, curvature(0.0), 0.0});
   constexpr int kSub = 8;
+  const HeadingPolynomial theta(coefficients(*this));
   for (int k = 1; k <= count; ++k) {
     const double s0 = sf * (k - 1) / count;
     const double s1 = sf * k / count;
@@ -59,7 +69,7 @@ std::vector<CubicSpiral::Sample> CubicSpiral::sample(int count) const {
     double sy = 0.0;
     for (int q = 0; q <= kSub; ++q) {
       const double w = (q == 0 || q == kSub) ? 1.0 : (q % 2 == 1 ? 4.0 : 2.0);
-      const double th = heading(s0 + q * h);
+      const double th = theta(s0 + q * h);
       sx += w * std::cos(th);
       sy += w * std::sin(th);
     }
