@@ -10,6 +10,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <iostream>
 #include <thread>
 
@@ -171,6 +172,60 @@ void BM_EdgeLibraryBuild(benchmark::State& state) {
       static_cast<double>(swath * sizeof(CellIndex) + feasible * 40 * sizeof(Motion::Sample)) / 1e6;
 }
 BENCHMARK(BM_EdgeLibraryBuild)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+/// What KEASL's search does per edge on hills, without the search: every library edge (default
+/// adaptations, 0.2 m) from a fixed sample of cells of an 80 m forest on generated hills, timed
+/// with its pose-by-pose attitude (timeMotion with the TerrainView), as the search times them.
+void BM_TimeEdgesOnHills(benchmark::State& state) {
+  const ControlSet controls = ControlSet::generate({});
+  const keasl::AdaptationSet adaptations({-2, 0, 2}, {0});
+  const RobotModel robot = RobotModel::warthog();
+  const keasl::EdgeLibrary lib(controls, adaptations, robot, 0.2);
+  ForestOptions fo;
+  fo.width_m = fo.height_m = 80.0;
+  fo.tree_cover = 0.0;
+  fo.seed = 7;
+  CostMap ground = generateForest(fo);
+  TerrainOptions t;
+  t.seed = 3;
+  setElevationFrom(ground, generateTerrain(ground.info(), t));
+  auto map = std::make_shared<const CostMap>(std::move(ground));
+  const LatticeMapData data(map, robot, UnknownCellPolicy{}, true);
+  const keasl::TerrainView view(*map, robot, true);
+  keasl::TimingScratch scratch;
+  const int w = map->width();
+  std::size_t timed = 0, feasible = 0;
+  for (auto _ : state) {
+    timed = feasible = 0;
+    for (int cj = 60; cj < map->height() - 60; cj += 23) {
+      for (int ci = 60; ci < w - 60; ci += 23) {
+        const std::uint8_t* cells = map->cells().data() + map->index(ci, cj);
+        for (int k = 0; k < kNumHeadings; ++k) {
+          for (std::size_t p = 0; p < controls.forHeading(k).size(); ++p) {
+            for (int a = 0; a < adaptations.size(); ++a) {
+              for (int b = 0; b < adaptations.size(); ++b) {
+                const keasl::AdaptedEdge& e = lib.edge(k, p, a, b);
+                if (!e.feasible || e.motion.direction == Direction::kTurnInPlace) continue;
+                const keasl::EdgeGround on{&view, &e.contacts, ci, cj};
+                const keasl::Timing timing =
+                    keasl::timeMotion(e.motion, cells, w, data, 1.0F, static_cast<float>(robot.max_accel),
+                                      static_cast<float>(robot.max_decel), scratch, &on);
+                ++timed;
+                feasible += std::isfinite(timing.duration) ? 1 : 0;
+                benchmark::DoNotOptimize(timing);
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  state.counters["edges_per_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations() * timed), benchmark::Counter::kIsRate);
+  state.counters["feasible_share"] =
+      static_cast<double>(feasible) / static_cast<double>(std::max<std::size_t>(1, timed));
+}
+BENCHMARK(BM_TimeEdgesOnHills)->Unit(benchmark::kMillisecond);
 
 void BM_KeaslConfigure(benchmark::State& state) {
   double ms = 0.0;
