@@ -10,19 +10,28 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 namespace {
 
-std::filesystem::path scratch() {
-  static const std::filesystem::path dir = [] {
-    auto d = std::filesystem::temp_directory_path() / ("tseasl-fuzz-maps-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d;
-  }();
-  return dir;
+/// This process's scratch folder; never destroyed, so the exit handler can still read it.
+const std::filesystem::path* scratch_dir = nullptr;
+
+const std::filesystem::path& scratch() {
+  if (scratch_dir == nullptr) {
+    scratch_dir = new std::filesystem::path(std::filesystem::temp_directory_path() /
+                                            ("tseasl-fuzz-maps-" + std::to_string(::getpid())));
+    std::filesystem::create_directories(*scratch_dir);
+    // libFuzzer ends a timed run with exit(): the scratch files go with it.
+    std::atexit([] {
+      std::error_code ignored;
+      std::filesystem::remove_all(*scratch_dir, ignored);
+    });
+  }
+  return *scratch_dir;
 }
 
 void write(const std::filesystem::path& path, const std::string& bytes) {

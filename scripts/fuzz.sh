@@ -24,7 +24,9 @@ for h in "${harnesses[@]}"; do
   cp fuzz/corpus/"$h"/* "$dir/corpus/"
   echo "== $h: ${seconds} s on $(ls "$dir/corpus" | wc -l) seeds"
   # -timeout: an input that takes over 10 s is a finding too (a client could send it).
-  if ! (cd "$dir" && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  # TMPDIR: whatever a harness writes goes into the run folder, removed when it passes.
+  mkdir -p "$dir/tmp"
+  if ! (cd "$dir" && TMPDIR="$dir/tmp" ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
         "$OLDPWD/$build_dir/bin/tseasl_fuzz_$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=3072 \
         -max_len=65536 -print_final_stats=1 corpus >"$dir/log.txt" 2>&1); then
     echo "FAILED: $h (log and reproducer in $dir)"

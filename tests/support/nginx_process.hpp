@@ -54,6 +54,15 @@ class NginxProcess {
         acceptsConnections(port_) && site.find(std::to_string(replica_ports.front())) != std::string::npos;
   }
 
+  /// Stops nginx, then removes its folder (configuration, logs, temporary files).
+  ~NginxProcess() {
+    child_.reset();
+    std::error_code ignored;
+    std::filesystem::remove_all(dir_, ignored);
+  }
+  NginxProcess(const NginxProcess&) = delete;
+  NginxProcess& operator=(const NginxProcess&) = delete;
+
   /// Whether nginx is installed at all (the fleet tests skip without it; CI installs it).
   static bool available() { return std::system("command -v nginx >/dev/null 2>&1") == 0; }
 
