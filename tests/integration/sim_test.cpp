@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -264,6 +265,26 @@ TEST(SimClosedLoop, ARobotReachesItsGoalThroughTheServerAndRendersItsCycles) {
   for (const auto& e : std::filesystem::directory_iterator(dir / "png"))
     pngs += e.path().extension() == ".png";
   EXPECT_EQ(pngs, rows) << "one picture per cycle";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SimClosedLoop, RealTimePacesEachRobotAtOneCyclePerPeriod) {
+  ServerProcess server(defaultConfig());
+  ASSERT_TRUE(server.running()) << server.startError();
+  const auto dir = scratchDir("sim-real-time");
+  constexpr int kCycles = 6;
+  constexpr double kPeriod = 0.25;
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto out =
+      run(binary("tseasl-sim").string() + " --server " + server.address() +
+          " --profile default --seed 3 --size 60 --real-time --cycle-period " + std::to_string(kPeriod) +
+          " --max-cycles " + std::to_string(kCycles) + " --csv " + (dir / "cycles.csv").string());
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto rows = readCsv(dir / "cycles.csv");
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kCycles)) << out.output;
+  // The first request goes at once, each next one a period after the one before (or at once
+  // when its answer came later): the run lasts at least the periods between them.
+  EXPECT_GE(elapsed, (kCycles - 1) * kPeriod) << out.output;
   std::filesystem::remove_all(dir);
 }
 
