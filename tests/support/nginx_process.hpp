@@ -62,6 +62,8 @@ class NginxProcess {
   }
   NginxProcess(const NginxProcess&) = delete;
   NginxProcess& operator=(const NginxProcess&) = delete;
+  NginxProcess(NginxProcess&&) = delete;
+  NginxProcess& operator=(NginxProcess&&) = delete;
 
   /// Whether nginx is installed at all (the fleet tests skip without it; CI installs it).
   static bool available() { return std::system("command -v nginx >/dev/null 2>&1") == 0; }
