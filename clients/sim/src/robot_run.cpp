@@ -330,8 +330,9 @@ RunSummary runRobot(client::Client& client, World& world, const RobotModel& robo
       sum.time_s += o.step_s;
       const bool collided = world.collides(robot, state.pose);
       const bool tipping = o.attitude_interventions && attitudeUse(attitude, robot) > 1.0;
-      if (tracker.trajectory().size() >= 2)
+      if (tracker.trajectory().size() >= 2) {
         sum.max_off_track_m = std::max(sum.max_off_track_m, tracker.offTrack());
+      }
       const bool lost = tracker.trajectory().size() >= 2 && tracker.offTrack() > o.off_track_limit_m;
       if (collided || lost || tipping) {
         // The safety driver puts the robot back on the nearest safe pose of its trajectory.
