@@ -16,9 +16,8 @@ Coefficients coefficients(const CubicSpiral& sp) {
           9.0 * (2.0 * sp.k0 - 5.0 * sp.p1 + 4.0 * sp.p2 - sp.kf) / (2.0 * s * s),
           -9.0 * (sp.k0 - 3.0 * sp.p1 + 3.0 * sp.p2 - sp.kf) / (2.0 * s * s * s)};
 }
-/// theta(s) = s (a + s (b / 2 + s (c / 3 + s d / 4))) with the divisions done once: the same
-/// operations on the same values as CubicSpiral::heading, so the same bits, for the integrations
-/// that evaluate it many times on one spiral.
+/// theta(s) = s (a + s (b / 2 + s (c / 3 + s d / 4))), its divisions done once: the integrations
+/// evaluate it many times on one spiral.
 struct HeadingPolynomial {
   double a, b2, c3, d4;
   explicit HeadingPolynomial(const Coefficients& k) : a(k.a), b2(k.b / 2.0), c3(k.c / 3.0), d4(k.d / 4.0) {}
@@ -32,8 +31,7 @@ double CubicSpiral::curvature(double s) const {
 }
 
 double CubicSpiral::heading(double s) const {
-  const auto [a, b, c, d] = coefficients(*this);
-  return s * (a + s * (b / 2.0 + s * (c / 3.0 + s * d / 4.0)));
+  return HeadingPolynomial(coefficients(*this))(s);
 }
 
 Pose2 CubicSpiral::pose(double s, int steps) const {
