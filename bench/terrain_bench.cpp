@@ -12,7 +12,9 @@
 // here (attitude_margin 1), so that both are held to the same ones.
 //
 //   tseasl_terrain_bench --benchmark_out=terrain.json --benchmark_out_format=json
-// prints the table of the queries on stderr.
+// prints the table of the queries on stderr. TSEASL_TERRAIN_SET=N (default 0, the published set)
+// draws another set of the same kind, other windows, forests and hills, to check that the figures
+// are not particular to one set.
 
 #include "bench_scenarios.hpp"
 
@@ -20,7 +22,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 namespace tseasl::bench {
 namespace {
@@ -57,31 +61,46 @@ std::optional<Query> groundQuery(const std::shared_ptr<const CostMap>& map, std:
   return std::nullopt;
 }
 
+/// TSEASL_TERRAIN_SET, or 0.
+std::uint64_t querySetNumber() {
+  const char* v = std::getenv("TSEASL_TERRAIN_SET");
+  return v != nullptr ? std::strtoull(v, nullptr, 10) : 0;
+}
+
 const std::vector<World>& worlds() {
   static const std::vector<World> w = [] {
     std::vector<World> out;
     constexpr double kSize = 80.0;
-    std::uint64_t seed = 1;
+    const std::uint64_t set = querySetNumber();
+    // Another set: its windows shifted within the 200 m tiles (80 m windows at 0 .. 120 m), its
+    // seeds apart from every other set's.
+    const auto shifted = [&](double o) {
+      return set == 0 ? o : std::fmod(o + 37.0 * static_cast<double>(set), 120.0);
+    };
+    std::uint64_t seed = 1 + 1000 * set;
     for (const char* tile : {"slovenia_hills", "minnesota_moraine"}) {
       for (const auto& [ox, oy] : std::vector<std::pair<double, double>>{
                {10, 10}, {110, 10}, {10, 110}, {110, 110}, {60, 60}, {60, 10}}) {
         // The window at the origin: the tile shifted under it.
         ElevationGrid ground =
             loadElevation(std::string(TSEASL_SHARED_DATA_DIR) + "/terrain/" + tile + ".yaml");
-        ground.info.origin_x -= ox;
-        ground.info.origin_y -= oy;
+        const double wx = shifted(ox);
+        const double wy = shifted(oy + 11.0 * static_cast<double>(set % 3));
+        ground.info.origin_x -= wx;
+        ground.info.origin_y -= wy;
         CostMap map = forestOn(kSize, seed);
         setElevationFrom(map, ground);
         auto shared = std::make_shared<const CostMap>(std::move(map));
         if (auto q = groundQuery(shared, seed)) {
-          out.push_back({std::string(tile) + "@" + std::to_string(static_cast<int>(ox)) + "," +
-                             std::to_string(static_cast<int>(oy)),
+          out.push_back({std::string(tile) + "@" + std::to_string(static_cast<int>(wx)) + "," +
+                             std::to_string(static_cast<int>(wy)),
                          shared, *q});
         }
         ++seed;
       }
     }
-    for (std::uint64_t hills = 1; out.size() < 24 && hills <= 40; ++hills) {
+    for (std::uint64_t n = 1; out.size() < 24 && n <= 40; ++n) {
+      const std::uint64_t hills = n + 1000 * set;
       CostMap map = forestOn(kSize, 100 + hills);
       TerrainOptions t;
       t.seed = hills;
