@@ -312,5 +312,36 @@ TEST(SkidSteerFollower, BacksUpAlongAReverseStretchThenTurnsInPlaceThenDrivesOn)
   EXPECT_NEAR(s.speed, 0.0, 1e-9);
 }
 
+/// A plan that backs up a hand's breadth before driving on (what a replanned trajectory from a
+/// robot that has just stopped can start with): the follower at rest at its start must not wait
+/// for a speed the short stretch never reaches. The timed speed at a cusp is 0 and the stretch is
+/// too short to speed up much; before the fix the robot stood still forever.
+TEST(SkidSteerFollower, DrivesAStretchShorterThanHalfAMetreFromRest) {
+  const RobotModel robot = RobotModel::warthog();
+  const CollisionChecker free(std::make_shared<const CostMap>(test::emptyMap(100, 100, 0.2, -10, -10)), robot,
+                              UnknownCellPolicy{});
+  for (const double back : {0.17, 0.3, 0.45}) {
+    Trajectory t = pathFrom(0.0, 0.0, Direction::kReverse, [&](std::vector<TrajectoryPoint>& pts) {
+      driveTo(pts, -back, 0.0, 0.0, Direction::kReverse);
+      driveTo(pts, 3.0, 0.0, 0.0, Direction::kForward);
+    });
+    double cost = 0.0;
+    (void)timeTrajectory(t, speedCaps(t, free), 0.0, robot, &cost);
+    ASSERT_EQ(t.points.front().v, 0.0);
+    PurePursuit tracker(robot);
+    tracker.follow(t);
+    // At rest a few centimetres ahead of the start, as a robot that braked for it stands.
+    RobotState s{{0.03, 0.0, 0.0}, 0.0};
+    double most_negative = 0.0;
+    for (int k = 0; k < 400; ++k) {  // 20 s
+      s = tracker.step(s, 0.05);
+      most_negative = std::min(most_negative, s.speed);
+    }
+    EXPECT_LT(most_negative, -0.05) << back << " m: it backed up";
+    EXPECT_NEAR(s.pose.x, 3.0, 0.2) << back << " m: it drove on to the end";
+    EXPECT_NEAR(s.speed, 0.0, 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace tseasl

@@ -75,8 +75,11 @@ VelocityCommand PurePursuit::driveCommand(const RobotState& s, const Trajectory:
       std::min(std::abs(here.v), std::sqrt(2.0 * robot_.max_decel * std::max(0.0, remaining - 0.1)));
   if (remaining < 0.15 || braking_) {
     v_ref = 0.0;
-  } else if (remaining > 0.5) {
-    v_ref = std::max(v_ref, 0.2);  // never stall short of the end
+  } else {
+    // Never stall short of the end: at least a crawl that still stops there. (A stretch from a
+    // cusp is timed from rest, and one shorter than half a metre never gets far above it: the
+    // timed speed alone left a robot at rest at its start standing still.)
+    v_ref = std::max(v_ref, std::min(0.2, std::sqrt(2.0 * robot_.max_decel * (remaining - 0.1))));
   }
   v_ref = std::min(v_ref, reverse ? robot_.reverseSpeedCap(kappa) : robot_.curvatureSpeedCap(kappa));
   VelocityCommand cmd;
