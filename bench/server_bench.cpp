@@ -175,6 +175,10 @@ void BM_Load(benchmark::State& state) {
   const int robots = static_cast<int>(state.range(0));
   // The robot's planning budget per cycle, counted from its request (0: the plugin's own 1 s).
   const double deadline_ms = static_cast<double>(state.range(1));
+  // skid_steer:1: robots that say in their hello that they reverse and turn in place, as a
+  // Warthog does; 0: forward-only robots (clients that predate those motions; the figures before
+  // 2026-12-18). Two of the 32 forests box a forward-only robot in at its start.
+  const bool skid_steer = state.range(2) != 0;
   std::vector<CostMap> maps;
   for (int r = 0; r < robots; ++r) maps.push_back(forest500(1000 + static_cast<std::uint64_t>(r)));
   const auto server_process = startDefaultServer(state);
@@ -184,9 +188,10 @@ void BM_Load(benchmark::State& state) {
   client::Client c(server.address());
   std::atomic<double> rss_peak{rss_before};
   for (auto _ : state) {
-    const LoadFigures f = driveRobots(c, maps, deadline_ms, g_load_seconds, "load-", [&] {
-      rss_peak = std::max(rss_peak.load(), static_cast<double>(server.residentBytes()));
-    });
+    const LoadFigures f = driveRobots(
+        c, maps, deadline_ms, g_load_seconds, "load-",
+        [&] { rss_peak = std::max(rss_peak.load(), static_cast<double>(server.residentBytes())); },
+        skid_steer ? client::SessionOptions(MotionFilter{true, true}) : client::SessionOptions{});
     const auto& latencies = f.latencies;
     const double elapsed = f.elapsed_s;
     const int optimal = f.optimal, unplanned = f.unplanned;
@@ -208,16 +213,18 @@ void BM_Load(benchmark::State& state) {
 }
 // Robots that give each cycle a 150 ms budget, counted from the request (ARA* is anytime: it
 // publishes the best solution found by then); for reference, 16 robots at 200 ms and 16 that let
-// every search run to its own 1 s budget.
+// every search run to its own 1 s budget; and 16 and 32 skid-steer robots.
 BENCHMARK(BM_Load)
-    ->ArgNames({"robots", "deadline_ms"})
-    ->Args({1, 150})
-    ->Args({4, 150})
-    ->Args({16, 150})
-    ->Args({32, 150})
-    ->Args({64, 150})
-    ->Args({16, 200})
-    ->Args({16, 0})
+    ->ArgNames({"robots", "deadline_ms", "skid_steer"})
+    ->Args({1, 150, 0})
+    ->Args({4, 150, 0})
+    ->Args({16, 150, 0})
+    ->Args({32, 150, 0})
+    ->Args({64, 150, 0})
+    ->Args({16, 200, 0})
+    ->Args({16, 0, 0})
+    ->Args({16, 150, 1})
+    ->Args({32, 150, 1})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

@@ -79,7 +79,8 @@ struct LoadFigures {
 /// `after_robot` runs in each robot's thread when it is done (e.g. to sample memory).
 inline LoadFigures driveRobots(client::Client& c, const std::vector<CostMap>& maps, double deadline_ms,
                                double seconds, const std::string& id_prefix,
-                               const std::function<void()>& after_robot = {}) {
+                               const std::function<void()>& after_robot = {},
+                               const client::SessionOptions& session = {}) {
   using namespace std::chrono_literals;
   LoadFigures f;
   std::mutex mutex;
@@ -92,7 +93,7 @@ inline LoadFigures driveRobots(client::Client& c, const std::vector<CostMap>& ma
   for (int r = 0; r < robots; ++r) {
     threads.emplace_back([&, r] {
       std::unique_ptr<client::Session> s;
-      if (!c.tryNavigate(id_prefix + std::to_string(r), "default", s).ok() ||
+      if (!c.tryNavigate(id_prefix + std::to_string(r), "default", s, session).ok() ||
           !sendWorld(*s, maps[static_cast<std::size_t>(r)]).ok()) {
         ++failures;
         return;
