@@ -71,15 +71,16 @@ VelocityCommand PurePursuit::driveCommand(const RobotState& s, const Trajectory:
   const double alpha = std::remainder(std::atan2(dy, dx) - travel, 2.0 * M_PI);
   const double kappa =
       std::clamp(2.0 * std::sin(alpha) / dist, -robot_.maxCurvature(), robot_.maxCurvature());
-  double v_ref =
-      std::min(std::abs(here.v), std::sqrt(2.0 * robot_.max_decel * std::max(0.0, remaining - 0.1)));
+  // The fastest speed that still stops by the end.
+  const double stopping = std::sqrt(2.0 * robot_.max_decel * std::max(0.0, remaining - 0.1));
+  double v_ref = std::min(std::abs(here.v), stopping);
   if (remaining < 0.15 || braking_) {
     v_ref = 0.0;
   } else {
     // Never stall short of the end: at least a crawl that still stops there. (A stretch from a
     // cusp is timed from rest, and one shorter than half a metre never gets far above it: the
     // timed speed alone left a robot at rest at its start standing still.)
-    v_ref = std::max(v_ref, std::min(0.2, std::sqrt(2.0 * robot_.max_decel * (remaining - 0.1))));
+    v_ref = std::max(v_ref, std::min(0.2, stopping));
   }
   v_ref = std::min(v_ref, reverse ? robot_.reverseSpeedCap(kappa) : robot_.curvatureSpeedCap(kappa));
   VelocityCommand cmd;
