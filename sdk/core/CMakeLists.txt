@@ -4,6 +4,7 @@ add_library(tseasl_core SHARED
   src/pure_pursuit.cpp
   src/ara_star.cpp
   src/costmap.cpp
+  src/edge_check_cache.cpp
   src/evaluation.cpp
   src/grid_dijkstra.cpp
   src/homotopy.cpp

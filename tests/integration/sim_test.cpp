@@ -288,9 +288,10 @@ TEST(SimClosedLoop, RealTimePacesEachRobotAtOneCyclePerPeriod) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(SimClosedLoop, ReusingTheHeuristicChangesNothingButTheTimings) {
+TEST(SimClosedLoop, ReusingAcrossCyclesChangesNothingButTheTimings) {
   // The stability experiment's configuration (searches cut by expansions, never by time, so a run
-  // is the same run anywhere), and the same with reuse_heuristic off in every search space.
+  // is the same run anywhere), and the same with reuse_heuristic and reuse_edge_checks off in
+  // every search space.
   const auto dir = scratchDir("sim-reuse");
   const auto reuse_off = dir / "no-reuse.yaml";
   {
@@ -301,6 +302,7 @@ TEST(SimClosedLoop, ReusingTheHeuristicChangesNothingButTheTimings) {
       out << line << "\n";
       if (line == "    plugin: keasl" || line == "    plugin: state_lattice") {
         out << "    reuse_heuristic: false\n";
+        if (line == "    plugin: keasl") out << "    reuse_edge_checks: false\n";
         ++edited;
       }
     }
@@ -311,10 +313,10 @@ TEST(SimClosedLoop, ReusingTheHeuristicChangesNothingButTheTimings) {
   ASSERT_TRUE(with_reuse.running()) << with_reuse.startError();
   ASSERT_TRUE(without.running()) << without.startError();
   const auto drive = [&](const ServerProcess& server, const std::string& name, const std::string& profile,
-                         int seed) {
+                         int seed, bool hills) {
     const auto csv = dir / (name + ".csv");
     const auto out = run(binary("tseasl-sim").string() + " --server " + server.address() + " --profile " +
-                         profile + " --seed " + std::to_string(seed) +
+                         profile + " --seed " + std::to_string(seed) + (hills ? " --hills" : "") +
                          " --size 60 --max-cycles 45 --max-expansions 30000 --quiet --csv " + csv.string());
     EXPECT_EQ(out.exit_code, 0) << out.output;
     return readCsv(csv);
@@ -325,10 +327,15 @@ TEST(SimClosedLoop, ReusingTheHeuristicChangesNothingButTheTimings) {
                                       "server",  "heuristic", "context_bytes"};
   int cycles = 0;
   int repaired_or_kept = 0;
-  for (const auto& [profile, seed] :
-       std::vector<std::pair<std::string, int>>{{"tseasl_0.95", 4}, {"keasl_baseline", 8}}) {
-    const auto a = drive(with_reuse, "reuse-" + profile, profile, seed);
-    const auto b = drive(without, "fresh-" + profile, profile, seed);
+  struct Run {
+    std::string profile;
+    int seed;
+    bool hills;
+  };
+  for (const auto& [profile, seed, hills] :
+       std::vector<Run>{{"tseasl_0.95", 4, false}, {"keasl_baseline", 8, false}, {"tseasl_0.95", 2, true}}) {
+    const auto a = drive(with_reuse, "reuse-" + profile, profile, seed, hills);
+    const auto b = drive(without, "fresh-" + profile, profile, seed, hills);
     ASSERT_EQ(a.size(), b.size()) << profile;
     ASSERT_GT(a.size(), 10U) << profile;
     for (std::size_t k = 0; k < a.size(); ++k) {

@@ -1,6 +1,7 @@
 // Grid Dijkstra, ARA*, and ARA* on the lattice against an exhaustive Dijkstra of the same graph.
 #include "test_support.hpp"
 #include "tseasl/core/ara_star.hpp"
+#include "tseasl/core/edge_check_cache.hpp"
 #include "tseasl/core/grid_dijkstra.hpp"
 #include "tseasl/core/lattice_search.hpp"
 #include "tseasl/core/zero_paged.hpp"
@@ -450,6 +451,140 @@ TEST(TimeHeuristic, ARepairedSearchHasANewSearchsValuesCellByCell) {
     EXPECT_GT(kinds[TimeHeuristic::LastReset::kNew], 0);
     EXPECT_GT(compared, 100000U);
   }
+}
+
+/// The farthest a motion's samples and swath reach from its source cell, over a table.
+int motionReach(const MotionTable& table) {
+  int reach = 0;
+  for (int k = 0; k < kNumHeadings; ++k) {
+    for (const Motion& m : table.forHeading(k)) {
+      reach = std::max({reach, -m.min_di, m.max_di, -m.min_dj, m.max_dj});
+      for (const auto& s : m.samples) reach = std::max({reach, std::abs(s.di), std::abs(s.dj)});
+      for (const auto& c : m.swath) reach = std::max({reach, std::abs(c.i), std::abs(c.j)});
+    }
+  }
+  return reach;
+}
+
+TEST(EdgeCheckCache, KeptResultsAreANewChecksOnRandomPatchSequences) {
+  const RobotModel robot = RobotModel::warthog();
+  const MotionTable table(ControlSet::generate({}), robot, 0.2);
+  int slots = 0;
+  for (int k = 0; k < kNumHeadings; ++k)
+    slots = std::max(slots, static_cast<int>(table.forHeading(k).size()));
+  const int reach = motionReach(table);
+  std::mt19937 rng(5);
+  for (const auto policy : {UnknownCellPolicy{}, UnknownCellPolicy{UnknownCellPolicy::Kind::kLethal, 0}}) {
+    CostMap map = test::emptyMap(150, 110, 0.2);
+    for (int k = 0; k < 30; ++k) randomPatch(map, rng, false, {});
+    EdgeCheckCache cache;
+    std::size_t kept = 0, kept_blocked = 0, checked = 0;
+    std::uint32_t highest_epoch = 0;
+    for (int step = 0; step < 40; ++step) {
+      // Patches that free, block, brush or hide cells, several or none a step.
+      if (step % 6 != 5) {
+        for (int k = 0; k < 1 + static_cast<int>(rng() % 3); ++k) randomPatch(map, rng, false, {});
+      }
+      const auto shared = std::make_shared<const CostMap>(map);
+      const LatticeMapData data(shared, robot, policy);
+      const LatticeFrame frame = LatticeFrame::worldAnchored(map, table.cellsPerLatticeStep());
+      cache.onMap(shared, policy);
+      cache.prepare(frame.numStates(), slots, data.blockedReach(reach),
+                    {frame.step, frame.origin_i, frame.origin_j, frame.width, frame.height});
+      highest_epoch = std::max(highest_epoch, cache.epoch());
+      // Every state in some steps, a random third in the others (so results of states left out
+      // for a few steps are kept across several changes).
+      for (std::uint32_t s = 0; s < frame.numStates(); ++s) {
+        if (step % 4 != 0 && rng() % 3 != 0) continue;
+        const CellIndex c = frame.cell(s);
+        const auto& motions = table.forHeading(frame.heading(s));
+        for (std::size_t slot = 0; slot < motions.size(); ++slot) {
+          const bool fresh = data.motionBlocked(motions[slot], c.i, c.j);
+          const int known = cache.lookup(s, static_cast<int>(slot), c);
+          if (known < 0) {
+            cache.store(s, static_cast<int>(slot), c, fresh);
+          } else {
+            ASSERT_EQ(known == 1, fresh) << "step " << step << " state " << s << " motion " << slot;
+            ++kept;
+            kept_blocked += known == 1 ? 1 : 0;
+          }
+          ++checked;
+        }
+      }
+    }
+    // Most results were kept, blocked ones among them, and the epochs went on (nothing forgot).
+    EXPECT_GT(kept, checked / 4);
+    EXPECT_GT(kept_blocked, 1000U);
+    EXPECT_EQ(highest_epoch, 40U);
+  }
+}
+
+TEST(EdgeCheckCache, AnotherGridPolicyOrLayoutForgetsAndItsRecordsAreBounded) {
+  auto map = std::make_shared<const CostMap>(test::emptyMap(100, 100, 0.2));
+  const EdgeCheckCache::Layout layout{5, 0, 0, 20, 20};
+  EdgeCheckCache cache;
+  const auto plan = [&](const std::shared_ptr<const CostMap>& m, const UnknownCellPolicy& policy,
+                        const EdgeCheckCache::Layout& l, std::size_t states = 6400) {
+    cache.onMap(m, policy);
+    cache.prepare(states, 100, 40, l);
+  };
+  plan(map, {}, layout);
+  EXPECT_EQ(cache.epoch(), 1U);
+  cache.store(7, 99, {3, 3}, true);
+  plan(map, {}, layout);
+  EXPECT_EQ(cache.epoch(), 2U);
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), 1);
+  EXPECT_EQ(cache.lookup(7, 98, {3, 3}), -1);
+  // The same cells in another map object of the same grid: kept.
+  auto same = std::make_shared<const CostMap>(*map);
+  plan(same, {}, layout);
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), 1);
+  // A lethal cell far away (beyond the reach of 40 cells): kept; near: not.
+  CostMap far = *same;
+  far.set(90, 90, cost::kLethal);
+  plan(std::make_shared<const CostMap>(far), {}, layout);
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), 1);
+  CostMap near = far;
+  near.set(40, 40, cost::kLethal);
+  auto near_map = std::make_shared<const CostMap>(near);
+  plan(near_map, {}, layout);
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), -1);
+  // Brush (not lethal) changes nothing a check reads.
+  cache.store(7, 99, {3, 3}, false);
+  CostMap brush = near;
+  brush.set(5, 5, 120);
+  plan(std::make_shared<const CostMap>(brush), {}, layout);
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), 0);
+  const std::uint32_t epoch = cache.epoch();
+  EXPECT_GT(epoch, 1U);
+  // A policy, a layout, a state count, a grid: each forgets.
+  plan(near_map, {UnknownCellPolicy::Kind::kLethal, 0}, layout);
+  EXPECT_EQ(cache.epoch(), 1U);
+  cache.store(7, 99, {3, 3}, true);
+  plan(near_map, {UnknownCellPolicy::Kind::kLethal, 0}, {5, 1, 0, 20, 20});
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), -1);
+  cache.store(7, 99, {3, 3}, true);
+  plan(near_map, {UnknownCellPolicy::Kind::kLethal, 0}, {5, 1, 0, 20, 20}, 6401);
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), -1);
+  cache.store(7, 99, {3, 3}, true);
+  plan(std::make_shared<const CostMap>(test::emptyMap(100, 101, 0.2)), {UnknownCellPolicy::Kind::kLethal, 0},
+       {5, 1, 0, 20, 20}, 6401);
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), -1);
+  // Off: nothing answered, nothing kept.
+  cache.store(7, 99, {3, 3}, true);
+  cache.prepare(6401, 100, 40, {5, 1, 0, 20, 20}, false);
+  cache.store(7, 99, {3, 3}, true);
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), -1);
+  // What it keeps is bounded: a plan that touched more than kKeptRecordBytes of records leaves
+  // the next one released pages.
+  const std::size_t states = 2 * EdgeCheckCache::kKeptRecordBytes / (3 * sizeof(std::uint64_t));
+  plan(map, {}, layout, states);
+  for (std::size_t s = 0; s < states; s += 64) cache.store(static_cast<std::uint32_t>(s), 1, {0, 0}, true);
+  EXPECT_GT(cache.residentBytes(), EdgeCheckCache::kKeptRecordBytes);
+  plan(map, {}, layout, states);
+  EXPECT_EQ(cache.epoch(), 1U);
+  EXPECT_LT(cache.residentBytes(), std::size_t{1} << 20);
+  EXPECT_EQ(cache.lookup(0, 1, {0, 0}), -1);
 }
 
 TEST(TimeHeuristic, AnotherGoalOrGridStartsANewSearch) {

@@ -176,6 +176,12 @@ class EdgeLibrary {
   [[nodiscard]] double resolution() const { return resolution_; }
   [[nodiscard]] std::size_t edgeCount() const;
   [[nodiscard]] std::size_t feasibleCount() const;
+  /// The most edges one adapted state has (a heading's primitives times the end adaptations):
+  /// edge (primitive p, end adaptation b) is its number p * adaptations + b.
+  [[nodiscard]] std::size_t edgesPerState() const { return edges_per_state_; }
+  /// The farthest (in cells, along either axis) any edge's samples or swath reach from its
+  /// source cell.
+  [[nodiscard]] int reachCells() const { return reach_cells_; }
   [[nodiscard]] std::size_t swathCellCount() const;
   /// The start footprint cells at heading k (for start-state checks).
   [[nodiscard]] const std::vector<CellIndex>& startFootprint(int k) const {
@@ -191,6 +197,8 @@ class EdgeLibrary {
   std::array<std::vector<EdgeHead>, kNumHeadings> heads_;
   std::array<std::vector<std::size_t>, kNumHeadings> head_offsets_;  ///< per (primitive, a), and one past
   std::array<std::vector<CellIndex>, kNumHeadings> start_footprint_;
+  std::size_t edges_per_state_ = 0;
+  int reach_cells_ = 0;
 };
 
 /// Solves a curvature-limited spiral from `start` to `end` (both relative to one origin) and

@@ -591,9 +591,10 @@ class KeaslGraph {
  public:
   KeaslGraph(const LatticeFrame& frame, const LatticeMapData& data, const EdgeLibrary& library,
              TimeHeuristic& h, NodeScratch& nodes, StartEdges& starts, const GoalRegion& goal,
-             const RobotModel& robot, MotionFilter filter, const TerrainView& terrain)
+             const RobotModel& robot, MotionFilter filter, const TerrainView& terrain, EdgeCheckCache& checks)
       : frame_(frame),
         data_(data),
+        checks_(checks),
         terrain_(terrain),
         library_(library),
         heuristic_(h),
@@ -736,7 +737,8 @@ class KeaslGraph {
       for (const auto& [score, b] : candidates_) {
         const AdaptedEdge& e = library_.edge(k, p, a, b);
         const Motion& m = e.motion;
-        if (in_margin ? leavingMarginBlocked(m, c) : data_.motionBlocked(m, c.i, c.j)) continue;
+        if (in_margin ? leavingMarginBlocked(m, c) : blocked(s, static_cast<int>(p * n_adapt_) + b, m, c))
+          continue;
         pending_length_ = static_cast<float>(m.length);
         if (m.direction == Direction::kTurnInPlace) {
           if (!terrain_.allFeasible(e.contacts, c.i, c.j)) continue;
@@ -758,6 +760,13 @@ class KeaslGraph {
   }
 
  private:
+  /// motionBlocked of edge `slot` of lattice state `s` (from cell c), kept across plans.
+  [[nodiscard]] bool blocked(std::uint32_t s, int slot, const Motion& m, CellIndex c) {
+    if (const int kept = checks_.lookup(s, slot, c); kept >= 0) return kept != 0;
+    const bool result = data_.motionBlocked(m, c.i, c.j);
+    checks_.store(s, slot, c, result);
+    return result;
+  }
   /// An edge out of a state inside the padding, checked pose by pose from there (MarginExit).
   [[nodiscard]] bool leavingMarginBlocked(const Motion& m, CellIndex from) const {
     const Vec2 origin = data_.map().cellCenter(from.i, from.j);
@@ -769,6 +778,7 @@ class KeaslGraph {
 
   const LatticeFrame& frame_;
   const LatticeMapData& data_;
+  EdgeCheckCache& checks_;
   const TerrainView& terrain_;
   const EdgeLibrary& library_;
   TimeHeuristic& heuristic_;
@@ -840,6 +850,7 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
     const CellIndex start_node = frame.cell(lattice_start);
     if (auto st = resetHeuristic(request, result, caller_stop); !st.ok()) return st;
     nodes_.prepare(KeaslGraph::stateCount(frame, lib), frame.numStates());
+    prepareEdgeChecks(KeaslGraph::latticeIds(frame, lib), lib.edgesPerState(), lib.reachCells(), frame);
     const TerrainView& terrain = terrainOf(data());
     StartEdges::Context sc;
     sc.frame = &frame;
@@ -875,7 +886,7 @@ class KeaslContext final : public LatticeContextBase<EdgeLibrary> {
                                                                          start_node.i, start_node.j);
     KeaslGraph graph(frame, data(), lib, heuristic_, nodes_, starts_,
                      shared_->settings.lattice.goalRegion(request.goal), shared_->robot, request.motions,
-                     terrain);
+                     terrain, edge_checks_);
     std::uint32_t start = graph.virtualStart();
     if (!exact_start) {
       start = graph.id(lattice_start, lib.adaptations().zero());
@@ -1018,6 +1029,16 @@ std::vector<ParameterDescription> keaslParameters() {
                     {},
                     {}});
   params.push_back(
+      {"reuse_edge_checks",
+       T::kBool,
+       true,
+       "keep the collision results of the lattice's edges across plans on maps of the same grid "
+       "(world-anchored lattice), checking again only the edges within reach of a cell whose blocking "
+       "changed (the same results, hence the same plans; off: every edge checked in every plan)",
+       {},
+       {},
+       {}});
+  params.push_back(
       {"attitude_margin",
        T::kDouble,
        0.9,
@@ -1067,6 +1088,7 @@ class Keasl final : public SearchSpace {
       shared->settings.lattice = parseLatticeSettings(values, shared->robot);
       shared->settings.world_anchor = values.getString("lattice_anchor") == "world";
       shared->settings.terrain_aware = values.getBool("terrain_aware");
+      shared->settings.lattice.reuse_edge_checks = values.getBool("reuse_edge_checks");
       // The limits it plans with, inside the robot's (the speed limit's curve follows them).
       const double m = values.getDouble("attitude_margin");
       shared->robot.terrain.max_roll = std::asin(m * std::sin(robot.terrain.max_roll));

@@ -12,6 +12,7 @@
 #include "tseasl/core/stop_condition.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -73,6 +74,12 @@ class LatticeMapData {
   /// distance-field test on the centre-line samples first (surely free or surely colliding),
   /// the swath's cells only when it cannot decide.
   [[nodiscard]] bool motionBlocked(const Motion& m, int i, int j) const;
+  /// How far (cells, along either axis) from a motion's source cell the cells motionBlocked reads
+  /// may lie, for motions whose samples and swath lie within `motion_reach` cells of it: the
+  /// distance field's decisions look a surely-free distance beyond the samples.
+  [[nodiscard]] int blockedReach(int motion_reach) const {
+    return motion_reach + static_cast<int>(std::ceil(checker_.surelyFreeDistance() / map().resolution())) + 1;
+  }
   /// Duration (s) of motion `m` from cell (i, j) at the per-sample speed caps (curvature, max
   /// speed, terrain), ignoring acceleration; +inf when motionBlocked.
   [[nodiscard]] double motionCost(const Motion& m, int i, int j) const;

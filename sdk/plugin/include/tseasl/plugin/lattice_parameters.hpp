@@ -24,7 +24,10 @@ struct LatticeSettings {
   double goal_heading_tolerance = 3.1416;
   UnknownCellPolicy unknown;
   bool admissible_heuristic = true;
-  bool reuse_heuristic = true;         ///< TimeHeuristic::setReuse
+  bool reuse_heuristic = true;  ///< TimeHeuristic::setReuse
+  /// Keep edges' collision results across plans (EdgeCheckCache; a search space that uses it
+  /// declares and parses its parameter).
+  bool reuse_edge_checks = true;
   double precompute_resolution = 0.2;  ///< 0: none
 
   /// The caller's stop condition tightened by the time budget and the expansion cap.

@@ -2,6 +2,7 @@
 // What every lattice search space does the same way: request checks before searching, and
 // copying ARA*'s outcome into the plan result.
 
+#include "tseasl/core/edge_check_cache.hpp"
 #include "tseasl/core/lattice_search.hpp"
 #include "tseasl/plugin/lattice_parameters.hpp"
 #include "tseasl/plugin/search_space.hpp"
@@ -173,6 +174,7 @@ class LatticeContextBase : public SearchContext {
   void reset() override {
     data_.reset();
     map_.reset();
+    edge_checks_ = EdgeCheckCache{};
   }
 
  protected:
@@ -198,7 +200,9 @@ class LatticeContextBase : public SearchContext {
   const LatticeMapData& mapData(const std::shared_ptr<const CostMap>& map) {
     if (map_ != map || !data_) {
       auto tables = per_resolution_.get(map->resolution());
-      data_ = std::make_unique<LatticeMapData>(planningMap(map), robot_, settings_.unknown, terrain_aware_);
+      auto planning = planningMap(map);
+      data_ = std::make_unique<LatticeMapData>(planning, robot_, settings_.unknown, terrain_aware_);
+      edge_checks_.onMap(std::move(planning), settings_.unknown);
       tables_ = std::move(tables);
       map_ = map;
     }
@@ -266,8 +270,20 @@ class LatticeContextBase : public SearchContext {
     }
     result.planning_ms = msSince(started_);
     result.context_bytes = heuristic_.scratchBytes() + ara_.scratchBytes() +
-                           data_->checker().distanceField().residentBytes() + extraContextBytes();
+                           data_->checker().distanceField().residentBytes() + edge_checks_.residentBytes() +
+                           extraContextBytes();
     return Status::success();
+  }
+  /// Readies edge_checks_ for a plan over `states` source states of `edges_per_state` edges whose
+  /// samples and swaths reach `reach_cells` cells from their source cell, on lattice `frame`;
+  /// off when the settings say so.
+  void prepareEdgeChecks(std::size_t states, std::size_t edges_per_state, int reach_cells,
+                         const LatticeFrame& frame) {
+    const int reach = data_->blockedReach(reach_cells);
+    const EdgeCheckCache::Layout layout{frame.step, frame.origin_i, frame.origin_j, frame.width,
+                                        frame.height};
+    edge_checks_.prepare(states, static_cast<int>(edges_per_state), reach, layout,
+                         settings_.reuse_edge_checks);
   }
   /// What a plugin's own per-context data holds in memory (added to PlanResult::context_bytes).
   [[nodiscard]] virtual std::size_t extraContextBytes() const { return 0; }
@@ -279,6 +295,8 @@ class LatticeContextBase : public SearchContext {
 
   std::shared_ptr<const Tables> tables_;
   TimeHeuristic heuristic_;
+  /// The collision results of the lattice's edges, kept across plans where the map did not change.
+  EdgeCheckCache edge_checks_;
 
  private:
   std::string plan_name_;
