@@ -11,6 +11,7 @@ server:
   max_message_bytes: 67108864       # 64 MiB
   drain_timeout_s: 5.0              # SIGTERM: time running cycles get to finish
   deadline_grace_ms: 250.0          # a cycle this far over its deadline fails with DEADLINE_EXCEEDED
+  yield_margin_ms: 60.0             # a queued cycle this close to its deadline makes running searches that have a solution end with it
   max_queued_plans: 8               # Plan calls waiting for a worker; more: RESOURCE_EXHAUSTED
   plan_queue_timeout_ms: 2000.0     # a Plan call that waited this long is answered unplanned
   log_level: info

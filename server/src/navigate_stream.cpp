@@ -211,9 +211,17 @@ void NavigateStream::startCycleLocked(const v1::CycleRequest& request, std::uint
     sendErrorLocked(hello_sequence_, *dropped);
   }
   cycle_running_ = true;
-  service_.pool().post([self = shared_from_this(), job = std::get<CycleJob>(std::move(prepared)), coalesced] {
-    self->runCycle(job, coalesced);
-  });
+  // By when this cycle needs a thread to plan anything before its deadline.
+  const SteadyClock::time_point deadline = std::get<CycleJob>(prepared).deadline;
+  const double margin_ms = service_.options().yield_margin_ms;
+  auto needs_thread_by = SteadyClock::time_point::max();
+  if (margin_ms > 0.0 && deadline != SteadyClock::time_point::max()) {
+    needs_thread_by = deadline - std::chrono::duration_cast<SteadyClock::duration>(
+                                     std::chrono::duration<double, std::milli>(margin_ms));
+  }
+  service_.pool().post([self = shared_from_this(), job = std::get<CycleJob>(std::move(prepared)),
+                        coalesced] { self->runCycle(job, coalesced); },
+                       needs_thread_by);
 }
 
 void NavigateStream::runCycle(const CycleJob& job, std::uint32_t coalesced) {
@@ -225,7 +233,8 @@ void NavigateStream::runCycle(const CycleJob& job, std::uint32_t coalesced) {
   // The planner is this worker's alone (cycle_running_ keeps other workers out, the reactor never
   // touches it); session_ itself was set at the hello, before any cycle.
   std::optional<MessageError> err =
-      session_->planner.run(job, cancel_, grace, *message.mutable_cycle(), route, resume_note);
+      session_->planner.run(job, cancel_, grace, *message.mutable_cycle(), route, resume_note,
+                            service_.options().yield_margin_ms > 0.0 ? &service_.pool().yieldAt() : nullptr);
   const double latency_ms =
       std::chrono::duration<double, std::milli>(SteadyClock::now() - job.requested).count();
 

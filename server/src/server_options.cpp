@@ -110,8 +110,8 @@ ServerOptions parseServerOptionsUnguarded(const YAML::Node& node, std::vector<st
   checkKeys(
       node, "server",
       {"listen", "metrics_listen", "planning_threads", "max_sessions", "max_map_cells", "max_message_bytes",
-       "drain_timeout_s", "deadline_grace_ms", "log_level", "plugin_dirs", "max_queued_plans",
-       "plan_queue_timeout_ms", "tls", "allow_insecure", "auth", "limits", "replica_id"},
+       "drain_timeout_s", "deadline_grace_ms", "yield_margin_ms", "log_level", "plugin_dirs",
+       "max_queued_plans", "plan_queue_timeout_ms", "tls", "allow_insecure", "auth", "limits", "replica_id"},
       errors);
   parseTls(node["tls"], o.tls, errors);
   readBool(node, "allow_insecure", o.allow_insecure, errors);
@@ -134,6 +134,7 @@ ServerOptions parseServerOptionsUnguarded(const YAML::Node& node, std::vector<st
   read(node, "max_message_bytes", o.max_message_bytes, errors, 1024, 1 << 30);
   read(node, "drain_timeout_s", o.drain_timeout_s, errors, 0, 3600);
   read(node, "deadline_grace_ms", o.deadline_grace_ms, errors, 0, 60000);
+  read(node, "yield_margin_ms", o.yield_margin_ms, errors, 0, 60000);
   read(node, "max_queued_plans", o.max_queued_plans, errors, 1, 10000);
   read(node, "plan_queue_timeout_ms", o.plan_queue_timeout_ms, errors, 1, 3.6e6);
   readString(node, "log_level", o.log_level, errors);

@@ -32,8 +32,11 @@ struct ServerOptions {
   int max_message_bytes = 64 * 1024 * 1024;  ///< gRPC receive limit
   double drain_timeout_s = 5.0;              ///< SIGTERM: how long running cycles may finish
   double deadline_grace_ms = 250.0;          ///< a cycle this much over its deadline fails
-  int max_queued_plans = 8;                  ///< Plan calls waiting for a worker; more: RESOURCE_EXHAUSTED
-  double plan_queue_timeout_ms = 2000.0;     ///< a Plan call that waited this long is not run
+  /// A queued cycle needs a thread this long before its deadline: once one has waited past that,
+  /// the running cycles whose searches have a solution end with it. 0: never.
+  double yield_margin_ms = 60.0;
+  int max_queued_plans = 8;               ///< Plan calls waiting for a worker; more: RESOURCE_EXHAUSTED
+  double plan_queue_timeout_ms = 2000.0;  ///< a Plan call that waited this long is not run
   std::string log_level = "info";
   /// The name HelloAck.server_id gives this replica; "" = the host's name and the bound port.
   std::string replica_id;

@@ -194,7 +194,8 @@ std::variant<CycleJob, MessageError> SessionInputs::prepareCycle(const v1::Cycle
 std::optional<MessageError> CyclePlanner::run(const CycleJob& job, const std::atomic<bool>& cancel,
                                               std::chrono::duration<double, std::milli> grace,
                                               v1::CycleResult& out, std::string& route,
-                                              std::string& resume_note) {
+                                              std::string& resume_note,
+                                              const std::atomic<std::int64_t>* yield_at) {
   // Only failures say where they happened: no string is built on a cycle that succeeds.
   const auto where = [&] {
     return "profile '" + profile_.name + "' (" + profile_.search_space_id + " + " + profile_.arbiter_id +
@@ -211,6 +212,7 @@ std::optional<MessageError> CyclePlanner::run(const CycleJob& job, const std::at
   StopCondition stop;
   stop.deadline = job.deadline;
   stop.cancel = &cancel;
+  stop.yield_at = yield_at;
   if (job.max_expansions > 0) stop.max_expansions = job.max_expansions;
   const auto started = SteadyClock::now();
   plugin::CycleResult result;

@@ -107,7 +107,8 @@ class CyclePlanner {
   [[nodiscard]] std::optional<MessageError> run(const CycleJob& job, const std::atomic<bool>& cancel,
                                                 std::chrono::duration<double, std::milli> grace,
                                                 v1::CycleResult& out, std::string& route,
-                                                std::string& resume_note);
+                                                std::string& resume_note,
+                                                const std::atomic<std::int64_t>* yield_at = nullptr);
 
  private:
   host::ResolvedProfile profile_;

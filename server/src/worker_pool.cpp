@@ -1,5 +1,6 @@
 #include "worker_pool.hpp"
 
+#include <algorithm>
 #include <exception>
 
 namespace tseasl::server {
@@ -18,12 +19,22 @@ WorkerPool::~WorkerPool() {
   for (auto& t : threads_) t.join();
 }
 
-void WorkerPool::post(std::function<void()> task) {
+void WorkerPool::post(std::function<void()> task, std::chrono::steady_clock::time_point needs_thread_by) {
   {
     std::lock_guard lock(mutex_);
-    cycles_.push_back(std::move(task));
+    const std::int64_t by = needs_thread_by == std::chrono::steady_clock::time_point::max()
+                                ? std::numeric_limits<std::int64_t>::max()
+                                : static_cast<std::int64_t>(needs_thread_by.time_since_epoch().count());
+    cycles_.push_back({std::move(task), by});
+    updateYieldAtLocked();
   }
   wake_.notify_one();
+}
+
+void WorkerPool::updateYieldAtLocked() {
+  std::int64_t earliest = std::numeric_limits<std::int64_t>::max();
+  for (const Cycle& c : cycles_) earliest = std::min(earliest, c.needs_thread_by);
+  yield_at_.store(earliest, std::memory_order_relaxed);
 }
 
 bool WorkerPool::tryPostPlan(std::function<void()> task) {
@@ -45,9 +56,14 @@ void WorkerPool::run() {
       if (cycles_.empty() && plans_.empty()) return;
       // In turn when both wait; otherwise whichever has work.
       const bool take_plan = !plans_.empty() && (cycles_.empty() || plans_next_);
-      auto& lane = take_plan ? plans_ : cycles_;
-      task = std::move(lane.front());
-      lane.pop_front();
+      if (take_plan) {
+        task = std::move(plans_.front());
+        plans_.pop_front();
+      } else {
+        task = std::move(cycles_.front().task);
+        cycles_.pop_front();
+        updateYieldAtLocked();
+      }
       plans_next_ = !take_plan;
     }
     runGuarded(task);

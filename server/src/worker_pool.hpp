@@ -5,13 +5,19 @@
 //    session;
 //  - the one-shot Plan calls (tryPostPlan): bounded, refused when full.
 // A free worker takes from the lanes in turn, so a burst of Plan calls cannot starve the robots,
-// nor the robots the Plan calls. An exception that escapes a task is caught, reported and the
-// worker goes on: no task can end the server.
+// nor the robots the Plan calls. A queued cycle may say by when it needs a thread (its deadline
+// less what a plan needs): yieldAt() is the earliest of those, for the running cycles' anytime
+// searches to end with the solution they have once it passes (StopCondition::yield_at). An exception that
+// escapes a task is caught, reported and the worker goes on: no task can end the server.
 
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <deque>
 #include <functional>
+#include <limits>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -28,8 +34,12 @@ class WorkerPool {
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  /// A planning cycle of a session.
-  void post(std::function<void()> task);
+  /// A planning cycle of a session; `needs_thread_by`: when it should get a thread at the latest.
+  void post(std::function<void()> task, std::chrono::steady_clock::time_point needs_thread_by =
+                                            std::chrono::steady_clock::time_point::max());
+  /// The earliest needs_thread_by of the queued cycles (steady-clock nanoseconds; the largest
+  /// value when none waits).
+  [[nodiscard]] const std::atomic<std::int64_t>& yieldAt() const { return yield_at_; }
   /// A Plan call; false (and not queued) when max_queued_plans are already waiting.
   [[nodiscard]] bool tryPostPlan(std::function<void()> task);
   [[nodiscard]] std::size_t maxQueuedPlans() const { return max_queued_plans_; }
@@ -37,10 +47,16 @@ class WorkerPool {
  private:
   void run();
   void runGuarded(std::function<void()>& task) noexcept;
+  void updateYieldAtLocked();
 
+  struct Cycle {
+    std::function<void()> task;
+    std::int64_t needs_thread_by;
+  };
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::deque<std::function<void()>> cycles_;
+  std::deque<Cycle> cycles_;
+  std::atomic<std::int64_t> yield_at_{std::numeric_limits<std::int64_t>::max()};
   std::deque<std::function<void()>> plans_;
   std::size_t max_queued_plans_;
   bool plans_next_ = false;  ///< whose turn it is when both lanes wait

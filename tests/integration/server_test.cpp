@@ -418,5 +418,40 @@ TEST(Server, ACycleWhoseDeadlinePassesInTheQueueFailsWithoutPlanning) {
   EXPECT_TRUE(first->waitFor(a, std::chrono::seconds(10)).ok());
 }
 
+TEST(Server, ARunningSearchHandsItsThreadToAQueuedCycleOnceItHasASolution) {
+  ServerProcess server(testConfig("yield.yaml"));
+  ASSERT_TRUE(server.running()) << server.startError();
+  client::Client c(server.address());
+  auto first = c.navigate("long", "default");
+  auto second = c.navigate("short", "default");
+  // A query across a 200 m forest: its first solution comes in a fraction of a second, its
+  // optimum takes seconds.
+  ForestOptions o;
+  o.width_m = 200.0;
+  o.height_m = 200.0;
+  o.seed = 11;
+  o.keep_clear = {{10.0, 100.0, 3.0}, {190.0, 100.0, 3.0}};
+  sendWorld(*first, generateForest(o), {{10.0, 100.0, 0.0}, 0.0}, {190.0, 100.0, 0.0});
+  sendWorld(*second, smallForest(5), smallForestStart(), smallForestGoal());
+  client::CycleOptions long_cycle;
+  long_cycle.deadline_ms = 15000.0;
+  const auto a = first->requestCycle(long_cycle);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  // Queued behind it, needing the thread 200 ms after its request (9.8 s before its deadline).
+  client::CycleOptions short_cycle;
+  short_cycle.deadline_ms = 10000.0;
+  const auto b = second->requestCycle(short_cycle);
+  const auto ra = first->waitFor(a, std::chrono::seconds(30));
+  const auto rb = second->waitFor(b, std::chrono::seconds(30));
+  ASSERT_TRUE(ra.ok()) << ra.status.toString();
+  ASSERT_TRUE(rb.ok()) << rb.status.toString();
+  EXPECT_TRUE(ra.result.search().found());
+  EXPECT_EQ(ra.result.search().stop_reason(), "yielded");
+  // It ended before its optimum (0 on the wire: no iteration completed).
+  EXPECT_NE(ra.result.search().final_eps(), 1.0);
+  EXPECT_TRUE(rb.result.search().found());
+  EXPECT_EQ(rb.result.search().stop_reason(), "none") << "nothing waited behind the second";
+}
+
 }  // namespace
 }  // namespace tseasl::test

@@ -345,6 +345,31 @@ TEST(AraStar, StopsOnCancelDeadlineAndExpansionCapKeepingTheBestSoFar) {
   EXPECT_GE(capped.cost, full.cost - 1e-12);
 }
 
+TEST(AraStar, YieldsWithItsFirstSolutionOnceAskedAndNeverBeforeHavingOne) {
+  GridGraph g = randomGrid(3);
+  AraStar ara;
+  const SearchResult full = ara.search(g, 0, {3.0, 0.5, 1.0, true}, {});
+  ASSERT_TRUE(full.found);
+  ASSERT_GT(full.solutions.size(), 1U) << "the grid's search should improve its first solution";
+  // Asked to yield from the start: it searches on to its first solution, then ends with it.
+  std::atomic<std::int64_t> yield_at{0};
+  StopCondition asked;
+  asked.yield_at = &yield_at;
+  const SearchResult yielded = ara.search(g, 0, {3.0, 0.5, 1.0, true}, asked);
+  ASSERT_TRUE(yielded.found);
+  EXPECT_EQ(yielded.stop, StopReason::kYielded);
+  EXPECT_EQ(yielded.solutions.size(), 1U);
+  EXPECT_EQ(yielded.cost, full.solutions.front().cost);
+  EXPECT_LT(yielded.expansions, full.expansions);
+  // Not yet due (a time far ahead): the same search as without it.
+  yield_at = std::numeric_limits<std::int64_t>::max();
+  const SearchResult not_due = ara.search(g, 0, {3.0, 0.5, 1.0, true}, asked);
+  EXPECT_EQ(not_due.stop, StopReason::kNone);
+  EXPECT_EQ(not_due.expansions, full.expansions);
+  EXPECT_EQ(not_due.path, full.path);
+  EXPECT_STREQ(toString(StopReason::kYielded), "yielded");
+}
+
 /// The lattice graph with h = 0: ARA* at eps = 1 is then plain Dijkstra.
 struct ZeroHeuristic {
   PlainLatticeGraph& g;

@@ -7,6 +7,8 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
+#include <limits>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -62,6 +64,34 @@ TEST(WorkerPool, ThePlanLaneIsBoundedAndTheLanesTakeTurns) {
     gate.release();
   }  // the destructor runs what is queued
   EXPECT_EQ(order, (std::vector<std::string>{"plan1", "cycle1", "plan2", "cycle2", "cycle3"}));
+}
+
+TEST(WorkerPool, YieldAtIsTheEarliestQueuedCyclesNeedForAThread) {
+  constexpr auto kNone = std::numeric_limits<std::int64_t>::max();
+  const auto ns = [](std::chrono::steady_clock::time_point t) {
+    return static_cast<std::int64_t>(t.time_since_epoch().count());
+  };
+  Gate gate;
+  WorkerPool pool(1, 2);
+  EXPECT_EQ(pool.yieldAt().load(), kNone);
+  pool.post([&] { gate.wait(); }, std::chrono::steady_clock::now());
+  gate.waitEntered();
+  // The running cycle no longer counts; the queued ones do, the earliest of them.
+  EXPECT_EQ(pool.yieldAt().load(), kNone);
+  const auto t0 = std::chrono::steady_clock::now();
+  std::atomic<int> ran{0};
+  pool.post([&] { ++ran; }, t0 + 300ms);
+  EXPECT_EQ(pool.yieldAt().load(), ns(t0 + 300ms));
+  pool.post([&] { ++ran; }, t0 + 100ms);
+  pool.post([&] { ++ran; });  // no deadline: never asks
+  EXPECT_EQ(pool.yieldAt().load(), ns(t0 + 100ms));
+  // Plan calls do not ask.
+  EXPECT_TRUE(pool.tryPostPlan([&] { ++ran; }));
+  EXPECT_EQ(pool.yieldAt().load(), ns(t0 + 100ms));
+  gate.release();
+  for (int k = 0; k < 2000 && ran < 4; ++k) std::this_thread::sleep_for(1ms);
+  EXPECT_EQ(ran.load(), 4);
+  EXPECT_EQ(pool.yieldAt().load(), kNone) << "nothing waits any more";
 }
 
 TEST(WorkerPool, AnExceptionThatEscapesATaskIsReportedAndTheWorkerGoesOn) {

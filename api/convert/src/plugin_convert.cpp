@@ -72,7 +72,7 @@ plugin::PlanResult planResultFromMessage(const v1::PlanResponse& r) {
   out.no_path = s.no_path();
   out.final_eps = s.found() ? epsFromWire(s.final_eps()) : std::numeric_limits<double>::infinity();
   for (const StopReason reason :
-       {StopReason::kDeadline, StopReason::kCancelled, StopReason::kExpansionLimit}) {
+       {StopReason::kDeadline, StopReason::kCancelled, StopReason::kExpansionLimit, StopReason::kYielded}) {
     if (s.stop_reason() == toString(reason)) out.stop = reason;
   }
   out.expansions = s.expansions();

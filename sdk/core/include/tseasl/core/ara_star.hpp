@@ -26,6 +26,7 @@
 // iteration (eps == 1) a closed state that improves is reopened instead of deferred, which makes
 // that iteration optimal for any admissible heuristic, consistent or not. The stop condition is
 // checked at every expansion (the clock every 64); when it fires the best solution so far is kept.
+// Once the stop condition's yield_at has passed, a search that has a solution ends with it.
 
 #include "tseasl/core/stop_condition.hpp"
 #include "tseasl/core/zero_paged.hpp"
@@ -180,7 +181,11 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
     while (true) {
       popStale();
       if (heap_.empty() || !(heap_.front().key < best_goal_g)) break;
-      reason = stop.check(expansions, (expansions & 63U) == 0);
+      const bool clock = (expansions & 63U) == 0;
+      reason = stop.check(expansions, clock);
+      // Asked to hand the thread over: end with the solution found (never before there is one).
+      if (reason == StopReason::kNone && clock && best_goal != kNoParent && stop.yieldDue())
+        reason = StopReason::kYielded;
       if (reason != StopReason::kNone) break;
       std::pop_heap(heap_.begin(), heap_.end(), std::greater<>());
       const Entry e = heap_.back();
