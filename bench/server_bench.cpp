@@ -22,6 +22,7 @@
 #include <atomic>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <mutex>
 #include <thread>
 
@@ -196,6 +197,7 @@ void BM_Load(benchmark::State& state) {
     const double elapsed = f.elapsed_s;
     const int optimal = f.optimal, unplanned = f.unplanned;
     const int failures = f.failures;
+    for (const auto& [why, n] : f.failure_reasons) std::cerr << "failed " << n << " x: " << why << "\n";
     state.counters["robots"] = robots;
     state.counters["cycles_per_s"] = static_cast<double>(latencies.size()) / elapsed;
     state.counters["requested_per_s"] = robots;

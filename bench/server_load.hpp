@@ -13,6 +13,7 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -67,10 +68,11 @@ inline client::CallStatus sendWorld(client::Session& s, const CostMap& map) {
 }
 
 struct LoadFigures {
-  std::vector<double> latencies;  ///< ms, request to result, of the cycles answered
-  int failures = 0;               ///< cycles not answered (shed, refused, stream errors)
-  int optimal = 0;                ///< cycles whose search reached eps = 1
-  int unplanned = 0;              ///< cycles whose search found nothing in time
+  std::vector<double> latencies;               ///< ms, request to result, of the cycles answered
+  int failures = 0;                            ///< cycles not answered (shed, refused, stream errors)
+  std::map<std::string, int> failure_reasons;  ///< what each failure was, counted
+  int optimal = 0;                             ///< cycles whose search reached eps = 1
+  int unplanned = 0;                           ///< cycles whose search found nothing in time
   double elapsed_s = 0.0;
 };
 
@@ -84,7 +86,11 @@ inline LoadFigures driveRobots(client::Client& c, const std::vector<CostMap>& ma
   using namespace std::chrono_literals;
   LoadFigures f;
   std::mutex mutex;
-  std::atomic<int> failures{0};
+  const auto fail = [&](const std::string& why) {
+    std::lock_guard lock(mutex);
+    ++f.failures;
+    ++f.failure_reasons[why];
+  };
   std::vector<std::thread> threads;
   const int robots = static_cast<int>(maps.size());
   const auto start = Clock::now();
@@ -93,9 +99,12 @@ inline LoadFigures driveRobots(client::Client& c, const std::vector<CostMap>& ma
   for (int r = 0; r < robots; ++r) {
     threads.emplace_back([&, r] {
       std::unique_ptr<client::Session> s;
-      if (!c.tryNavigate(id_prefix + std::to_string(r), "default", s, session).ok() ||
-          !sendWorld(*s, maps[static_cast<std::size_t>(r)]).ok()) {
-        ++failures;
+      if (auto st = c.tryNavigate(id_prefix + std::to_string(r), "default", s, session); !st.ok()) {
+        fail("navigate: " + st.toString());
+        return;
+      }
+      if (auto st = sendWorld(*s, maps[static_cast<std::size_t>(r)]); !st.ok()) {
+        fail("world: " + st.toString());
         return;
       }
       RobotState robot = kStart;
@@ -103,8 +112,12 @@ inline LoadFigures driveRobots(client::Client& c, const std::vector<CostMap>& ma
       for (int k = 0; next < end; ++k) {
         std::this_thread::sleep_until(next);
         next += 1s;
-        if (!s->sendPatch(patchFor(maps[static_cast<std::size_t>(r)], k)).ok() || !s->sendState(robot).ok()) {
-          ++failures;
+        if (auto st = s->sendPatch(patchFor(maps[static_cast<std::size_t>(r)], k)); !st.ok()) {
+          fail("patch: " + st.toString());
+          continue;
+        }
+        if (auto st = s->sendState(robot); !st.ok()) {
+          fail("state: " + st.toString());
           continue;
         }
         const auto t0 = Clock::now();
@@ -113,7 +126,7 @@ inline LoadFigures driveRobots(client::Client& c, const std::vector<CostMap>& ma
         auto out = s->cycle(co, 30s);
         const double latency = ms(Clock::now() - t0);
         if (!out.ok()) {
-          ++failures;
+          fail("cycle: " + out.status.toString());
           continue;
         }
         {
@@ -135,11 +148,10 @@ inline LoadFigures driveRobots(client::Client& c, const std::vector<CostMap>& ma
         }
       }
       if (after_robot) after_robot();
-      if (!s->close().ok()) ++failures;
+      if (auto st = s->close(); !st.ok()) fail("close: " + st.toString());
     });
   }
   for (auto& t : threads) t.join();
-  f.failures = failures.load();
   f.elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
   return f;
 }
@@ -158,20 +170,30 @@ inline int benchmarkMain(int argc, char** argv, const std::function<bool(const s
   return 0;
 }
 
-/// The same with `--load_seconds=S`, which sets `load_seconds`.
+/// The configuration startDefaultServer starts its server with (empty: defaultConfig()).
+inline std::filesystem::path g_server_config;
+
+/// The same with `--load_seconds=S`, which sets `load_seconds`, and `--server_config=FILE`, which
+/// starts the servers of startDefaultServer with FILE (to compare a setting against the default in
+/// the same session).
 inline int benchmarkMain(int argc, char** argv, double& load_seconds) {
   return benchmarkMain(argc, argv, [&](const std::string& a) {
+    if (a.rfind("--server_config=", 0) == 0) {
+      g_server_config = a.substr(16);
+      return true;
+    }
     if (a.rfind("--load_seconds=", 0) != 0) return false;
     load_seconds = std::stod(a.substr(15));
     return true;
   });
 }
 
-/// A server with the default configuration, settled (so that its resident memory can be taken as
-/// the baseline), or null with the benchmark's error set.
+/// A server with the default configuration (or --server_config's), settled (so that its resident memory can
+/// be taken as the baseline), or null with the benchmark's error set.
 inline std::unique_ptr<test::ServerProcess> startDefaultServer(benchmark::State& state) {
   auto server =
-      std::make_unique<test::ServerProcess>(defaultConfig(), std::vector<std::string>{"--log-level", "warn"});
+      std::make_unique<test::ServerProcess>(g_server_config.empty() ? defaultConfig() : g_server_config,
+                                            std::vector<std::string>{"--log-level", "warn"});
   if (!server->running()) {
     state.SkipWithError(server->startError().c_str());
     return nullptr;
