@@ -149,11 +149,12 @@ LoopFigures closedLoop(const std::filesystem::path& bin, double size, const Loop
   return {median(cycle_ms), median(plan_ms), static_cast<int>(cycle_ms.size())};
 }
 
-/// args: world side (m); 0 the default profile (TSEASL over KEASL), 1 keasl_baseline (KEASL alone).
+/// args: world side (m); 0 the default profile (TSEASL over KEASL), 1 keasl_baseline (KEASL alone),
+/// 2 regional (TSEASL over KEASL proven within 10 % of the optimum, its bound lowered by 0.1).
 void BM_ClosedLoop(benchmark::State& state) {
   const double size = static_cast<double>(state.range(0));
   LoopSetup setup;
-  setup.profile = state.range(1) == 0 ? "default" : "keasl_baseline";
+  setup.profile = state.range(1) == 0 ? "default" : state.range(1) == 1 ? "keasl_baseline" : "regional";
   LoopFigures now, base;
   try {
     for (auto _ : state) {
@@ -275,6 +276,8 @@ BENCHMARK(BM_ClosedLoop)
     ->Args({200, 0})
     ->Args({400, 0})
     ->Args({400, 1})
+    ->Args({200, 2})
+    ->Args({400, 2})
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StabilityLoop)->Arg(6)->Iterations(1)->Unit(benchmark::kMillisecond);

@@ -52,6 +52,23 @@ search_spaces:
     goal_tolerance: 1.0
     unknown_policy: cost
     precompute_resolution: 0.2
+  # KEASL for regional maps of a few hundred metres: ARA*'s bound lowered in steps of 0.1 and
+  # proven within 10 % of the optimum (eps_final 1.1). On a 380 m query the default's schedule
+  # jumps from eps 1.5 (a plan 10 % slower) to eps 1 (about 390,000 expansions, seconds), so its
+  # 1 s budget ends with the eps 1.5 plan; this one reaches eps 1.1 in about 1,500 expansions with
+  # a plan about 1 % slower than the optimum (README, "Map size and reuse").
+  keasl_regional:
+    plugin: keasl
+    lattice_spacing: 1.0
+    lateral_offsets: [-2, 0, 2]
+    longitudinal_offsets: [0]
+    eps_initial: 3.0
+    eps_step: 0.1
+    eps_final: 1.1
+    time_budget_ms: 1000
+    goal_tolerance: 1.0
+    unknown_policy: cost
+    precompute_resolution: 0.2
   lattice:
     plugin: state_lattice
     lattice_spacing: 1.0      # m, a whole number of map cells
@@ -86,3 +103,4 @@ profiles:
   lattice_baseline:          {search_space: lattice, arbiter: baseline,        robot: warthog}
   tseasl_distance_threshold: {search_space: keasl,   arbiter: tseasl_dt,       robot: warthog}
   tseasl_adaptive:           {search_space: keasl,   arbiter: tseasl_adaptive, robot: warthog}
+  regional:                  {search_space: keasl_regional, arbiter: tseasl,   robot: warthog}

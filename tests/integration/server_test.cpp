@@ -152,9 +152,9 @@ TEST(Server, EveryProfileOfTheDefaultConfigPlansOverGrpc) {
   ASSERT_TRUE(c.listProfiles(list).ok());
   std::vector<std::string> names;
   for (const auto& p : list.profiles()) names.push_back(p.name());
-  EXPECT_EQ(names, (std::vector<std::string>{"default", "keasl_baseline", "lattice_baseline",
+  EXPECT_EQ(names, (std::vector<std::string>{"default", "keasl_baseline", "lattice_baseline", "regional",
                                              "tseasl_adaptive", "tseasl_distance_threshold"}));
-  EXPECT_EQ(list.plugins_size(), 6);  // 2 search spaces + 4 arbiters
+  EXPECT_EQ(list.plugins_size(), 7);  // 3 search spaces + 4 arbiters
   for (const auto& p : list.plugins()) {
     EXPECT_FALSE(p.file().empty()) << p.id();
     if (p.id() == "tseasl") {
