@@ -191,8 +191,8 @@ TEST(Config, TheShippedDefaultConfigurationIsValid) {
   const Config c =
       loadConfigFile(std::filesystem::path(TSEASL_SOURCE_DIR) / "deploy/config/default.yaml", errors);
   EXPECT_TRUE(errors.empty()) << errors.front();
-  for (const char* p :
-       {"default", "keasl_baseline", "lattice_baseline", "tseasl_distance_threshold", "tseasl_adaptive", "regional"}) {
+  for (const char* p : {"default", "keasl_baseline", "lattice_baseline", "tseasl_distance_threshold",
+                        "tseasl_adaptive", "regional"}) {
     EXPECT_TRUE(c.profiles.contains(p)) << p;
   }
   EXPECT_EQ(c.search_spaces.at(c.profiles.at("default").search_space).type, "keasl");
