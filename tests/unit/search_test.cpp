@@ -555,9 +555,15 @@ TEST(EdgeCheckCache, AnotherGridPolicyOrLayoutForgetsAndItsRecordsAreBounded) {
   };
   plan(map, {}, layout);
   EXPECT_EQ(cache.epoch(), 1U);
+  // The first plan on a layout keeps nothing; the next one does.
   cache.store(7, 99, {3, 3}, true);
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), -1);
   plan(map, {}, layout);
   EXPECT_EQ(cache.epoch(), 2U);
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), -1);
+  cache.store(7, 99, {3, 3}, true);
+  plan(map, {}, layout);
+  EXPECT_EQ(cache.epoch(), 3U);
   EXPECT_EQ(cache.lookup(7, 99, {3, 3}), 1);
   EXPECT_EQ(cache.lookup(7, 98, {3, 3}), -1);
   // The same cells in another map object of the same grid: kept.
@@ -582,19 +588,22 @@ TEST(EdgeCheckCache, AnotherGridPolicyOrLayoutForgetsAndItsRecordsAreBounded) {
   EXPECT_EQ(cache.lookup(7, 99, {3, 3}), 0);
   const std::uint32_t epoch = cache.epoch();
   EXPECT_GT(epoch, 1U);
-  // A policy, a layout, a state count, a grid: each forgets.
+  // A policy, a layout, a state count, a grid: each forgets (its plan is a first one again; one
+  // that kept would have gone on to the next epoch).
   plan(near_map, {UnknownCellPolicy::Kind::kLethal, 0}, layout);
   EXPECT_EQ(cache.epoch(), 1U);
-  cache.store(7, 99, {3, 3}, true);
+  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), -1);
   plan(near_map, {UnknownCellPolicy::Kind::kLethal, 0}, {5, 1, 0, 20, 20});
-  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), -1);
-  cache.store(7, 99, {3, 3}, true);
+  EXPECT_EQ(cache.epoch(), 1U);
   plan(near_map, {UnknownCellPolicy::Kind::kLethal, 0}, {5, 1, 0, 20, 20}, 6401);
-  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), -1);
-  cache.store(7, 99, {3, 3}, true);
+  EXPECT_EQ(cache.epoch(), 1U);
   plan(std::make_shared<const CostMap>(test::emptyMap(100, 101, 0.2)), {UnknownCellPolicy::Kind::kLethal, 0},
        {5, 1, 0, 20, 20}, 6401);
-  EXPECT_EQ(cache.lookup(7, 99, {3, 3}), -1);
+  EXPECT_EQ(cache.epoch(), 1U);
+  plan(near_map, {UnknownCellPolicy::Kind::kLethal, 0}, {5, 1, 0, 20, 20}, 6401);
+  EXPECT_EQ(cache.epoch(), 1U);
+  plan(near_map, {UnknownCellPolicy::Kind::kLethal, 0}, {5, 1, 0, 20, 20}, 6401);
+  EXPECT_EQ(cache.epoch(), 2U) << "the same again keeps";
   // Off: nothing answered, nothing kept.
   cache.store(7, 99, {3, 3}, true);
   cache.prepare(6401, 100, 40, {5, 1, 0, 20, 20}, false);
@@ -603,6 +612,7 @@ TEST(EdgeCheckCache, AnotherGridPolicyOrLayoutForgetsAndItsRecordsAreBounded) {
   // What it keeps is bounded: a plan that touched more than kKeptRecordBytes of records leaves
   // the next one released pages.
   const std::size_t states = 2 * EdgeCheckCache::kKeptRecordBytes / (3 * sizeof(std::uint64_t));
+  plan(map, {}, layout, states);
   plan(map, {}, layout, states);
   for (std::size_t s = 0; s < states; s += 64) cache.store(static_cast<std::uint32_t>(s), 1, {0, 0}, true);
   EXPECT_GT(cache.residentBytes(), EdgeCheckCache::kKeptRecordBytes);

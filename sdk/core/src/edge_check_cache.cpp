@@ -74,6 +74,10 @@ void EdgeCheckCache::prepare(std::size_t states, int slots, int reach, const Lay
     reach_ = reach;
     layout_ = layout;
     forget();
+    // The first plan keeps nothing: a context that plans once (a Plan call, `tseasl plan`) would
+    // pay for the records' first touches (about a tenth of such a plan) for nothing. The next plan
+    // on this grid starts keeping.
+    enabled_ = false;
     return;
   }
   ++epoch_;

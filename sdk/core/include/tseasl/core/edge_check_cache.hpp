@@ -33,7 +33,8 @@ class EdgeCheckCache {
   void onMap(std::shared_ptr<const CostMap> map, const UnknownCellPolicy& policy);
   /// Before a plan: results for `states` source states of `slots` edges each, whose checks read
   /// cells up to `reach` cells from their source cell, in `layout`. A different layout, state
-  /// or slot count or reach forgets every result. `enabled` false: nothing is kept or answered.
+  /// or slot count or reach forgets every result, and that plan keeps none (the next one on
+  /// the same layout starts). `enabled` false: nothing is kept or answered.
   void prepare(std::size_t states, int slots, int reach, const Layout& layout, bool enabled = true);
 
   /// The kept result of edge `slot` of state `s`, whose source cell is `source`: -1 unknown, 0
