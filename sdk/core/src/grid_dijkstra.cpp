@@ -238,6 +238,19 @@ std::size_t GridDijkstra::updateWeights(RowWeightFunction weights,
   // reached from them, as a new search would).
   std::vector<Entry> candidates;
   std::vector<std::uint32_t> again;
+  if (maybe_changed.empty()) return 0;
+  // Each settled cell is listed once, not once per changed neighbour (a patch's cells are each
+  // other's neighbours): marks over the padded indices the changed cells and their neighbours span.
+  // (A repeat would be a no-op when popped, and cells of equal value do not depend on each other.)
+  const auto [lowest, highest] = std::minmax_element(maybe_changed.begin(), maybe_changed.end());
+  const std::uint32_t first = *lowest - static_cast<std::uint32_t>(pw + 1);
+  std::vector<std::uint8_t> listed(*highest - first + static_cast<std::uint32_t>(pw + 2), 0);
+  const auto candidate = [&](std::uint32_t n) {
+    std::uint8_t& mark = listed[n - first];
+    if (mark != 0) return;
+    mark = 1;
+    candidates.push_back({cells_[n].g, n});
+  };
   for (const std::uint32_t p : maybe_changed) {
     Cell& c = cells_[p];
     // A weight never asked for was never part of a step: the search asks the new function later.
@@ -245,10 +258,10 @@ std::size_t GridDijkstra::updateWeights(RowWeightFunction weights,
     const float now = askWeight(p);
     if (now == c.w) continue;
     c.w = now;
-    (settled(p) ? candidates.push_back({c.g, p}) : again.push_back(p));
+    (settled(p) ? candidate(p) : again.push_back(p));
     for (const auto d : around) {
       const std::uint32_t n = neighbour(p, d);
-      (settled(n) ? candidates.push_back({cells_[n].g, n}) : again.push_back(n));
+      (settled(n) ? candidate(n) : again.push_back(n));
     }
   }
   if (candidates.empty() && again.empty()) return 0;
