@@ -232,9 +232,8 @@ void NavigateStream::runCycle(const CycleJob& job, std::uint32_t coalesced) {
   const auto grace = std::chrono::duration<double, std::milli>(service_.options().deadline_grace_ms);
   // The planner is this worker's alone (cycle_running_ keeps other workers out, the reactor never
   // touches it); session_ itself was set at the hello, before any cycle.
-  std::optional<MessageError> err =
-      session_->planner.run(job, cancel_, grace, *message.mutable_cycle(), route, resume_note,
-                            service_.options().yield_margin_ms > 0.0 ? &service_.pool().yieldAt() : nullptr);
+  std::optional<MessageError> err = session_->planner.run(job, cancel_, grace, *message.mutable_cycle(),
+                                                          route, resume_note, &service_.pool().yieldAt());
   const double latency_ms =
       std::chrono::duration<double, std::milli>(SteadyClock::now() - job.requested).count();
 

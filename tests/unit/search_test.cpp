@@ -481,13 +481,8 @@ TEST(TimeHeuristic, ARepairedSearchHasANewSearchsValuesCellByCell) {
 /// The farthest a motion's samples and swath reach from its source cell, over a table.
 int motionReach(const MotionTable& table) {
   int reach = 0;
-  for (int k = 0; k < kNumHeadings; ++k) {
-    for (const Motion& m : table.forHeading(k)) {
-      reach = std::max({reach, -m.min_di, m.max_di, -m.min_dj, m.max_dj});
-      for (const auto& s : m.samples) reach = std::max({reach, std::abs(s.di), std::abs(s.dj)});
-      for (const auto& c : m.swath) reach = std::max({reach, std::abs(c.i), std::abs(c.j)});
-    }
-  }
+  for (int k = 0; k < kNumHeadings; ++k)
+    for (const Motion& m : table.forHeading(k)) reach = std::max(reach, m.reachCells());
   return reach;
 }
 

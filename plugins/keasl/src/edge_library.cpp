@@ -387,13 +387,7 @@ EdgeLibrary::EdgeLibrary(const ControlSet& controls, const AdaptationSet& adapta
       offsets.push_back(heads.size());
     }
     edges_per_state_ = std::max(edges_per_state_, list.size() / static_cast<std::size_t>(n));
-    for (const AdaptedEdge& e : list) {
-      const Motion& m = e.motion;
-      reach_cells_ = std::max({reach_cells_, -m.min_di, m.max_di, -m.min_dj, m.max_dj});
-      for (const auto& sample : m.samples)
-        reach_cells_ = std::max({reach_cells_, std::abs(sample.di), std::abs(sample.dj)});
-      for (const auto& c : m.swath) reach_cells_ = std::max({reach_cells_, std::abs(c.i), std::abs(c.j)});
-    }
+    for (const AdaptedEdge& e : list) reach_cells_ = std::max(reach_cells_, e.motion.reachCells());
   }
 }
 

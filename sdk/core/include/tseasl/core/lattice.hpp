@@ -9,8 +9,10 @@
 #include "tseasl/core/trajectory.hpp"
 #include "tseasl/core/types.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -135,6 +137,15 @@ struct Motion {
   std::vector<Primitive::Sample> poses;                ///< samples 0..n, relative to the start cell centre
   std::vector<CellIndex> swath;                        ///< cells swept, minus the start footprint's
   int min_di = 0, max_di = 0, min_dj = 0, max_dj = 0;  ///< bounds of swath and start footprint
+
+  /// The farthest (in cells, along either axis) its bounds, samples or swath reach from its start
+  /// cell.
+  [[nodiscard]] int reachCells() const {
+    int reach = std::max({-min_di, max_di, -min_dj, max_dj});
+    for (const auto& s : samples) reach = std::max({reach, std::abs(s.di), std::abs(s.dj)});
+    for (const auto& c : swath) reach = std::max({reach, std::abs(c.i), std::abs(c.j)});
+    return reach;
+  }
 };
 
 /// Builds a Motion from poses relative to the start cell's centre (the first pose is the start):
