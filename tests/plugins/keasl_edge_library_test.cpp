@@ -159,5 +159,72 @@ TEST(KeaslEdgeLibrary, TheContactStencilsGiveTheAttitudeOfTheCoreAndGentleGround
   EXPECT_GT(steep, 20);
 }
 
+TEST(KeaslEdgeLibrary, GivingUpStopsOnlyEdgesThatWouldHaveComeOutLonger) {
+  const SkidSteerLibrary skid;
+  const RobotModel& robot = skid.robot;
+  const AdaptationSet& adaptations = skid.adaptations;
+  // Brush of random costs on rolling ground, gentle in the west and steep in the east.
+  std::mt19937 rng(4);
+  CostMap map = test::emptyMap(200, 100, 0.2);
+  std::vector<float> z(map.cells().size());
+  for (int j = 0; j < map.height(); ++j) {
+    for (int i = 0; i < map.width(); ++i) {
+      map.set(i, j, static_cast<std::uint8_t>(rng() % 200));
+      const Vec2 c = map.cellCenter(i, j);
+      const double amplitude = c.x() < 20.0 ? 0.15 : 1.2;
+      z[map.index(i, j)] =
+          static_cast<float>(300.0 + amplitude * std::sin(c.x() / 2.3) * std::cos(c.y() / 1.7));
+    }
+  }
+  map.setElevation(std::move(z));
+  const LatticeMapData data(std::make_shared<const CostMap>(map), robot, UnknownCellPolicy{});
+  const TerrainView view(map, robot, true);
+  TimingScratch scratch;
+  int compared = 0, gave_up = 0;
+  for (const int ci : {40, 150}) {
+    const int cj = 50;
+    const std::uint8_t* cells = map.cells().data() + map.index(ci, cj);
+    for (int k = 0; k < kNumHeadings; ++k) {
+      for (std::size_t p = 0; p < skid.controls.forHeading(k).size(); ++p) {
+        for (int a = 0; a < adaptations.size(); ++a) {
+          for (int b = 0; b < adaptations.size(); ++b) {
+            const AdaptedEdge& e = skid.library.edge(k, p, a, b);
+            if (!e.feasible || e.motion.direction == Direction::kTurnInPlace) continue;
+            const EdgeGround ground{&view, &e.contacts, ci, cj};
+            for (const float v_in : {0.0F, 0.6F, 1.2F, 2.5F}) {
+              const auto time = [&](const GiveUp* give_up) {
+                return timeMotion(e.motion, cells, map.width(), data, v_in,
+                                  static_cast<float>(robot.max_accel), static_cast<float>(robot.max_decel),
+                                  scratch, &ground, give_up);
+              };
+              const Timing full = time(nullptr);
+              ASSERT_FALSE(full.gave_up);
+              const double reference = std::isfinite(full.duration) ? full.duration : e.motion.length;
+              for (const double fraction : {0.0, 0.3, 0.6, 0.9, 0.99, 1.0, 1.01, 2.0}) {
+                const GiveUp give_up{e.rest_time.data(), fraction * reference};
+                const Timing t = time(&give_up);
+                if (t.gave_up) {
+                  ++gave_up;
+                  EXPECT_FALSE(std::isfinite(t.duration));
+                  // It would have lasted at least what it gave up at.
+                  EXPECT_GE(full.duration, give_up.above) << "heading " << k << " primitive " << p;
+                } else {
+                  // Otherwise exactly the timing without it.
+                  EXPECT_EQ(t.duration, full.duration);
+                  EXPECT_EQ(t.v_end, full.v_end);
+                }
+                ++compared;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(compared, 10000);
+  // Most edges asked to give up well below their duration do.
+  EXPECT_GT(gave_up, compared / 4);
+}
+
 }  // namespace
 }  // namespace tseasl::keasl

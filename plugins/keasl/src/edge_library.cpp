@@ -366,6 +366,7 @@ EdgeLibrary::EdgeLibrary(const ControlSet& controls, const AdaptationSet& adapta
           e.motion.dy = prim.dy;
           e.motion.end_di = prim.dx * cells_per_step_ + ob.i;
           e.motion.end_dj = prim.dy * cells_per_step_ + ob.j;
+          e.rest_time = restTimeBounds(e.motion);
           e.min_cost = minCost(
               e.motion, static_cast<float>(prim.direction == Direction::kReverse ? robot.reverse.max_speed
                                                                                  : robot.max_speed));
@@ -413,9 +414,35 @@ std::size_t EdgeLibrary::swathCellCount() const {
   return n;
 }
 
+std::vector<float> restTimeBounds(const Motion& m) {
+  const std::size_t n = m.samples.size();
+  const std::size_t steps = (n + 1) / 2;
+  std::vector<float> rest(steps + 1, 0.0F);
+  if (m.direction == Direction::kTurnInPlace) return rest;
+  // Step k's cap as timeMotion's pair has it, before terrain: the lower curvature cap of the two.
+  const auto cap = [&](std::size_t k) {
+    float c = m.samples[2 * k].curvature_cap;
+    if (2 * k + 1 < n) c = std::min(c, m.samples[2 * k + 1].curvature_cap);
+    return c;
+  };
+  const auto length = [&](std::size_t k) {
+    return 2 * k + 1 < n ? m.samples[2 * k].ds + m.samples[2 * k + 1].ds : m.samples[2 * k].ds;
+  };
+  // Step k (k >= 1) starts at v[k] <= cap(k - 1) and ends at v[k + 1] <= cap(k), whatever the
+  // entry speed, so it lasts at least 2 ds / (cap(k - 1) + cap(k)).
+  double sum = 0.0;
+  for (std::size_t k = steps; k-- > 1;) {
+    sum += 2.0 * static_cast<double>(length(k)) /
+           (static_cast<double>(cap(k - 1)) + static_cast<double>(cap(k)));
+    rest[k] = static_cast<float>(sum * (1.0 - 1e-4));
+  }
+  rest[0] = rest[steps > 1 ? 1 : 0];  // the first step's own time is not bounded (any entry speed)
+  return rest;
+}
+
 Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t width,
                   const LatticeMapData& data, float v_in, float accel, float decel, TimingScratch& scratch,
-                  const EdgeGround* ground) {
+                  const EdgeGround* ground, const GiveUp* give_up) {
   const std::size_t n = m.samples.size();
   const std::size_t steps = (n + 1) / 2;
   auto& v = scratch.v;
@@ -428,6 +455,10 @@ Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t wid
   const bool inside = on_ground && ground->view->inside(*ground->contacts, ground->i, ground->j);
   const bool reverse = m.direction == Direction::kReverse;
   if (on_ground) scratch.decel.resize(steps);
+  // Giving up a hair above the caller's duration keeps float and double rounding on its side.
+  const bool may_give_up = give_up != nullptr && !std::isinf(give_up->above);
+  const float* rest = may_give_up ? give_up->rest : nullptr;
+  const double give_up_above = may_give_up ? give_up->above + 1e-5 * std::abs(give_up->above) + 1e-6 : 0.0;
   // An edge from beyond the limits holds its leading poses to the exit's allowance.
   bool leaving = on_ground && ground->leaving_allowance > 0.0;
   // The ground at sample s (its pose is s + 1): lowers the cap and the step's acceleration and
@@ -470,6 +501,9 @@ Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t wid
       v[k + 1] = std::min(cap, std::sqrt(v[k] * v[k] + 2.0F * step_accel * step));
     }
     t += 2.0F * step / (v[k] + v[k + 1]);
+    // The steps timed only get slower in the backward pass, and the rest last at least rest[k + 1].
+    if (may_give_up && static_cast<double>(t) + static_cast<double>(rest[k + 1]) > give_up_above)
+      return {std::numeric_limits<double>::infinity(), 0.0F, true};
   }
   if (braked) {
     for (std::size_t k = steps; k-- > 0;) {

@@ -139,6 +139,10 @@ struct AdaptedEdge {
   /// duration): an edge to a successor whose g is already below g + min_cost need not be checked
   /// or timed.
   float min_cost = 0.0F;
+  /// Per timing step k (pairs of samples, as timeMotion takes them), a lower bound of the time
+  /// of steps k .. end on any terrain from any entry speed (restTimeBounds): with the time of the
+  /// steps before, a running lower bound of the edge's duration.
+  std::vector<float> rest_time;
   Motion motion;  ///< relative to the start lattice point's cell (not the adapted pose)
   MotionContacts contacts;
 };
@@ -213,6 +217,18 @@ class EdgeLibrary {
 struct Timing {
   double duration;
   float v_end;
+  bool gave_up = false;  ///< stopped at GiveUp::above (duration +inf)
+};
+/// restTimeBounds of a motion: entry k bounds the time of timing steps k .. end from below, for
+/// k >= 1 (a step's speeds are at most the curvature caps of its own and the previous step;
+/// terrain only lowers them), shaved against float rounding; the last entry, past the end, is 0.
+[[nodiscard]] std::vector<float> restTimeBounds(const Motion& m);
+/// When the caller has no use for an edge whose duration is `above` or more (it could not lower
+/// its successor's g): timeMotion stops as soon as the time of the steps timed plus `rest`
+/// (restTimeBounds) exceeds it. Exact: it stops only edges that would have come out longer.
+struct GiveUp {
+  const float* rest;
+  double above;
 };
 /// Scratch of timeMotion, per context.
 struct TimingScratch {
@@ -240,9 +256,11 @@ struct EdgeGround {
 /// impassable cap. `cells` points at the map cell the motion's offsets are relative to, `width`
 /// is the map's row length. On `ground` (an active TerrainView) every pose also gets the
 /// attitude's speed cap and the slope's acceleration and braking (the lower of a pair's), and a
-/// pose beyond the attitude limits makes the edge infeasible (+inf).
+/// pose beyond the attitude limits makes the edge infeasible (+inf). With `give_up`, an edge
+/// sure to last at least give_up->above comes back +inf with gave_up set, untimed past that point.
 [[nodiscard]] Timing timeMotion(const Motion& m, const std::uint8_t* cells, std::ptrdiff_t width,
                                 const LatticeMapData& data, float v_in, float accel, float decel,
-                                TimingScratch& scratch, const EdgeGround* ground = nullptr);
+                                TimingScratch& scratch, const EdgeGround* ground = nullptr,
+                                const GiveUp* give_up = nullptr);
 
 }  // namespace tseasl::keasl

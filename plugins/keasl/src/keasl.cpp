@@ -731,10 +731,10 @@ class KeaslGraph {
         // Nor one that could not lead below the best solution's cost (ARA* would never expand its
         // successor).
         if (may_skip && bound + h >= budget) continue;
-        if (std::isfinite(h)) candidates_.push_back({static_cast<double>(e->free_cost) + h, e->b});
+        if (std::isfinite(h)) candidates_.push_back({static_cast<double>(e->free_cost) + h, e->b, h});
       }
       std::sort(candidates_.begin(), candidates_.end());
-      for (const auto& [score, b] : candidates_) {
+      for (const auto& [score, b, h] : candidates_) {
         const AdaptedEdge& e = library_.edge(k, p, a, b);
         const Motion& m = e.motion;
         if (in_margin ? leavingMarginBlocked(m, c) : blocked(s, static_cast<int>(p * n_adapt_) + b, m, c))
@@ -747,8 +747,13 @@ class KeaslGraph {
           break;
         }
         const EdgeGround ground{&terrain_, &e.contacts, c.i, c.j};
+        // The edge is of no use from the cost at which it no longer lowers the successor's g, or
+        // would give it a key no lower than the best solution's (as the budget test above).
+        const double useless_from = std::min(f.improvesBelow(id(tl, b)), budget - h);
+        const GiveUp give_up{e.rest_time.data(),
+                             (useless_from - entry.penalty) / static_cast<double>(m.cost_factor)};
         const Timing timing = timeMotion(m, cells, w, data_, entry.v_in, accel_, decel_, scratch_,
-                                         terrain_.active() ? &ground : nullptr);
+                                         terrain_.active() ? &ground : nullptr, &give_up);
         if (std::isfinite(timing.duration)) {
           const bool reverse = m.direction == Direction::kReverse;
           pending_speed_ = reverse ? -timing.v_end : timing.v_end;
@@ -796,7 +801,15 @@ class KeaslGraph {
   bool skip_ = false;
   std::uint32_t restricted_start_ = std::numeric_limits<std::uint32_t>::max();
   Direction start_direction_ = Direction::kForward;
-  std::vector<std::pair<double, int>> candidates_;
+  /// An edge worth timing: its free-ground cost plus the heuristic at its end (the order it is
+  /// tried in, then b), its end adaptation, and that heuristic.
+  struct Candidate {
+    double score;
+    int b;
+    double h;
+    bool operator<(const Candidate& o) const { return score != o.score ? score < o.score : b < o.b; }
+  };
+  std::vector<Candidate> candidates_;
   TimingScratch scratch_;
 };
 

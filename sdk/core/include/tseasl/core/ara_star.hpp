@@ -13,7 +13,9 @@
 // whose lower bound plus the successor's heuristic is no lower than it need not be costed either
 // (the successor could only ever get a key no lower than the best solution's cost, which ARA*
 // never expands: the search expands the same states and finds the same solutions without it);
-// and optionally
+// f.improvesBelow(successor): the cost below which an edge improves the successor's g (+inf for a
+// successor without one), so that a costing can stop as soon as its running lower bound reaches
+// it; and optionally
 //   void onAccepted(std::uint32_t t);     called inside f when t's g improved through that edge, so
 //                                         a graph can keep per-state data of the best parent (for
 //                                         KEASL: the arrival speed)
@@ -71,16 +73,18 @@ struct SearchResult {
 
 /// What AraStar hands to Graph::forEachSuccessor: call it with (successor, cost); ask
 /// improves(successor, lower_bound) to skip costing edges that cannot lower a successor's g.
-template <class Relax, class Improves, class Budget>
+template <class Relax, class Improves, class Budget, class ImprovesBelow>
 struct SuccessorSink {
   Relax& relax;
   Improves& improves_fn;
   Budget& budget_fn;
+  ImprovesBelow& improves_below_fn;
   void operator()(std::uint32_t t, double cost) const { relax(t, cost); }
   [[nodiscard]] bool improves(std::uint32_t t, double lower_bound) const {
     return improves_fn(t, lower_bound);
   }
   [[nodiscard]] double budget() const { return budget_fn(); }
+  [[nodiscard]] double improvesBelow(std::uint32_t t) const { return improves_below_fn(t); }
 };
 
 class AraStar {
@@ -222,8 +226,12 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
         return nodes_[t].seen != search_id_ || gs + lower_bound < nodes_[t].g;
       };
       auto budget = [&] { return best_goal_g - gs; };
+      auto improves_below = [&](std::uint32_t t) {
+        return nodes_[t].seen != search_id_ ? std::numeric_limits<double>::infinity() : nodes_[t].g - gs;
+      };
       graph.forEachSuccessor(
-          s, SuccessorSink<decltype(relax), decltype(improves), decltype(budget)>{relax, improves, budget});
+          s, SuccessorSink<decltype(relax), decltype(improves), decltype(budget), decltype(improves_below)>{
+                 relax, improves, budget, improves_below});
     }
     result.expansions = expansions;
     if (best_goal != kNoParent) {
