@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <set>
 
 namespace tseasl {
@@ -36,6 +37,64 @@ TEST(Spiral, SolvesBoundaryValueProblems) {
     EXPECT_NEAR(normalizeAngle(end.yaw - yaw), 0.0, 1e-6);
     EXPECT_NEAR(sp->curvature(0.0), 0.0, 1e-12);
     EXPECT_NEAR(sp->curvature(sp->sf), 0.0, 1e-9);
+  }
+}
+
+TEST(Spiral, NewtonConvergesOnRandomTargetsAndTheCurveEndsWhereAsked) {
+  // Targets of the kind KEASL's online edges ask for: 0.5 to 6 m ahead, up to 3 m aside, headings
+  // within 1.2 rad, starting and ending on curvature. A wrong Jacobian shows as failures here.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ahead(0.5, 6.0), aside(-3.0, 3.0), turn(-1.2, 1.2), bend(-0.3, 0.3);
+  int asked = 0, solved = 0;
+  for (int n = 0; n < 400; ++n) {
+    const double x = ahead(rng), y = aside(rng) * std::min(1.0, x / 3.0), yaw = turn(rng);
+    const double k0 = bend(rng), kf = bend(rng);
+    ++asked;
+    const auto sp = solveSpiral(x, y, yaw, k0, kf);
+    if (!sp) continue;
+    ++solved;
+    const Pose2 end = sp->pose(sp->sf);
+    EXPECT_NEAR(end.x, x, 1e-7);
+    EXPECT_NEAR(end.y, y, 1e-7);
+    EXPECT_NEAR(normalizeAngle(end.yaw - yaw), 0.0, 1e-7);
+    EXPECT_NEAR(sp->curvature(0.0), k0, 1e-12);
+    EXPECT_NEAR(sp->curvature(sp->sf), kf, 1e-9);
+  }
+  EXPECT_GE(solved, asked * 95 / 100);
+}
+
+TEST(Spiral, TheResidualsJacobianIsItsDerivative) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> knot(-0.4, 0.4), length(0.5, 6.0);
+  for (int n = 0; n < 50; ++n) {
+    CubicSpiral sp;
+    sp.k0 = knot(rng);
+    sp.p1 = knot(rng);
+    sp.p2 = knot(rng);
+    sp.kf = knot(rng);
+    sp.sf = length(rng);
+    const SpiralResidual at = spiralResidual(sp, 2.0, 1.0, 0.3);
+    const Pose2 end = sp.pose(sp.sf);
+    EXPECT_NEAR(at.r[0], end.x - 2.0, 1e-12);
+    EXPECT_NEAR(at.r[1], end.y - 1.0, 1e-12);
+    EXPECT_NEAR(at.r[2], normalizeAngle(end.yaw - 0.3), 1e-12);
+    for (int col = 0; col < 3; ++col) {
+      // Central differences of the same integration.
+      constexpr double kH = 1e-5;
+      CubicSpiral up = sp, down = sp;
+      double* u = col == 0 ? &up.p1 : (col == 1 ? &up.p2 : &up.sf);
+      double* d = col == 0 ? &down.p1 : (col == 1 ? &down.p2 : &down.sf);
+      *u += kH;
+      *d -= kH;
+      const SpiralResidual a = spiralResidual(up, 2.0, 1.0, 0.3);
+      const SpiralResidual b = spiralResidual(down, 2.0, 1.0, 0.3);
+      for (int row = 0; row < 3; ++row) {
+        const auto r = static_cast<std::size_t>(row);
+        const double numeric = (row == 2 ? normalizeAngle(a.r[r] - b.r[r]) : a.r[r] - b.r[r]) / (2.0 * kH);
+        EXPECT_NEAR(at.jacobian[r][static_cast<std::size_t>(col)], numeric, 1e-6)
+            << "row " << row << " col " << col;
+      }
+    }
   }
 }
 

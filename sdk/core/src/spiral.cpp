@@ -78,6 +78,56 @@ std::vector<CubicSpiral::Sample> CubicSpiral::sample(int count) const {
   return out;
 }
 
+/// One Simpson pass over the same 64 intervals as CubicSpiral::pose. In u = s / sf the heading is
+/// theta(u) = sf P(u), P(u) = k0 u + B u^2 / 2 + C u^3 / 3 + D u^4 / 4 with B, C, D linear in
+/// k0, p1, p2, kf and free of sf, so each derivative of x = sf int cos(theta) du and y = sf int
+/// sin(theta) du is another integral over the same nodes: differentiating the discrete sum
+/// itself, the Jacobian is exact for the residual Newton drives to zero.
+SpiralResidual spiralResidual(const CubicSpiral& sp, double x, double y, double yaw) {
+  constexpr int kIntervals = 64;  // CubicSpiral::pose's default
+  const double sf = sp.sf;
+  const double B = -(11.0 * sp.k0 - 18.0 * sp.p1 + 9.0 * sp.p2 - 2.0 * sp.kf) / 2.0;
+  const double C = 9.0 * (2.0 * sp.k0 - 5.0 * sp.p1 + 4.0 * sp.p2 - sp.kf) / 2.0;
+  const double D = -9.0 * (sp.k0 - 3.0 * sp.p1 + 3.0 * sp.p2 - sp.kf) / 2.0;
+  const auto P = [&](double u) { return u * (sp.k0 + u * (B / 2.0 + u * (C / 3.0 + u * D / 4.0))); };
+  // dP/dp1 and dP/dp2 (dB, dC, dD per unit of p1: 9, -45/2, 27/2; of p2: -9/2, 18, -27/2).
+  const auto P1 = [](double u) { return u * u * (9.0 / 2.0 + u * (-45.0 / 6.0 + u * 27.0 / 8.0)); };
+  const auto P2 = [](double u) { return u * u * (-9.0 / 4.0 + u * (6.0 + u * -27.0 / 8.0)); };
+  double cx = 0.0, sy = 0.0;  // int cos, int sin (du)
+  double sx1 = 0.0, cy1 = 0.0, sx2 = 0.0, cy2 = 0.0, sxp = 0.0, cyp = 0.0;
+  for (int k = 0; k <= kIntervals; ++k) {
+    const double w = (k == 0 || k == kIntervals) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
+    const double u = static_cast<double>(k) / kIntervals;
+    const double p = P(u);
+    const double c = std::cos(sf * p);
+    const double sn = std::sin(sf * p);
+    cx += w * c;
+    sy += w * sn;
+    const double q1 = P1(u);
+    const double q2 = P2(u);
+    sx1 += w * sn * q1;
+    cy1 += w * c * q1;
+    sx2 += w * sn * q2;
+    cy2 += w * c * q2;
+    sxp += w * sn * p;
+    cyp += w * c * p;
+  }
+  const double h = 1.0 / (3.0 * kIntervals);
+  const double ix = cx * h, iy = sy * h;
+  SpiralResidual out;
+  out.r = {sf * ix - x, sf * iy - y, normalizeAngle(sf * P(1.0) - yaw)};
+  // d(sf int cos(sf P)) / dp = -sf^2 int sin(sf P) dP/dp; / dsf = int cos - sf int sin P.
+  const double sf2 = sf * sf;
+  const double jac[3][3] = {{-sf2 * sx1 * h, -sf2 * sx2 * h, ix - sf * sxp * h},
+                            {sf2 * cy1 * h, sf2 * cy2 * h, iy + sf * cyp * h},
+                            {sf * P1(1.0), sf * P2(1.0), P(1.0)}};
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j)
+      out.jacobian[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = jac[i][j];
+  }
+  return out;
+}
+
 std::optional<CubicSpiral> solveSpiral(double x, double y, double yaw, double k0, double kf) {
   const double dist = std::hypot(x, y);
   if (dist < 1e-9) return std::nullopt;
@@ -87,26 +137,20 @@ std::optional<CubicSpiral> solveSpiral(double x, double y, double yaw, double k0
   sp.kf = kf;
   sp.sf = dist * (dth * dth / 5.0 + 1.0) + 2.0 * std::abs(dth) / 5.0;
   sp.p1 = sp.p2 = dth / sp.sf;
-  auto residual = [&](const CubicSpiral& c) {
-    const Pose2 p = c.pose(c.sf);
-    return Eigen::Vector3d(p.x - x, p.y - y, normalizeAngle(p.yaw - dth));
-  };
-  Eigen::Vector3d r = residual(sp);
+  SpiralResidual now = spiralResidual(sp, x, y, dth);
   for (int iter = 0; iter < 60; ++iter) {
+    const Eigen::Vector3d r(now.r[0], now.r[1], now.r[2]);
     if (std::abs(r.x()) < 1e-7 && std::abs(r.y()) < 1e-7 && std::abs(r.z()) < 1e-7) {
       return sp.sf > 0.0 ? std::optional<CubicSpiral>(sp) : std::nullopt;
     }
     Eigen::Matrix3d jac;
-    constexpr double kH = 1e-6;
-    for (int col = 0; col < 3; ++col) {
-      CubicSpiral q = sp;
-      double* param = col == 0 ? &q.p1 : (col == 1 ? &q.p2 : &q.sf);
-      *param += kH;
-      jac.col(col) = (residual(q) - r) / kH;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j)
+        jac(i, j) = now.jacobian[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
     }
     const Eigen::Vector3d step = jac.fullPivLu().solve(-r);
     if (!step.allFinite()) return std::nullopt;
-    // Damped step: halve until the residual shrinks.
+    // Damped step: halve until the residual shrinks (the trial's Jacobian is the next step's).
     double scale = 1.0;
     bool improved = false;
     for (int tries = 0; tries < 12; ++tries) {
@@ -115,10 +159,10 @@ std::optional<CubicSpiral> solveSpiral(double x, double y, double yaw, double k0
       q.p2 += scale * step.y();
       q.sf += scale * step.z();
       if (q.sf > 1e-6) {
-        const Eigen::Vector3d rq = residual(q);
-        if (rq.norm() < r.norm()) {
+        const SpiralResidual trial = spiralResidual(q, x, y, dth);
+        if (std::hypot(trial.r[0], trial.r[1], trial.r[2]) < r.norm()) {
           sp = q;
-          r = rq;
+          now = trial;
           improved = true;
           break;
         }

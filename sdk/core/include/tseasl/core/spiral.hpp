@@ -6,6 +6,7 @@
 
 #include "tseasl/core/types.hpp"
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -26,6 +27,15 @@ struct CubicSpiral {
   };
   [[nodiscard]] std::vector<Sample> sample(int count) const;
 };
+
+/// How far the end of `sp` (CubicSpiral::pose at sf, 64 intervals) is from (x, y, yaw): x, y
+/// and the heading's difference, and their derivatives in (p1, p2, sf), row by row, exact for
+/// that integration (one pass over its nodes): what solveSpiral's Newton steps are made of.
+struct SpiralResidual {
+  std::array<double, 3> r;
+  std::array<std::array<double, 3>, 3> jacobian;
+};
+[[nodiscard]] SpiralResidual spiralResidual(const CubicSpiral& sp, double x, double y, double yaw);
 
 /// Solves the boundary value problem from (0, 0, 0, k0) to (x, y, yaw, kf). std::nullopt when
 /// Newton's method does not converge to within 1e-7 m and 1e-7 rad.
