@@ -78,29 +78,29 @@ std::vector<CubicSpiral::Sample> CubicSpiral::sample(int count) const {
   return out;
 }
 
-/// One Simpson pass over the same 64 intervals as CubicSpiral::pose. In u = s / sf the heading is
-/// theta(u) = sf P(u), P(u) = k0 u + B u^2 / 2 + C u^3 / 3 + D u^4 / 4 with B, C, D linear in
-/// k0, p1, p2, kf and free of sf, so each derivative of x = sf int cos(theta) du and y = sf int
-/// sin(theta) du is another integral over the same nodes: differentiating the discrete sum
-/// itself, the Jacobian is exact for the residual Newton drives to zero.
+/// One Simpson pass over the same 64 intervals as CubicSpiral::pose, so the residual is pose's to
+/// the bit. In u = s / sf the heading is theta = sf P(u) with P linear in p1 and p2 and free of sf
+/// (the coefficients' b sf, c sf^2, d sf^3 do not depend on sf), so each derivative of x = sf int
+/// cos(theta) du and y = sf int sin(theta) du is another integral over the same nodes:
+/// differentiating the discrete sum itself, the Jacobian is exact for the residual Newton drives
+/// to zero.
 SpiralResidual spiralResidual(const CubicSpiral& sp, double x, double y, double yaw) {
   constexpr int kIntervals = 64;  // CubicSpiral::pose's default
   const double sf = sp.sf;
-  const double B = -(11.0 * sp.k0 - 18.0 * sp.p1 + 9.0 * sp.p2 - 2.0 * sp.kf) / 2.0;
-  const double C = 9.0 * (2.0 * sp.k0 - 5.0 * sp.p1 + 4.0 * sp.p2 - sp.kf) / 2.0;
-  const double D = -9.0 * (sp.k0 - 3.0 * sp.p1 + 3.0 * sp.p2 - sp.kf) / 2.0;
-  const auto P = [&](double u) { return u * (sp.k0 + u * (B / 2.0 + u * (C / 3.0 + u * D / 4.0))); };
-  // dP/dp1 and dP/dp2 (dB, dC, dD per unit of p1: 9, -45/2, 27/2; of p2: -9/2, 18, -27/2).
+  const HeadingPolynomial theta(coefficients(sp));
+  // dP/dp1 and dP/dp2, from the coefficients' dependence on the knots (per unit of p1, b sf, c sf^2
+  // and d sf^3 change by 9, -45/2 and 27/2; per unit of p2 by -9/2, 18 and -27/2).
   const auto P1 = [](double u) { return u * u * (9.0 / 2.0 + u * (-45.0 / 6.0 + u * 27.0 / 8.0)); };
   const auto P2 = [](double u) { return u * u * (-9.0 / 4.0 + u * (6.0 + u * -27.0 / 8.0)); };
-  double cx = 0.0, sy = 0.0;  // int cos, int sin (du)
-  double sx1 = 0.0, cy1 = 0.0, sx2 = 0.0, cy2 = 0.0, sxp = 0.0, cyp = 0.0;
+  const double step = sf / kIntervals;
+  double cx = 0.0, sy = 0.0;  // sums of cos and sin (Simpson-weighted)
+  double sx1 = 0.0, cy1 = 0.0, sx2 = 0.0, cy2 = 0.0, sxt = 0.0, cyt = 0.0;
   for (int k = 0; k <= kIntervals; ++k) {
     const double w = (k == 0 || k == kIntervals) ? 1.0 : (k % 2 == 1 ? 4.0 : 2.0);
     const double u = static_cast<double>(k) / kIntervals;
-    const double p = P(u);
-    const double c = std::cos(sf * p);
-    const double sn = std::sin(sf * p);
+    const double th = theta(k * step);
+    const double c = std::cos(th);
+    const double sn = std::sin(th);
     cx += w * c;
     sy += w * sn;
     const double q1 = P1(u);
@@ -109,18 +109,21 @@ SpiralResidual spiralResidual(const CubicSpiral& sp, double x, double y, double 
     cy1 += w * c * q1;
     sx2 += w * sn * q2;
     cy2 += w * c * q2;
-    sxp += w * sn * p;
-    cyp += w * c * p;
+    sxt += w * sn * th;
+    cyt += w * c * th;
   }
-  const double h = 1.0 / (3.0 * kIntervals);
-  const double ix = cx * h, iy = sy * h;
+  const double end_x = cx * step / 3.0;
+  const double end_y = sy * step / 3.0;
+  const double end_yaw = theta(sf);
   SpiralResidual out;
-  out.r = {sf * ix - x, sf * iy - y, normalizeAngle(sf * P(1.0) - yaw)};
-  // d(sf int cos(sf P)) / dp = -sf^2 int sin(sf P) dP/dp; / dsf = int cos - sf int sin P.
+  out.r = {end_x - x, end_y - y, normalizeAngle(end_yaw - yaw)};
+  // d(sf int cos(theta) du) / dp = -sf^2 int sin(theta) dP/dp du; / dsf = int cos(theta) du -
+  // int sin(theta) theta du (theta = sf P); the same for y with cos and sin swapped and a plus.
+  const double h = 1.0 / (3.0 * kIntervals);
   const double sf2 = sf * sf;
-  const double jac[3][3] = {{-sf2 * sx1 * h, -sf2 * sx2 * h, ix - sf * sxp * h},
-                            {sf2 * cy1 * h, sf2 * cy2 * h, iy + sf * cyp * h},
-                            {sf * P1(1.0), sf * P2(1.0), P(1.0)}};
+  const double jac[3][3] = {{-sf2 * sx1 * h, -sf2 * sx2 * h, end_x / sf - sxt * h},
+                            {sf2 * cy1 * h, sf2 * cy2 * h, end_y / sf + cyt * h},
+                            {sf * P1(1.0), sf * P2(1.0), end_yaw / sf}};
   for (int i = 0; i < 3; ++i) {
     for (int j = 0; j < 3; ++j)
       out.jacobian[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = jac[i][j];
