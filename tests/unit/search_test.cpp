@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -150,8 +151,15 @@ TEST(GridDijkstra, UpdatedWeightsGiveANewSearchsValuesWithAndWithoutCornerCuttin
       std::vector<float> next = current;
       std::vector<std::uint32_t> changed;
       const int size = 1 + static_cast<int>(rng() % 8);
-      const int i0 = step % 10 == 7 ? 8 : static_cast<int>(rng() % static_cast<unsigned>(w - size));
-      const int j0 = step % 10 == 7 ? 8 : static_cast<int>(rng() % static_cast<unsigned>(h - size));
+      // Some blocks at the grid's edges.
+      const int i0 = step % 10 == 7   ? 8
+                     : step % 10 == 3 ? 0
+                     : step % 10 == 5 ? w - size
+                                      : static_cast<int>(rng() % static_cast<unsigned>(w - size));
+      const int j0 = step % 10 == 7   ? 8
+                     : step % 10 == 3 ? h - size
+                     : step % 10 == 5 ? 0
+                                      : static_cast<int>(rng() % static_cast<unsigned>(h - size));
       const unsigned kind = rng() % 4;
       for (int j = j0; j < j0 + size; ++j) {
         for (int i = i0; i < i0 + size; ++i) {
@@ -163,6 +171,18 @@ TEST(GridDijkstra, UpdatedWeightsGiveANewSearchsValuesWithAndWithoutCornerCuttin
                           : (std::isfinite(x) ? x * 0.5F : 1.0F);
           changed.push_back(updated.cellId(i, j));
         }
+      }
+      // More is allowed than changed: some lists also name the unchanged ring around the block
+      // (the grid's border too where the block touches it), repeat cells and come out of order.
+      if (step % 3 == 1) {
+        for (int j = j0 - 1; j <= j0 + size; ++j)
+          for (int i = i0 - 1; i <= i0 + size; ++i)
+            if (i < i0 || j < j0 || i >= i0 + size || j >= j0 + size) changed.push_back(updated.cellId(i, j));
+      }
+      if (step % 3 == 2) {
+        const std::vector<std::uint32_t> once = changed;
+        changed.insert(changed.end(), once.begin(), once.end());
+        std::shuffle(changed.begin(), changed.end(), rng);
       }
       current = next;
       touched += updated.updateWeights(from(current), changed);

@@ -705,6 +705,18 @@ class KeaslGraph {
     const auto w = static_cast<std::ptrdiff_t>(map.width());
     const auto& prims = library_.controls().forHeading(k);
     const bool restricted = s == restricted_start_;
+    // The successors' search records and heuristic cells are scattered over memory: fetched for
+    // all primitives first, they arrive while the earlier ones are costed.
+    for (const auto& prim : prims) {
+      const int nx = lx + prim.dx;
+      const int ny = ly + prim.dy;
+      if (!frame_.contains(nx, ny)) continue;
+      const std::uint32_t tl = frame_.id(nx, ny, prim.end_heading);
+      f.prefetch(id(tl, 0));
+      f.prefetch(id(tl, static_cast<int>(n_adapt_) - 1));
+      const CellIndex tc = frame_.cell(tl);
+      heuristic_.prefetch(tc.i, tc.j);
+    }
     for (std::size_t p = 0; p < prims.size(); ++p) {
       if (!filter_.allows(prims[p].direction)) continue;
       if (restricted && prims[p].direction != start_direction_) continue;

@@ -55,16 +55,6 @@ void GridDijkstra::startSearch(int width, int height, bool allow_corner_cutting,
   expansions_ = 0;
 }
 
-float GridDijkstra::askWeight(std::uint32_t p) const {
-  const auto pw = static_cast<std::uint32_t>(width_ + 2);
-  const int i = static_cast<int>(p % pw) - 1;
-  const int j = static_cast<int>(p / pw) - 1;
-  if (i < 0 || j < 0 || i >= width_ || j >= height_) return kInfinity;
-  float w = 0.0F;
-  weights_(i, j, 1, &w);
-  return w;
-}
-
 void GridDijkstra::askRow(std::uint32_t p) {
   const auto pw = static_cast<std::uint32_t>(width_ + 2);
   const int i = static_cast<int>(p % pw) - 1;
@@ -251,17 +241,45 @@ std::size_t GridDijkstra::updateWeights(RowWeightFunction weights,
     mark = 1;
     candidates.push_back({cells_[n].g, n});
   };
-  for (const std::uint32_t p : maybe_changed) {
-    Cell& c = cells_[p];
-    // A weight never asked for was never part of a step: the search asks the new function later.
-    if (c.w == 0.0F) continue;
-    const float now = askWeight(p);
-    if (now == c.w) continue;
-    c.w = now;
-    (settled(p) ? candidate(p) : again.push_back(p));
-    for (const auto d : around) {
-      const std::uint32_t n = neighbour(p, d);
-      (settled(n) ? candidate(n) : again.push_back(n));
+  // The new weights are asked for a run of consecutive cells of a row at a time (the list is
+  // sorted). Only weights asked for before: one never asked for was never part of a step (the
+  // search asks the new function later), and the border's never change (a caller may list its
+  // cells all the same).
+  const auto upw = static_cast<std::uint32_t>(pw);
+  const auto wanted = [&](std::uint32_t p) {
+    const std::uint32_t i = p % upw;
+    const std::uint32_t j = p / upw;
+    return i >= 1 && i <= static_cast<std::uint32_t>(width_) && j >= 1 &&
+           j <= static_cast<std::uint32_t>(height_) && cells_[p].w != 0.0F;
+  };
+  std::vector<float> fresh;
+  for (std::size_t k = 0; k < maybe_changed.size();) {
+    const std::uint32_t p0 = maybe_changed[k];
+    if (!wanted(p0)) {
+      ++k;
+      continue;
+    }
+    std::size_t end = k + 1;
+    while (end < maybe_changed.size() && maybe_changed[end] == maybe_changed[end - 1] + 1 &&
+           wanted(maybe_changed[end]))
+      ++end;
+    const int run = static_cast<int>(end - k);
+    k = end;
+    const int i0 = static_cast<int>(p0 % upw) - 1;
+    const int j = static_cast<int>(p0 / upw) - 1;
+    fresh.assign(static_cast<std::size_t>(run), kInfinity);
+    weights_(i0, j, run, fresh.data());
+    for (int r = 0; r < run; ++r) {
+      const std::uint32_t p = p0 + static_cast<std::uint32_t>(r);
+      Cell& c = cells_[p];
+      const float now = fresh[static_cast<std::size_t>(r)];
+      if (now == c.w) continue;
+      c.w = now;
+      (settled(p) ? candidate(p) : again.push_back(p));
+      for (const auto d : around) {
+        const std::uint32_t n = neighbour(p, d);
+        (settled(n) ? candidate(n) : again.push_back(n));
+      }
     }
   }
   if (candidates.empty() && again.empty()) return 0;
@@ -276,17 +294,28 @@ std::size_t GridDijkstra::updateWeights(RowWeightFunction weights,
       if (settled(n) && cells_[n].g > e.key) candidates.push_back({cells_[n].g, n});
     }
   }
-  std::make_heap(candidates.begin(), candidates.end(), std::greater<>());
+  // Taken lowest value first: the listed ones sorted once, those found on the way from a heap.
+  // (The order among equal values does not matter: a step costs more than nothing, so cells of
+  // equal value neither support nor list each other.)
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Entry& a, const Entry& b) { return a.key < b.key; });
+  std::vector<Entry> found;
+  std::size_t next = 0;
   // Each candidate, lowest value first, keeps its value when a settled neighbour still gives it
   // exactly (the same sum as before: those below it are decided already); a source keeps 0 while
   // it is open. One that no longer is unsettles, and the settled cells above it that it may have
   // given their values become candidates. One that a neighbour now gives less is improved: queued
   // at the lower value, from where the search improves the cells above it (relax).
   std::size_t touched = 0;
-  while (!candidates.empty()) {
-    std::pop_heap(candidates.begin(), candidates.end(), std::greater<>());
-    const Entry e = candidates.back();
-    candidates.pop_back();
+  while (next < candidates.size() || !found.empty()) {
+    Entry e{};
+    if (!found.empty() && (next == candidates.size() || found.front().key < candidates[next].key)) {
+      std::pop_heap(found.begin(), found.end(), std::greater<>());
+      e = found.back();
+      found.pop_back();
+    } else {
+      e = candidates[next++];
+    }
     if (!settled(e.cell) || cells_[e.cell].g != e.key) continue;  // decided already
     Cell& c = cells_[e.cell];
     const bool source = c.g == 0.0 && std::isfinite(c.w);
@@ -305,8 +334,8 @@ std::size_t GridDijkstra::updateWeights(RowWeightFunction weights,
       const std::uint32_t n = neighbour(e.cell, d);
       if (settled(n)) {
         if (cells_[n].g > e.key) {
-          candidates.push_back({cells_[n].g, n});
-          std::push_heap(candidates.begin(), candidates.end(), std::greater<>());
+          found.push_back({cells_[n].g, n});
+          std::push_heap(found.begin(), found.end(), std::greater<>());
         }
       } else {
         again.push_back(n);  // its queued value may have come from this one

@@ -15,7 +15,8 @@
 // never expands: the search expands the same states and finds the same solutions without it);
 // f.improvesBelow(successor): the cost below which an edge improves the successor's g (+inf for a
 // successor without one), so that a costing can stop as soon as its running lower bound reaches
-// it; and optionally
+// it; f.prefetch(successor): a hint that the successor's record is about to be read (a cache
+// miss per successor is much of a search's time; the hint changes nothing else); and optionally
 //   void onAccepted(std::uint32_t t);     called inside f when t's g improved through that edge, so
 //                                         a graph can keep per-state data of the best parent (for
 //                                         KEASL: the arrival speed)
@@ -79,12 +80,17 @@ struct SuccessorSink {
   Improves& improves_fn;
   Budget& budget_fn;
   ImprovesBelow& improves_below_fn;
+  const void* records;  ///< the search's per-state records, for prefetch()
+  std::size_t record_bytes;
   void operator()(std::uint32_t t, double cost) const { relax(t, cost); }
   [[nodiscard]] bool improves(std::uint32_t t, double lower_bound) const {
     return improves_fn(t, lower_bound);
   }
   [[nodiscard]] double budget() const { return budget_fn(); }
   [[nodiscard]] double improvesBelow(std::uint32_t t) const { return improves_below_fn(t); }
+  void prefetch(std::uint32_t t) const {
+    __builtin_prefetch(static_cast<const char*>(records) + static_cast<std::size_t>(t) * record_bytes);
+  }
 };
 
 class AraStar {
@@ -231,7 +237,7 @@ SearchResult AraStar::search(Graph& graph, std::uint32_t start, const SearchOpti
       };
       graph.forEachSuccessor(
           s, SuccessorSink<decltype(relax), decltype(improves), decltype(budget), decltype(improves_below)>{
-                 relax, improves, budget, improves_below});
+                 relax, improves, budget, improves_below, nodes_.data(), sizeof(Node)});
     }
     result.expansions = expansions;
     if (best_goal != kNoParent) {

@@ -53,6 +53,10 @@ class GridDijkstra {
     if (i < 0 || j < 0 || i >= width_ || j >= height_) return kInfinity;
     return weightAt(padded(i, j));
   }
+  /// A hint that value(i, j) is about to be asked (its record is fetched into the cache).
+  void prefetch(int i, int j) const {
+    if (i >= 0 && j >= 0 && i < width_ && j < height_) __builtin_prefetch(&cells_[padded(i, j)]);
+  }
   /// Settles every reachable cell.
   void expandAll();
   /// Asked every kInterruptEvery cells value() settles: when it says stop, value() answers the
@@ -115,8 +119,6 @@ class GridDijkstra {
     if (c.w == 0.0F) askRow(p);
     return c.w;
   }
-  /// The weight of cell p alone from the function (+inf on the border).
-  [[nodiscard]] float askWeight(std::uint32_t p) const;
   /// Asks for the weights of p's row of kWeightRow cells, keeping those asked for already.
   void askRow(std::uint32_t p);
   static RowWeightFunction rowsOf(WeightFunction weight);

@@ -111,6 +111,8 @@ class TimeHeuristic {
   void reset(const LatticeMapData& data, const Vec2& goal, double goal_tolerance, double scale);
   /// Seconds (scaled) from cell (i, j) to the goal region; +inf if unreachable.
   [[nodiscard]] double at(int i, int j) { return dijkstra_.value(i, j) * scale_; }
+  /// A hint that at(i, j) is about to be asked.
+  void prefetch(int i, int j) const { dijkstra_.prefetch(i, j); }
   [[nodiscard]] bool hasSources() const { return sources_ > 0; }
   [[nodiscard]] std::uint64_t expansions() const { return dijkstra_.expansions(); }
   void expandAll() { dijkstra_.expandAll(); }
