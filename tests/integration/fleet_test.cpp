@@ -209,7 +209,7 @@ TEST_F(Fleet, AKilledReplicasRobotsResumeOnTheOthersWithoutAFlip) {
 }
 
 TEST_F(Fleet, ARollingRestartLosesAtMostOneCyclePerRobot) {
-  startSim(100.0, 41);
+  startSim(100.0, 42);  // worlds without an intervention when nothing fails (41's first robot needs one)
   ASSERT_TRUE(waitForCycles(kRobots * 3, 60s)) << logs();
   for (int k = 0; k < kReplicas; ++k) {
     const auto code = replicas_[k]->terminate();

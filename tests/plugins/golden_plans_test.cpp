@@ -10,6 +10,10 @@
 // Re-recording (only when a change is meant to alter these plans, and say so in the commit):
 //   TSEASL_WRITE_GOLDEN=1 build/bin/tseasl_plugin_tests --gtest_filter='GoldenPlans*'
 // writes the files into the source tree's tests/data/.
+// Both were recorded before the heuristic took the straight line to the goal as well
+// (straight_line_heuristic): they are planned with it off. With it on, the state lattice, whose
+// graph the heuristic does not shape, still finds plans of the recorded (optimal) costs; KEASL's
+// adaptations are chosen by the heuristic, so its plans move.
 #include "test_support.hpp"
 #include "tseasl/core/evaluation.hpp"
 #include "tseasl/core/forest.hpp"
@@ -86,11 +90,13 @@ class GoldenPlans : public ::testing::Test {
     delete queries_;
   }
 
-  static nlohmann::json planAll(const std::string& type, const RobotModel& robot) {
+  static nlohmann::json planAll(const std::string& type, const RobotModel& robot,
+                                bool straight_line = false) {
     host::PluginLoader loader({test::pluginDir()});
     auto space = loader.createSearchSpace(type);
     // Run to eps = 1 whatever the machine's speed, so that the plans do not depend on it.
-    const auto st = space->configure(robot, {{"time_budget_ms", 3.6e6}});
+    const auto st =
+        space->configure(robot, {{"time_budget_ms", 3.6e6}, {"straight_line_heuristic", straight_line}});
     EXPECT_TRUE(st.ok()) << st.toString();
     auto ctx = host::makeContext(space);
     nlohmann::json out = nlohmann::json::array();
@@ -173,6 +179,28 @@ TEST_F(GoldenPlans, BothLatticesPlanTodaysTrajectoriesWithTheOptionsOff) {
 
 TEST_F(GoldenPlans, BothLatticesPlanTheSkidSteerTrajectoriesOfFlatMapsAsRecorded) {
   compare(RobotModel::warthog(), "skid_steer_golden.json");
+}
+
+// The straight line only raises the heuristic where it stays below every motion's time: the
+// state lattice's optimal costs do not move (an overestimate would prune the optimum).
+TEST_F(GoldenPlans, TheStraightLineLeavesTheStateLatticesOptimalCostsAsRecorded) {
+  for (const auto& [robot, file] :
+       {std::pair{RobotModel::warthog().forwardOnly(), "forward_only_golden.json"},
+        std::pair{RobotModel::warthog(), "skid_steer_golden.json"}}) {
+    const nlohmann::json now = planAll("state_lattice", robot, true);
+    std::ifstream in(test::sourceDir() / "tests/data" / file);
+    ASSERT_TRUE(in) << file << " is missing";
+    const nlohmann::json recorded = nlohmann::json::parse(in);
+    const auto& golden = recorded.at("state_lattice");
+    ASSERT_EQ(golden.size(), now.size()) << file;
+    for (std::size_t q = 0; q < golden.size(); ++q) {
+      SCOPED_TRACE(std::string(file) + " query " + std::to_string(q));
+      ASSERT_EQ(golden[q]["found"], now[q]["found"]);
+      if (golden[q]["found"]) {
+        EXPECT_NEAR(golden[q]["cost"].get<double>(), now[q]["cost"].get<double>(), 1e-6);
+      }
+    }
+  }
 }
 
 }  // namespace

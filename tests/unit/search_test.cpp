@@ -663,6 +663,41 @@ TEST(TimeHeuristic, AnotherGoalOrGridStartsANewSearch) {
   EXPECT_EQ(h.lastReset(), TimeHeuristic::LastReset::kNew);
 }
 
+TEST(TimeHeuristic, TheStraightLineRaisesTheGridValueOnlyWhereItIsMore) {
+  const RobotModel robot = RobotModel::warthog();
+  CostMap map = test::emptyMap(200, 150, 0.2);
+  test::fillBox(map, 18.0, 6.0, 19.0, 24.0, cost::kLethal);  // a wall the grid goes round
+  test::fillBox(map, 4.0, 20.0, 12.0, 28.0, 120);            // brush the straight line ignores
+  auto shared = std::make_shared<const CostMap>(map);
+  const LatticeMapData data(shared, robot, UnknownCellPolicy{});
+  const Vec2 goal{30.0, 15.0};
+  TimeHeuristic grid;
+  grid.setStraightLine(false);
+  grid.reset(data, goal, 1.0, kOctileAdmissibleScale);
+  TimeHeuristic both;
+  both.reset(data, goal, 1.0, kOctileAdmissibleScale);
+  int raised = 0;
+  int kept = 0;
+  for (int j = 0; j < map.height(); j += 7) {
+    for (int i = 0; i < map.width(); i += 7) {
+      const double g = grid.at(i, j);
+      const double b = both.at(i, j);
+      if (std::isinf(g)) {
+        EXPECT_TRUE(std::isinf(b)) << i << "," << j;
+        continue;
+      }
+      const double line = std::max(0.0, ((map.cellCenter(i, j) - goal).norm() - 1.0) / robot.max_speed);
+      EXPECT_GE(b, g);
+      EXPECT_LE(b, std::max(g, line)) << i << "," << j;  // never above either bound
+      EXPECT_GE(b, std::max(g, line * (1.0 - 2e-4))) << i << "," << j;
+      (b > g ? raised : kept) += 1;
+    }
+  }
+  // In the open the straight line is the larger; behind the wall and across the brush the grid.
+  EXPECT_GT(raised, 100);
+  EXPECT_GT(kept, 20);
+}
+
 TEST(LatticeSearch, AMotionsFreeCostBoundsItsCostOnAnyTerrain) {
   const ControlSet controls = ControlSet::generate({});
   const RobotModel robot = RobotModel::warthog();
@@ -696,6 +731,8 @@ TEST(LatticeSearch, AraStarAtEpsOneEqualsExhaustiveDijkstra) {
   const RobotModel robot = RobotModel::warthog();
   const MotionTable table(controls, robot, 0.2);
   int compared = 0;
+  std::uint64_t total_grid = 0;
+  std::uint64_t total_straight = 0;
   for (unsigned seed = 1; seed <= 8; ++seed) {
     std::mt19937 rng(seed);
     CostMap map = test::emptyMap(100, 100, 0.2);
@@ -716,21 +753,30 @@ TEST(LatticeSearch, AraStarAtEpsOneEqualsExhaustiveDijkstra) {
     const LatticeFrame frame = LatticeFrame::anchoredAt(map, 5, start_cell);
     const std::uint32_t start =
         frame.id((start_cell.i - frame.origin_i) / 5, (start_cell.j - frame.origin_j) / 5, 0);
-    TimeHeuristic h;
-    h.reset(data, goal.position(), 0.8, kOctileAdmissibleScale);
-    PlainLatticeGraph graph(frame, data, table, h, {goal, 0.8, 4.0});
-    AraStar ara;
-    const SearchResult astar = ara.search(graph, start, {3.0, 0.5, 1.0, true}, {});
-    ZeroHeuristic zero{graph};
-    AraStar dij;
-    const SearchResult dijkstra = dij.search(zero, start, {1.0, 0.5, 1.0, true}, {});
-    ASSERT_EQ(astar.found, dijkstra.found) << "seed " << seed;
-    if (!dijkstra.found) continue;
-    ++compared;
-    EXPECT_NEAR(astar.cost, dijkstra.cost, 1e-6) << "seed " << seed;
-    EXPECT_LT(astar.expansions, dijkstra.expansions);
+    // With and without the straight line to the goal (both admissible: the same optimum).
+    std::uint64_t expansions[2] = {0, 0};
+    for (const bool straight : {false, true}) {
+      TimeHeuristic h;
+      h.setStraightLine(straight);
+      h.reset(data, goal.position(), 0.8, kOctileAdmissibleScale);
+      PlainLatticeGraph graph(frame, data, table, h, {goal, 0.8, 4.0});
+      AraStar ara;
+      const SearchResult astar = ara.search(graph, start, {3.0, 0.5, 1.0, true}, {});
+      ZeroHeuristic zero{graph};
+      AraStar dij;
+      const SearchResult dijkstra = dij.search(zero, start, {1.0, 0.5, 1.0, true}, {});
+      ASSERT_EQ(astar.found, dijkstra.found) << "seed " << seed;
+      if (!dijkstra.found) break;
+      if (straight) ++compared;
+      EXPECT_NEAR(astar.cost, dijkstra.cost, 1e-6) << "seed " << seed << " straight line " << straight;
+      EXPECT_LT(astar.expansions, dijkstra.expansions);
+      expansions[straight ? 1 : 0] = astar.expansions;
+    }
+    total_grid += expansions[0];
+    total_straight += expansions[1];
   }
   EXPECT_GE(compared, 5);
+  EXPECT_LT(total_straight, total_grid) << "the straight line is tighter in the open";
 }
 
 }  // namespace

@@ -110,6 +110,15 @@ std::vector<ParameterDescription> latticeParameterDescriptions() {
        {},
        {},
        {}},
+      {"straight_line_heuristic",
+       T::kBool,
+       true,
+       "take the straight line to the goal region at the fastest terrain speed where it is more than "
+       "the grid heuristic (both never overestimate; in the open the scaled grid steps undercut it by "
+       "up to 7.6 %)",
+       {},
+       {},
+       {}},
       {"reuse_heuristic",
        T::kBool,
        true,
@@ -148,6 +157,7 @@ LatticeSettings parseLatticeSettings(const ResolvedParameters& v, const RobotMod
   s.unknown.kind = *UnknownCellPolicy::parseKind(v.getString("unknown_policy"));
   s.unknown.cost = static_cast<std::uint8_t>(v.getInt("unknown_cost"));
   s.admissible_heuristic = v.getBool("admissible_heuristic");
+  s.straight_line_heuristic = v.getBool("straight_line_heuristic");
   s.reuse_heuristic = v.getBool("reuse_heuristic");
   s.precompute_resolution = v.getDouble("precompute_resolution");
   return s;

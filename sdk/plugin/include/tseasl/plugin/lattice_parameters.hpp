@@ -24,7 +24,8 @@ struct LatticeSettings {
   double goal_heading_tolerance = 3.1416;
   UnknownCellPolicy unknown;
   bool admissible_heuristic = true;
-  bool reuse_heuristic = true;  ///< TimeHeuristic::setReuse
+  bool straight_line_heuristic = true;  ///< TimeHeuristic::setStraightLine
+  bool reuse_heuristic = true;          ///< TimeHeuristic::setReuse
   /// Keep edges' collision results across plans (EdgeCheckCache; a search space that uses it
   /// declares and parses its parameter).
   bool reuse_edge_checks = true;

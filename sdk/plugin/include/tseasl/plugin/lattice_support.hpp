@@ -228,6 +228,7 @@ class LatticeContextBase : public SearchContext {
     heuristic_.setStop(&plan_stop_);
     const auto t0 = SteadyClock::now();
     heuristic_.setReuse(settings_.reuse_heuristic);
+    heuristic_.setStraightLine(settings_.straight_line_heuristic);
     heuristic_.reset(*data_, request.goal.position(), settings_.goal_tolerance,
                      settings_.admissible_heuristic ? kOctileAdmissibleScale : 1.0);
     result.heuristic_ms = msSince(t0);
