@@ -186,17 +186,9 @@ void TimeHeuristic::reset(const LatticeMapData& data, const Vec2& goal, double g
   };
   const bool same_basis = reuse_ && map_ != nullptr && basis.sameAs(basis_);
   scale_ = scale;
-  straight_.on = straight_line_;
-  straight_.resolution = map.resolution();
-  const Vec2 first = map.cellCenter(0, 0);
-  straight_.x0 = first.x();
-  straight_.y0 = first.y();
-  straight_.goal_x = goal.x();
-  straight_.goal_y = goal.y();
-  straight_.tolerance = goal_tolerance;
   const float fastest = *std::min_element(basis.inv_speed.begin(), basis.inv_speed.end());
   // 1e-4 relative: more than a float sum of a motion's steps can lose.
-  straight_.seconds_per_metre = std::isfinite(fastest) ? (1.0 - 1e-4) * static_cast<double>(fastest) : 0.0;
+  straight_seconds_per_metre_ = std::isfinite(fastest) ? (1.0 - 1e-4) * static_cast<double>(fastest) : 0.0;
   std::vector<std::uint32_t> changed;
   if (same_basis && changedCells(*map_, map, changed)) {
     // The goal region's cells are the sources: a change there means other sources.

@@ -120,10 +120,12 @@ class TimeHeuristic {
   /// line's where that is more; +inf if unreachable.
   [[nodiscard]] double at(int i, int j) {
     const double grid = dijkstra_.value(i, j) * scale_;
-    if (!straight_.on) return grid;
-    const double dx = straight_.x0 + i * straight_.resolution - straight_.goal_x;
-    const double dy = straight_.y0 + j * straight_.resolution - straight_.goal_y;
-    return std::max(grid, (std::sqrt(dx * dx + dy * dy) - straight_.tolerance) * straight_.seconds_per_metre);
+    if (!straight_line_) return grid;
+    // The cell's centre (cell (0, 0)'s, then whole cells on) against the goal of the last search.
+    const double r = basis_.grid.resolution;
+    const double dx = basis_.grid.origin_x + 0.5 * r + i * r - basis_.goal.x();
+    const double dy = basis_.grid.origin_y + 0.5 * r + j * r - basis_.goal.y();
+    return std::max(grid, (std::sqrt(dx * dx + dy * dy) - basis_.tolerance) * straight_seconds_per_metre_);
   }
   /// A hint that at(i, j) is about to be asked.
   void prefetch(int i, int j) const { dijkstra_.prefetch(i, j); }
@@ -133,7 +135,7 @@ class TimeHeuristic {
   /// Bytes of the grid search's records in memory.
   [[nodiscard]] std::size_t scratchBytes() const { return dijkstra_.scratchBytes(); }
   void setReuse(bool reuse) { reuse_ = reuse; }
-  /// Whether at() also takes the straight line to the goal region (from the next reset).
+  /// Whether at() also takes the straight line to the goal region.
   void setStraightLine(bool on) { straight_line_ = on; }
   /// While set, at() stops searching once `stop`'s deadline has passed or it is cancelled and
   /// answers a lower bound instead (GridDijkstra::setInterrupt): the plan's search then stops on
@@ -174,19 +176,9 @@ class TimeHeuristic {
   void newSearch(const LatticeMapData& data, GridDijkstra::RowWeightFunction weight);
 
   GridDijkstra dijkstra_;
-  /// The straight line's bound: cell (0, 0)'s centre, the goal, and the least seconds per metre
-  /// of any cell, shaved so that float sums of the same motions never come out below it.
-  struct StraightLine {
-    bool on = false;
-    double x0 = 0.0;
-    double y0 = 0.0;
-    double resolution = 1.0;
-    double goal_x = 0.0;
-    double goal_y = 0.0;
-    double tolerance = 0.0;
-    double seconds_per_metre = 0.0;
-  };
-  StraightLine straight_;
+  /// The least seconds per metre of any cell (the straight line's speed), shaved so that float
+  /// sums of the same motions never come out below it.
+  double straight_seconds_per_metre_ = 0.0;
   bool straight_line_ = true;
   std::uint64_t weights_of_ = 0;        ///< the LatticeMapData generation the grid's weights come from
   std::shared_ptr<const CostMap> map_;  ///< the map of the last reset (for the next one's changes)
